@@ -1,0 +1,54 @@
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "followahead/pose.hpp"
+
+namespace followahead {
+
+/// One observation of the person: map frame, seconds. `theta` is optional (many trackers give none).
+struct HumanSample {
+  double t = 0.0;
+  double x = 0.0;
+  double y = 0.0;
+  std::optional<double> theta;
+};
+
+enum class PredictorKind {
+  Linear,  ///< least-squares line through x(t), y(t) (the paper's predictor)
+  Ctrv,    ///< constant turn rate and velocity fitted to the same window (curved walks)
+};
+
+struct PredictorConfig {
+  PredictorKind kind = PredictorKind::Linear;
+  double window = 3.0;       ///< seconds of history fitted, counted back from the newest sample
+  double time_step = 0.5;    ///< seconds between predicted poses
+  double still_speed = 0.05; ///< m/s; slower than this the person is standing and keeps its heading
+  void validate() const;     ///< throws std::invalid_argument
+};
+
+/// Returns an empty string when `history` is usable by the predictor, else what is wrong with it
+/// (fewer than 2 samples, non-finite numbers, time not strictly increasing). Thread-safe.
+std::string validateHistory(std::span<const HumanSample> history);
+
+/// Predicts the person's future poses from its recent history. Stateless and thread-safe.
+class HumanPredictor {
+ public:
+  explicit HumanPredictor(PredictorConfig config = {});
+
+  /// Returns steps + 1 poses: index 0 is the person now (at the newest sample's time, position from the fit),
+  /// index k is the prediction at t_now + k * time_step. Headings come from the fitted velocity; below
+  /// still_speed the last given heading is kept, or else the direction of the last displacement.
+  /// Throws std::invalid_argument when validateHistory() rejects `history` (a caller error).
+  std::vector<TimedPose> predict(std::span<const HumanSample> history, int steps) const;
+
+  const PredictorConfig& config() const { return config_; }
+
+ private:
+  PredictorConfig config_;
+};
+
+}  // namespace followahead

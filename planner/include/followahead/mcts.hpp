@@ -1,0 +1,39 @@
+#pragma once
+
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "followahead/config.hpp"
+#include "followahead/plan.hpp"
+#include "followahead/qnet.hpp"
+#include "followahead/world.hpp"
+
+namespace followahead {
+
+/// The follow-ahead planner (Alg. 1 of the paper and its baselines). A Planner holds scratch buffers, so one
+/// instance serves one thread at a time; many Planners may share one QNet and one World.
+class Planner {
+ public:
+  /// `qnet` may be null; then only SearchMethod::Mcts can plan (the others answer InvalidRequest).
+  explicit Planner(std::shared_ptr<const QNet> qnet);
+
+  /// Plans into `out`, reusing its storage. Returns out.status. Throws std::invalid_argument only when
+  /// `config` fails validate() (a configuration error); bad request data gives PlanStatus::InvalidRequest.
+  PlanStatus plan(const PlanRequest& request, const World& world, const SearchConfig& config,
+                  const StopCondition& stop, PlanResult& out);
+
+  PlanResult plan(const PlanRequest& request, const World& world, const SearchConfig& config,
+                  const StopCondition& stop);
+
+  const std::shared_ptr<const QNet>& qnet() const { return qnet_; }
+
+ private:
+  std::shared_ptr<const QNet> qnet_;
+  QNet::Workspace ws_;
+  std::vector<std::int32_t> frontier_;
+  std::vector<float> frontier_key_;
+  std::vector<std::int32_t> scratch_;
+};
+
+}  // namespace followahead

@@ -1,0 +1,63 @@
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "followahead/human_predictor.hpp"
+#include "followahead/pose.hpp"
+#include "followahead/search_tree.hpp"
+
+namespace followahead {
+
+/// The inputs of one plan, in the map frame.
+struct PlanRequest {
+  Pose2D robot;
+  std::vector<HumanSample> history;    ///< time-ascending; at least 2 samples unless `prediction` is given
+  std::vector<TimedPose> prediction;   ///< optional: used as is in place of the predictor. prediction[0] is
+                                       ///< the person now, prediction[k] at depth k (the last one repeats)
+};
+
+/// When to stop searching: whichever comes first. The search is anytime: stopping early answers with the best
+/// goal found so far.
+struct StopCondition {
+  int max_expansions = 300;
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  const std::atomic<bool>* cancel = nullptr;  ///< not owned; checked between expansions
+};
+
+enum class PlanStatus {
+  Ok,       ///< a goal was found
+  NoGoal,   ///< every move from the root collides (or the root itself is in collision): no goal
+  InvalidRequest,  ///< the request cannot be planned (reason says why); the tree is empty
+};
+
+const char* toString(PlanStatus status);
+
+struct SearchStats {
+  int expansions = 0;
+  int nodes = 0;
+  int collisions = 0;
+  int occlusions = 0;
+  std::int64_t elapsed_us = 0;
+  bool stopped_by_deadline = false;
+  bool cancelled = false;
+};
+
+/// The answer of one plan. Reusable: Planner::plan() clears it and keeps the capacity of its vectors.
+struct PlanResult {
+  PlanStatus status = PlanStatus::InvalidRequest;
+  std::string reason;
+  Pose2D goal;            ///< meaningful only with status Ok
+  std::int32_t goal_node = -1;
+  double value = 0.0;     ///< UCB at c = 0 (mean value) of the goal node
+  std::vector<Pose2D> path;  ///< robot poses from the root to the goal
+  std::vector<TimedPose> human_prediction;
+  SearchTree tree;
+  SearchStats stats;
+};
+
+}  // namespace followahead

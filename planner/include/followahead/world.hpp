@@ -1,0 +1,55 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "followahead/pose.hpp"
+
+namespace followahead {
+
+/// Axis-aligned bounds of the known world, map frame, metres.
+struct WorldBounds {
+  double min_x = 0.0, min_y = 0.0, max_x = 0.0, max_y = 0.0;
+};
+
+/// Heights used for line of sight; ignored by 2D worlds.
+struct SightConfig {
+  double sensor_height = 1.0;  ///< metres above the floor of the robot's camera
+  double person_height = 1.2;  ///< metres above the floor of the person's torso (the target of the ray)
+  double person_radius = 0.3;  ///< metres; obstacles this close to the person belong to the person, not an occluder
+};
+
+/// What the planner asks of a world. Implementations are immutable after construction, so every const
+/// member is safe to call from many threads at once.
+class World {
+ public:
+  virtual ~World() = default;
+
+  /// Distance in metres from (x, y) to the nearest obstacle the robot body can hit; 0 on an obstacle and
+  /// outside the map. Free space returns +infinity.
+  virtual double clearance(double x, double y) const = 0;
+
+  /// Sampling step (metres) that `segmentClear` uses: half a cell, so no wall one cell thick is skipped.
+  virtual double checkStep() const = 0;
+
+  /// True when the person at `person` is visible from the robot's sensor at `robot`.
+  virtual bool lineOfSight(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const = 0;
+
+  virtual WorldBounds bounds() const = 0;
+
+  /// True when a disc of `radius` at every point of the segment a -> b keeps off obstacles (and in the map).
+  bool segmentClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius) const;
+
+  /// True when a disc of `radius` at (x, y) keeps off obstacles.
+  bool poseClear(double x, double y, double radius) const { return clearance(x, y) >= radius; }
+};
+
+/// No obstacles at all: the obstacle-free setting of the paper's training and Table II.
+class FreeSpace final : public World {
+ public:
+  double clearance(double x, double y) const override;
+  double checkStep() const override { return 1e9; }
+  bool lineOfSight(const Pose2D&, const Pose2D&, const SightConfig&) const override { return true; }
+  WorldBounds bounds() const override;
+};
+
+}  // namespace followahead

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs every Debian package followahead needs to build, test and run. Idempotent: packages already
+# present are skipped by apt. Usage: scripts/install-deps.sh [core|all]   (default: all)
+#   core: compiler toolchain and the libraries the binaries link against
+#   all:  core plus what the test suite drives for real: ROS 1 master, wrk, Chromium, podman, clang/libFuzzer
+set -euo pipefail
+what=${1:-all}
+
+core=(build-essential cmake ninja-build pkg-config git ca-certificates curl
+  libeigen3-dev liboctomap-dev libyaml-cpp-dev nlohmann-json3-dev libvalijson-dev rapidjson-dev
+  libcli11-dev libspdlog-dev libcpp-httplib-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libgtest-dev libgmock-dev libbenchmark-dev)
+extra=(clang-14 libclang-rt-14-dev wrk python3 jq
+  libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
+  python3-rosmaster
+  chromium
+  podman runc mmdebstrap uidmap)
+
+pkgs=("${core[@]}")
+[ "$what" = all ] && pkgs+=("${extra[@]}")
+
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#pkgs[@]} packages present"
+  exit 0
+fi
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO=sudo
+echo "install-deps: installing ${missing[*]}"
+$SUDO apt-get update -o DPkg::Lock::Timeout=300
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends -o DPkg::Lock::Timeout=300 "${missing[@]}"
