@@ -39,8 +39,12 @@ class World {
   /// True when a disc of `radius` at every point of the segment a -> b keeps off obstacles (and in the map).
   bool segmentClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius) const;
 
-  /// True when a disc of `radius` at (x, y) keeps off obstacles.
-  bool poseClear(double x, double y, double radius) const { return clearance(x, y) >= radius; }
+  /// True when a disc of `radius` at (x, y) keeps off obstacles. Clearance 0 (on an obstacle, outside the
+  /// map) is never clear, even for radius 0.
+  bool poseClear(double x, double y, double radius) const {
+    const double c = clearance(x, y);
+    return c > 0.0 && c >= radius;
+  }
 };
 
 /// No obstacles at all: the obstacle-free setting of the paper's training and Table II.
