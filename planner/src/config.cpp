@@ -1,0 +1,90 @@
+#include "followahead/config.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace followahead {
+namespace {
+
+void require(bool ok, const char* field, const char* what) {
+  if (!ok) {
+    throw std::invalid_argument(std::string("SearchConfig.") + field + ": " + what);
+  }
+}
+
+}  // namespace
+
+void SearchConfig::validate() const {
+  require(method == SearchMethod::MctsDrl || method == SearchMethod::Mcts || method == SearchMethod::Drl,
+          "method", "unknown method");
+  // depth is stored in a uint8_t per node.
+  require(max_depth >= 1 && max_depth <= 255, "max_depth", "must be in [1, 255]");
+  require(std::isfinite(exploration) && exploration >= 0.0, "exploration", "must be finite and >= 0");
+  require(std::isfinite(time_step) && time_step > 0.0, "time_step", "must be finite and > 0");
+  require(std::isfinite(step_length) && step_length > 0.0, "step_length", "must be finite and > 0");
+  // action is stored in an int8_t per node.
+  require(!action_turns.empty() && action_turns.size() <= 127, "action_turns", "needs 1 to 127 actions");
+  for (double turn : action_turns) {
+    require(std::isfinite(turn), "action_turns", "must be finite");
+  }
+  require(std::isfinite(robot_radius) && robot_radius >= 0.0, "robot_radius", "must be finite and >= 0");
+  require(std::isfinite(safety_margin) && safety_margin >= 0.0, "safety_margin", "must be finite and >= 0");
+  require(std::isfinite(rollout_discount) && rollout_discount > 0.0 && rollout_discount <= 1.0,
+          "rollout_discount", "must be in (0, 1]");
+  require(predictor == PredictorKind::Linear || predictor == PredictorKind::Ctrv, "predictor", "unknown kind");
+  require(std::isfinite(sight.sensor_height) && sight.sensor_height >= 0.0, "sight.sensor_height",
+          "must be finite and >= 0");
+  require(std::isfinite(sight.person_height) && sight.person_height >= 0.0, "sight.person_height",
+          "must be finite and >= 0");
+  require(std::isfinite(sight.person_radius) && sight.person_radius >= 0.0, "sight.person_radius",
+          "must be finite and >= 0");
+}
+
+const char* toString(SearchMethod method) {
+  switch (method) {
+    case SearchMethod::MctsDrl:
+      return "mcts_drl";
+    case SearchMethod::Mcts:
+      return "mcts";
+    case SearchMethod::Drl:
+      return "drl";
+  }
+  return "unknown";
+}
+
+bool parseSearchMethod(const std::string& text, SearchMethod& out) {
+  if (text == "mcts_drl") {
+    out = SearchMethod::MctsDrl;
+  } else if (text == "mcts") {
+    out = SearchMethod::Mcts;
+  } else if (text == "drl") {
+    out = SearchMethod::Drl;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+const char* toString(PredictorKind kind) {
+  switch (kind) {
+    case PredictorKind::Linear:
+      return "linear";
+    case PredictorKind::Ctrv:
+      return "ctrv";
+  }
+  return "unknown";
+}
+
+bool parsePredictorKind(const std::string& text, PredictorKind& out) {
+  if (text == "linear") {
+    out = PredictorKind::Linear;
+  } else if (text == "ctrv") {
+    out = PredictorKind::Ctrv;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+}  // namespace followahead
