@@ -110,6 +110,9 @@ QNetWeights parseWeightsJson(const std::string& text) {
   } catch (const json::parse_error& e) {
     throw WeightsError(std::string("weights JSON is not valid JSON (byte ") + std::to_string(e.byte) +
                        "): " + e.what());
+  } catch (const json::exception& e) {
+    // e.g. a number too large for a double ("1e999"): nlohmann reports it before any pointer exists.
+    throw WeightsError(std::string("weights JSON is not valid JSON: ") + e.what());
   }
   if (!root.is_object()) {
     fail("", std::string("expected an object, got ") + typeName(root));

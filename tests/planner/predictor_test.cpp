@@ -1,0 +1,180 @@
+#include "followahead/human_predictor.hpp"
+
+#include <random>
+#include <stdexcept>
+
+#include <Eigen/Core>
+
+#include <gtest/gtest.h>
+
+namespace followahead {
+namespace {
+
+// Walk along (x0 + vx t, y0 + vy t) sampled at the given times.
+std::vector<HumanSample> line(const std::vector<double>& times, double x0, double y0, double vx, double vy) {
+  std::vector<HumanSample> h;
+  for (double t : times) {
+    h.push_back({t, x0 + vx * t, y0 + vy * t, std::nullopt});
+  }
+  return h;
+}
+
+std::vector<double> regularTimes(double t0, double t1, double dt) {
+  std::vector<double> t;
+  for (int i = 0; t0 + i * dt <= t1 + 1e-9; ++i) {
+    t.push_back(t0 + i * dt);
+  }
+  return t;
+}
+
+TEST(ValidateHistory, RejectsUnusableInput) {
+  EXPECT_NE(validateHistory({}), "");
+  const std::vector<HumanSample> one{{0.0, 1.0, 1.0, std::nullopt}};
+  EXPECT_NE(validateHistory(one), "");
+  const std::vector<HumanSample> dup{{0.0, 0, 0, {}}, {1.0, 1, 0, {}}, {1.0, 2, 0, {}}};
+  EXPECT_NE(validateHistory(dup).find("sample 2"), std::string::npos);
+  const std::vector<HumanSample> back{{1.0, 0, 0, {}}, {0.5, 1, 0, {}}};
+  EXPECT_NE(validateHistory(back), "");
+  const std::vector<HumanSample> nan{{0.0, 0, 0, {}}, {1.0, std::nan(""), 0, {}}};
+  EXPECT_NE(validateHistory(nan).find("non-finite"), std::string::npos);
+  const std::vector<HumanSample> bad_theta{{0.0, 0, 0, {}}, {1.0, 1, 0, std::numeric_limits<double>::infinity()}};
+  EXPECT_NE(validateHistory(bad_theta), "");
+  const std::vector<HumanSample> ok{{0.0, 0, 0, {}}, {1.0, 1, 0, {}}};
+  EXPECT_EQ(validateHistory(ok), "");
+  EXPECT_THROW(HumanPredictor().predict(one, 6), std::invalid_argument);
+  EXPECT_THROW(HumanPredictor().predict(dup, 6), std::invalid_argument);
+}
+
+TEST(LinearPredictor, StraightWalkIsExact) {
+  // 1 m/s along (0.8, -0.6); older samples (before the 3 s window) walk elsewhere and must be ignored.
+  std::vector<HumanSample> h = line(regularTimes(-6.0, -0.1, 0.3), 10.0, 10.0, 0.0, 1.0);
+  const std::vector<HumanSample> recent = line(regularTimes(0.0, 3.0, 0.1), 1.0, 2.0, 0.8, -0.6);
+  h.insert(h.end(), recent.begin(), recent.end());
+  for (PredictorKind kind : {PredictorKind::Linear, PredictorKind::Ctrv}) {
+    const std::vector<TimedPose> p = HumanPredictor({.kind = kind}).predict(h, 6);
+    ASSERT_EQ(p.size(), 7u);
+    for (int k = 0; k <= 6; ++k) {
+      const double t = 3.0 + 0.5 * k;
+      EXPECT_NEAR(p[k].t, t, 1e-12);
+      EXPECT_NEAR(p[k].x, 1.0 + 0.8 * t, 1e-9) << k;
+      EXPECT_NEAR(p[k].y, 2.0 - 0.6 * t, 1e-9) << k;
+      EXPECT_NEAR(p[k].theta, std::atan2(-0.6, 0.8), 1e-9) << k;
+    }
+  }
+}
+
+TEST(LinearPredictor, IrregularSamplingWithGapsIsExact) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> gap(0.01, 0.4);
+  std::vector<double> times{0.0};
+  while (times.back() < 2.5) {
+    times.push_back(times.back() + gap(rng));
+  }
+  times.push_back(times.back() + 0.9);  // a gap of almost a second
+  const std::vector<HumanSample> h = line(times, -2.0, 0.5, -0.4, 0.3);
+  const std::vector<TimedPose> p = HumanPredictor().predict(h, 6);
+  const double t_now = times.back();
+  for (int k = 0; k <= 6; ++k) {
+    const double t = t_now + 0.5 * k;
+    EXPECT_NEAR(p[k].x, -2.0 - 0.4 * t, 1e-9);
+    EXPECT_NEAR(p[k].y, 0.5 + 0.3 * t, 1e-9);
+    EXPECT_NEAR(p[k].theta, std::atan2(0.3, -0.4), 1e-9);
+  }
+}
+
+TEST(LinearPredictor, NoisyWalkAveragesTheNoise) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.03);
+  std::vector<HumanSample> h = line(regularTimes(0.0, 3.0, 0.1), 0.0, 0.0, 0.6, 0.0);
+  for (HumanSample& s : h) {
+    s.x += noise(rng);
+    s.y += noise(rng);
+  }
+  const std::vector<TimedPose> p = HumanPredictor().predict(h, 6);
+  EXPECT_NEAR(p[6].x, 0.6 * 6.0, 0.15);
+  EXPECT_NEAR(p[6].y, 0.0, 0.15);
+  EXPECT_NEAR(p[6].theta, 0.0, 0.1);
+}
+
+TEST(LinearPredictor, StandingPersonKeepsHeadingAndPlace) {
+  // Given headings: the newest one is kept.
+  std::vector<HumanSample> h{{0.0, 1.0, 1.0, 0.2}, {1.0, 1.0, 1.0, 1.0}, {2.0, 1.0, 1.0, std::nullopt}};
+  std::vector<TimedPose> p = HumanPredictor().predict(h, 6);
+  for (const TimedPose& pose : p) {
+    EXPECT_NEAR(pose.x, 1.0, 1e-12);
+    EXPECT_NEAR(pose.y, 1.0, 1e-12);
+    EXPECT_DOUBLE_EQ(pose.theta, 1.0);
+  }
+  // No heading given: the last displacement of at least 1 cm (here +y; the 5 mm one is skipped).
+  h = {{0.0, 0.0, 0.0, std::nullopt}, {1.0, 0.0, 0.015, std::nullopt}, {2.0, 0.0, 0.02, std::nullopt}};
+  p = HumanPredictor().predict(h, 2);
+  EXPECT_NEAR(p[2].theta, std::numbers::pi / 2, 1e-12);
+  EXPECT_NEAR(p[2].y, p[0].y, 1e-12);
+  // Nothing moved at all: heading 0.
+  h = {{0.0, 3.0, 3.0, std::nullopt}, {1.0, 3.0, 3.0, std::nullopt}};
+  EXPECT_DOUBLE_EQ(HumanPredictor().predict(h, 1)[1].theta, 0.0);
+}
+
+TEST(CtrvPredictor, CircleBeatsTheLine) {
+  // Radius 2 m, 0.5 rad/s (1 m/s), counter-clockwise, sampled at 10 Hz for 3 s.
+  const double r = 2.0, w = 0.5;
+  auto at = [&](double t) { return Eigen::Vector2d(r * std::cos(w * t), r * std::sin(w * t)); };
+  std::vector<HumanSample> h;
+  for (double t : regularTimes(0.0, 3.0, 0.1)) {
+    h.push_back({t, at(t).x(), at(t).y(), std::nullopt});
+  }
+  const std::vector<TimedPose> lin = HumanPredictor({.kind = PredictorKind::Linear}).predict(h, 6);
+  const std::vector<TimedPose> ctrv = HumanPredictor({.kind = PredictorKind::Ctrv}).predict(h, 6);
+  const Eigen::Vector2d truth = at(6.0);
+  const double lin_err = (Eigen::Vector2d(lin[6].x, lin[6].y) - truth).norm();
+  const double ctrv_err = (Eigen::Vector2d(ctrv[6].x, ctrv[6].y) - truth).norm();
+  EXPECT_GT(lin_err, 0.5);
+  EXPECT_LT(ctrv_err, 1e-6);
+  EXPECT_NEAR(wrapAngle(ctrv[6].theta - (w * 6.0 + std::numbers::pi / 2)), 0.0, 1e-6);
+  for (int k = 0; k <= 6; ++k) {
+    const Eigen::Vector2d tk = at(3.0 + 0.5 * k);
+    EXPECT_NEAR(ctrv[k].x, tk.x(), 1e-6);
+    EXPECT_NEAR(ctrv[k].y, tk.y(), 1e-6);
+  }
+}
+
+TEST(CtrvPredictor, ClockwiseCircleAcrossPlusMinusPiWithIrregularTimes) {
+  // Clockwise, the heading passes +-pi during the window; irregular times.
+  const double r = 1.5, w = -0.6, phase = 2.0;
+  auto at = [&](double t) { return Eigen::Vector2d(r * std::cos(phase + w * t), r * std::sin(phase + w * t)); };
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> gap(0.05, 0.3);
+  std::vector<HumanSample> h;
+  for (double t = 0.0; t < 3.0; t += gap(rng)) {
+    h.push_back({t, at(t).x(), at(t).y(), std::nullopt});
+  }
+  const double t_now = h.back().t;
+  const std::vector<TimedPose> ctrv = HumanPredictor({.kind = PredictorKind::Ctrv}).predict(h, 6);
+  const Eigen::Vector2d truth = at(t_now + 3.0);
+  EXPECT_LT((Eigen::Vector2d(ctrv[6].x, ctrv[6].y) - truth).norm(), 1e-6);
+}
+
+TEST(CtrvPredictor, TwoSamplesFallBackToTheLine) {
+  const std::vector<HumanSample> h{{0.0, 0.0, 0.0, {}}, {0.5, 0.3, 0.1, {}}};
+  const std::vector<TimedPose> a = HumanPredictor({.kind = PredictorKind::Ctrv}).predict(h, 6);
+  const std::vector<TimedPose> b = HumanPredictor({.kind = PredictorKind::Linear}).predict(h, 6);
+  for (int k = 0; k <= 6; ++k) {
+    EXPECT_DOUBLE_EQ(a[k].x, b[k].x);
+    EXPECT_DOUBLE_EQ(a[k].y, b[k].y);
+    EXPECT_DOUBLE_EQ(a[k].theta, b[k].theta);
+  }
+}
+
+TEST(PredictorConfig, ValidateNamesTheField) {
+  EXPECT_THROW(HumanPredictor({.window = 0.0}), std::invalid_argument);
+  EXPECT_THROW(HumanPredictor({.time_step = -1.0}), std::invalid_argument);
+  try {
+    HumanPredictor({.still_speed = std::nan("")});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("still_speed"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace followahead
