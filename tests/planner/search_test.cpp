@@ -1,0 +1,570 @@
+#include "followahead/mcts.hpp"
+
+#include <atomic>
+#include <cstring>
+#include <memory>
+#include <random>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "followahead/io/map_io.hpp"
+#include "followahead/occupancy_grid.hpp"
+#include "followahead/reward.hpp"
+
+namespace followahead {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// The person walks from (x0, y0) along `heading` at `speed` m/s; samples every 0.25 s for 2 s, newest at t = 2.
+std::vector<HumanSample> walk(double x0, double y0, double heading, double speed) {
+  std::vector<HumanSample> h;
+  for (int i = 0; i <= 8; ++i) {
+    const double t = 0.25 * i;
+    h.push_back({t, x0 + speed * t * std::cos(heading), y0 + speed * t * std::sin(heading), std::nullopt});
+  }
+  return h;
+}
+
+// A hand-made Q-net (observation [x, y, cos, sin] of the person in the robot frame): it steers toward the point
+// 1.5 m ahead of the person. y_t = y + 1.5 sin is that point's lateral offset; hidden relu(y_t), relu(-y_t);
+// Q(right) = 0.5 (relu(-y_t) - relu(y_t)), Q(straight) = 0.5 - 0.5 |y_t|, Q(left) = -Q(right).
+std::shared_ptr<const QNet> steeringNet() {
+  QNetWeights w;
+  w.observation = ObservationKind::RobotFramePoseSinCos;
+  w.action_turns = {-kPi / 4, 0.0, kPi / 4};
+  DenseLayer hidden;
+  hidden.weight.resize(2, 4);
+  hidden.weight << 0, 1, 0, 1.5,  //
+      0, -1, 0, -1.5;
+  hidden.bias = Eigen::VectorXf::Zero(2);
+  hidden.activation = Activation::Relu;
+  DenseLayer out;
+  out.weight.resize(3, 2);
+  out.weight << -0.5, 0.5,  //
+      -0.5, -0.5,           //
+      0.5, -0.5;
+  out.bias = Eigen::VectorXf::Zero(3);
+  out.bias(1) = 0.5f;
+  w.layers = {hidden, out};
+  return std::make_shared<const QNet>(w);
+}
+
+// A grid of `w` x `h` metres at 5 cm, origin (x0, y0), all free; `box` marks rectangles occupied.
+struct GridBuilder {
+  GridInfo info;
+  std::vector<CellState> cells;
+  GridBuilder(double w, double h, double x0, double y0) {
+    info.resolution = 0.05;
+    info.width = static_cast<int>(std::lround(w / 0.05));
+    info.height = static_cast<int>(std::lround(h / 0.05));
+    info.origin = {x0, y0, 0.0};
+    cells.assign(static_cast<std::size_t>(info.width * info.height), CellState::Free);
+  }
+  GridBuilder& box(double x_min, double y_min, double x_max, double y_max, CellState s = CellState::Occupied) {
+    for (int cy = 0; cy < info.height; ++cy) {
+      for (int cx = 0; cx < info.width; ++cx) {
+        const double x = info.origin.x + (cx + 0.5) * 0.05, y = info.origin.y + (cy + 0.5) * 0.05;
+        if (x >= x_min && x <= x_max && y >= y_min && y <= y_max) {
+          cells[static_cast<std::size_t>(cy * info.width + cx)] = s;
+        }
+      }
+    }
+    return *this;
+  }
+  OccupancyGrid build() const { return OccupancyGrid(info, cells); }
+};
+
+StopCondition budget(int expansions,
+                     std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt,
+                     const std::atomic<bool>* cancel = nullptr) {
+  StopCondition stop;
+  stop.max_expansions = expansions;
+  stop.deadline = deadline;
+  stop.cancel = cancel;
+  return stop;
+}
+
+bool sameTree(const SearchTree& a, const SearchTree& b) {
+  if (a.size() != b.size()) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Node &x = a[i], &y = b[i];
+    if (x.robot.x != y.robot.x || x.robot.y != y.robot.y || x.robot.theta != y.robot.theta ||
+        x.human.x != y.human.x || x.human.y != y.human.y || x.value != y.value || x.own_value != y.own_value ||
+        x.parent != y.parent || x.first_child != y.first_child || x.visits != y.visits ||
+        x.child_count != y.child_count || x.action != y.action || x.depth != y.depth || x.status != y.status ||
+        x.expanded != y.expanded) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Invariants every tree must keep: children contiguous and stepped from their parent; collision children
+// unvalued and unexpanded; occluded children -1 and unexpanded; visits and values are the backpropagated sums.
+void checkTree(const PlanResult& r, const SearchConfig& config, const World& world) {
+  const SearchTree& t = r.tree;
+  ASSERT_FALSE(t.empty());
+  const double radius = config.robot_radius + config.safety_margin;
+  std::vector<double> child_value(t.size(), 0.0);
+  std::vector<std::uint32_t> child_visits(t.size(), 0);
+  for (std::size_t i = t.size(); i-- > 1;) {
+    const Node& n = t[i];
+    ASSERT_GE(n.parent, 0);
+    const Node& p = t[static_cast<std::size_t>(n.parent)];
+    ASSERT_TRUE(p.expanded);
+    ASSERT_GE(static_cast<std::int32_t>(i), p.first_child);
+    ASSERT_LT(static_cast<std::int32_t>(i), p.first_child + p.child_count);
+    EXPECT_EQ(n.depth, p.depth + 1);
+    EXPECT_EQ(static_cast<std::int32_t>(i) - p.first_child, n.action);
+    const Pose2D step = applyStep(p.robot, config.action_turns[static_cast<std::size_t>(n.action)], config.step_length);
+    EXPECT_EQ(step.x, n.robot.x);
+    EXPECT_EQ(step.y, n.robot.y);
+    const bool clear = world.segmentClear({p.robot.x, p.robot.y}, {n.robot.x, n.robot.y}, radius);
+    switch (n.status) {
+      case NodeStatus::Collision:
+        EXPECT_FALSE(clear);
+        EXPECT_EQ(n.visits, 0u);
+        EXPECT_FALSE(n.expanded);
+        EXPECT_EQ(n.child_count, 0);
+        continue;
+      case NodeStatus::Occluded:
+        EXPECT_TRUE(clear);
+        EXPECT_FALSE(world.lineOfSight(n.robot, n.human, config.sight));
+        EXPECT_EQ(n.own_value, -1.0);
+        // Only the greedy policy walks on from an occluded node (when every move loses sight).
+        if (config.method != SearchMethod::Drl) {
+          EXPECT_EQ(n.visits, 1u);
+          EXPECT_EQ(n.value, -1.0);
+          EXPECT_FALSE(n.expanded);
+        }
+        break;
+      case NodeStatus::Ok:
+        EXPECT_TRUE(clear);
+        EXPECT_TRUE(world.lineOfSight(n.robot, n.human, config.sight));
+        EXPECT_LE(n.depth, config.max_depth);
+        if (n.depth == config.max_depth) {
+          EXPECT_FALSE(n.expanded);
+        }
+        break;
+    }
+    EXPECT_EQ(n.visits, 1u + child_visits[i]);
+    EXPECT_NEAR(n.value, n.own_value + child_value[i], 1e-9);
+    child_visits[static_cast<std::size_t>(n.parent)] += n.visits;
+    child_value[static_cast<std::size_t>(n.parent)] += n.value;
+  }
+  EXPECT_EQ(t[0].visits, 1u + child_visits[0]);
+  EXPECT_NEAR(t[0].value, child_value[0], 1e-9);
+  EXPECT_EQ(r.stats.nodes, static_cast<int>(t.size()));
+  int collisions = 0, occlusions = 0, expanded = 0;
+  for (const Node& n : t.nodes()) {
+    collisions += n.status == NodeStatus::Collision;
+    occlusions += n.status == NodeStatus::Occluded;
+    expanded += n.expanded;
+  }
+  EXPECT_EQ(r.stats.collisions, collisions);
+  EXPECT_EQ(r.stats.occlusions, occlusions);
+  EXPECT_EQ(r.stats.expansions, expanded);
+  if (r.status == PlanStatus::Ok) {
+    const Node& g = t[static_cast<std::size_t>(r.goal_node)];
+    EXPECT_NE(g.status, NodeStatus::Collision);
+    EXPECT_TRUE(world.poseClear(g.robot.x, g.robot.y, radius));
+    EXPECT_EQ(r.goal.x, g.robot.x);
+    EXPECT_EQ(r.goal.y, g.robot.y);
+    EXPECT_DOUBLE_EQ(r.value, g.value / g.visits);
+    ASSERT_EQ(r.path.size(), static_cast<std::size_t>(g.depth) + 1);
+    EXPECT_EQ(r.path.front().x, t[0].robot.x);
+    EXPECT_EQ(r.path.back().x, g.robot.x);
+    for (std::size_t k = 1; k < r.path.size(); ++k) {
+      EXPECT_TRUE(world.segmentClear({r.path[k - 1].x, r.path[k - 1].y}, {r.path[k].x, r.path[k].y}, radius));
+    }
+  }
+}
+
+PlanRequest walkRequest(Pose2D robot, double px = 0.0, double py = 0.0, double heading = 0.0, double speed = 0.6) {
+  PlanRequest req;
+  req.robot = robot;
+  req.history = walk(px - 2.0 * speed * std::cos(heading), py - 2.0 * speed * std::sin(heading), heading, speed);
+  return req;
+}
+
+TEST(Planner, EqualInputsGiveEqualTrees) {
+  const FreeSpace world;
+  const PlanRequest req = walkRequest({1.2, 0.3, 0.2});
+  for (SearchMethod method : {SearchMethod::MctsDrl, SearchMethod::Mcts, SearchMethod::Drl}) {
+    SearchConfig config;
+    config.method = method;
+    config.seed = 7;
+    Planner a(steeringNet()), b(steeringNet());
+    const PlanResult ra = a.plan(req, world, config, budget(150));
+    PlanResult rb;
+    b.plan(req, world, config, budget(150), rb);
+    b.plan(req, world, config, budget(150), rb);  // a reused planner and result answer the same
+    ASSERT_EQ(ra.status, PlanStatus::Ok) << toString(method);
+    EXPECT_TRUE(sameTree(ra.tree, rb.tree)) << toString(method);
+    EXPECT_EQ(ra.goal_node, rb.goal_node);
+    EXPECT_EQ(ra.value, rb.value);
+    checkTree(ra, config, world);
+  }
+  // The rollouts follow the seed.
+  SearchConfig config;
+  config.method = SearchMethod::Mcts;
+  Planner p(nullptr);
+  config.seed = 1;
+  const PlanResult r1 = p.plan(req, world, config, budget(50));
+  config.seed = 2;
+  const PlanResult r2 = p.plan(req, world, config, budget(50));
+  EXPECT_FALSE(sameTree(r1.tree, r2.tree));
+}
+
+TEST(Planner, FullTreeHoldsEveryNodeOnce) {
+  const FreeSpace world;
+  SearchConfig config;
+  Planner planner(steeringNet());
+  const PlanResult r = planner.plan(walkRequest({1.5, 0.0, 0.0}), world, config, budget(1000));
+  ASSERT_EQ(r.status, PlanStatus::Ok);
+  EXPECT_EQ(r.stats.nodes, 1093);  // 1 + 3 + ... + 3^6
+  EXPECT_EQ(r.stats.expansions, 364);
+  EXPECT_EQ(r.tree.capacity(), 1093u);  // reserved from the budget, capped at the complete tree
+  EXPECT_EQ(r.tree[r.goal_node].depth, 6);
+  checkTree(r, config, world);
+  // Each child's own value is Q(o_parent, a) of its parent's observation.
+  QNet::Workspace ws;
+  for (std::size_t i = 0; i < r.tree.size(); i += 97) {
+    const Node& n = r.tree[i];
+    if (!n.expanded) {
+      continue;
+    }
+    float q[3];
+    planner.qnet()->evaluateOne(n.robot, n.human, q, ws);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(r.tree[n.first_child + a].own_value, static_cast<double>(q[a]));
+    }
+  }
+  // The goal is the deepest node with the highest mean value.
+  for (const Node& n : r.tree.nodes()) {
+    if (n.depth == 6) {
+      EXPECT_LE(n.value / n.visits, r.value);
+    }
+  }
+}
+
+double distanceAhead(const Pose2D& robot, const TimedPose& person) {
+  return std::hypot(robot.x - person.x, robot.y - person.y);
+}
+
+TEST(Planner, FreeSpaceGoalIsOneToTwoMetresAheadOfThePerson) {
+  const FreeSpace world;
+  SearchConfig config;
+  config.method = SearchMethod::Mcts;
+  Planner planner(nullptr);
+  struct Case {
+    Pose2D robot;
+    double heading;
+    int expansions;
+  };
+  // Start poses from which 1-2 m ahead is reachable at the robot's speed (equal to the person's here).
+  const Case cases[] = {{{1.5, 0.0, 0.0}, 0.0, 364},   {{1.5, 0.0, 0.0}, 0.0, 100},  {{2.5, 0.0, 0.0}, 0.0, 364},
+                        {{1.8, 0.6, -0.3}, 0.0, 200},  {{1.5, 0.0, 0.7}, 0.0, 364},  {{0.0, 1.5, kPi / 2}, kPi / 2, 364},
+                        {{-1.5, 0.2, kPi}, kPi, 200},  {{1.2, 0.8, 0.3}, 0.3, 100}};
+  for (const Case& c : cases) {
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      config.seed = seed;
+      const PlanResult r = planner.plan(walkRequest(c.robot, 0.0, 0.0, c.heading), world, config,
+                                        budget(c.expansions));
+      ASSERT_EQ(r.status, PlanStatus::Ok);
+      const TimedPose& person = r.human_prediction.back();
+      EXPECT_NEAR(person.x, 1.8 * std::cos(c.heading), 1e-9);
+      const double d = distanceAhead(r.goal, person);
+      const double alpha = aheadAngleDeg(r.goal, {person.x, person.y, person.theta});
+      EXPECT_GE(d, 1.0) << c.robot.x << "," << c.robot.y << " seed " << seed;
+      EXPECT_LE(d, 2.0) << c.robot.x << "," << c.robot.y << " seed " << seed;
+      EXPECT_LT(alpha, 30.0) << c.robot.x << "," << c.robot.y << " seed " << seed;
+      EXPECT_EQ(r.tree[r.goal_node].depth, 6);
+      checkTree(r, config, world);
+    }
+  }
+}
+
+TEST(Planner, DrlFollowsTheGreedyPolicy) {
+  const FreeSpace world;
+  SearchConfig config;
+  config.method = SearchMethod::Drl;
+  Planner planner(steeringNet());
+  // The point 1.5 m ahead of the person is to the robot's left: the first move turns left.
+  const PlanResult r = planner.plan(walkRequest({0.0, -1.0, 0.0}), world, config, {});
+  ASSERT_EQ(r.status, PlanStatus::Ok);
+  EXPECT_EQ(r.stats.expansions, 6);
+  EXPECT_EQ(r.stats.nodes, 19);
+  ASSERT_EQ(r.path.size(), 7u);
+  EXPECT_GT(r.path[1].theta, 0.0);
+  EXPECT_EQ(r.tree[r.goal_node].depth, 6);
+  checkTree(r, config, world);
+  // Each step took the child with the highest Q.
+  QNet::Workspace ws;
+  std::vector<std::int32_t> path;
+  r.tree.pathTo(r.goal_node, path);
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const Node& n = r.tree[static_cast<std::size_t>(path[k])];
+    float q[3];
+    planner.qnet()->evaluateOne(n.robot, n.human, q, ws);
+    const int best = static_cast<int>(std::max_element(q, q + 3) - q);
+    EXPECT_EQ(r.tree[static_cast<std::size_t>(path[k + 1])].action, best);
+  }
+}
+
+TEST(Planner, GoalAvoidsAnObstacleAheadOfThePerson) {
+  SearchConfig config;
+  config.method = SearchMethod::Mcts;
+  config.seed = 4;
+  Planner planner(nullptr);
+  const PlanRequest req = walkRequest({1.5, 0.0, 0.0});
+  const OccupancyGrid open = GridBuilder(10, 6, -3, -3).build();
+  const PlanResult free_plan = planner.plan(req, open, config, budget(364));
+  ASSERT_EQ(free_plan.status, PlanStatus::Ok);
+  // A block right where the free-space goal is.
+  const Pose2D g = free_plan.goal;
+  const OccupancyGrid blocked = GridBuilder(10, 6, -3, -3).box(g.x - 0.3, g.y - 0.5, g.x + 0.3, g.y + 0.5).build();
+  const PlanResult r = planner.plan(req, blocked, config, budget(364));
+  ASSERT_EQ(r.status, PlanStatus::Ok);
+  EXPECT_GT(r.stats.collisions, 0);
+  EXPECT_TRUE(blocked.poseClear(r.goal.x, r.goal.y, config.robot_radius));
+  EXPECT_GT(std::hypot(r.goal.x - g.x, r.goal.y - g.y), 0.5);
+  checkTree(r, config, blocked);
+  // Collision children stay in the tree with their status.
+  bool kept = false;
+  for (const Node& n : r.tree.nodes()) {
+    kept = kept || n.status == NodeStatus::Collision;
+  }
+  EXPECT_TRUE(kept);
+}
+
+TEST(Planner, NoGoalWhenBoxedInOrInCollision) {
+  SearchConfig config;
+  Planner planner(steeringNet());
+  // A 0.85 m pocket: the robot (radius 0.3) fits at its centre, but every 0.3 m move hits the walls.
+  const OccupancyGrid pocket = GridBuilder(4, 4, -2, -2)
+                                   .box(-2, -2, 2, -0.425)
+                                   .box(-2, 0.425, 2, 2)
+                                   .box(-2, -2, -0.425, 2)
+                                   .box(0.425, -2, 2, 2)
+                                   .build();
+  ASSERT_TRUE(pocket.poseClear(0.0, 0.0, 0.3));
+  for (SearchMethod method : {SearchMethod::MctsDrl, SearchMethod::Mcts, SearchMethod::Drl}) {
+    config.method = method;
+    const PlanResult r = planner.plan(walkRequest({0.0, 0.0, 0.3}, 0.0, 0.0, 0.0, 0.0), pocket, config, {});
+    EXPECT_EQ(r.status, PlanStatus::NoGoal) << toString(method);
+    EXPECT_EQ(r.reason, "every move from the robot pose collides");
+    EXPECT_EQ(r.stats.nodes, 4);
+    EXPECT_EQ(r.stats.collisions, 3);
+    EXPECT_EQ(r.stats.expansions, 1);
+    EXPECT_TRUE(r.path.empty());
+    checkTree(r, config, pocket);
+  }
+  const PlanResult wall = planner.plan(walkRequest({1.0, 1.0, 0.0}), pocket, SearchConfig{}, {});
+  EXPECT_EQ(wall.status, PlanStatus::NoGoal);
+  EXPECT_EQ(wall.reason, "robot pose is in collision");
+  EXPECT_EQ(wall.stats.nodes, 1);
+}
+
+TEST(Planner, OccludedChildrenGetMinusOneAndAreNotExpanded) {
+  SearchConfig config;
+  Planner planner(steeringNet());
+  // The person stands inside a closed ring of wall (0.6 m out, beyond its own 0.3 m radius); the robot is
+  // outside, so every child loses sight.
+  const OccupancyGrid ring = GridBuilder(8, 8, -4, -4)
+                                 .box(-0.7, -0.7, 0.7, 0.7)
+                                 .box(-0.6, -0.6, 0.6, 0.6, CellState::Free)
+                                 .build();
+  PlanRequest req;
+  req.robot = {2.0, 0.0, 0.0};
+  req.prediction = {{0.0, 0.0, 0.0, 0.0}};
+  const PlanResult r = planner.plan(req, ring, config, {});
+  ASSERT_EQ(r.status, PlanStatus::Ok);
+  EXPECT_EQ(r.reason, "person occluded on every branch");
+  EXPECT_EQ(r.stats.expansions, 1);
+  EXPECT_EQ(r.stats.occlusions, 3);
+  EXPECT_EQ(r.tree[r.goal_node].status, NodeStatus::Occluded);
+  EXPECT_EQ(r.value, -1.0);
+  EXPECT_EQ(r.tree[0].value, -3.0);
+  EXPECT_EQ(r.tree[0].visits, 4u);
+  checkTree(r, config, ring);
+
+  // A wall that hides the person only from the left-turning moves: those are occluded, the rest searched.
+  const OccupancyGrid half = GridBuilder(10, 8, -3, -4).box(1.0, 0.45, 1.1, 3.0).build();
+  req.robot = {1.5, 0.0, 0.0};
+  req.prediction = {{0.0, 0.0, 0.0, 0.0}, {0.5, 0.3, 0.0, 0.0}};
+  config.robot_radius = 0.2;
+  const PlanResult h = planner.plan(req, half, config, budget(200));
+  ASSERT_EQ(h.status, PlanStatus::Ok);
+  EXPECT_EQ(h.reason, "");
+  EXPECT_GT(h.stats.occlusions, 0);
+  EXPECT_EQ(h.tree[h.goal_node].status, NodeStatus::Ok);
+  checkTree(h, config, half);
+}
+
+TEST(Planner, BudgetDeadlineAndCancelAreHonoured) {
+  const FreeSpace world;
+  SearchConfig config;
+  Planner planner(steeringNet());
+  const PlanRequest req = walkRequest({1.5, 0.0, 0.0});
+  PlanResult r = planner.plan(req, world, config, budget(10));
+  EXPECT_EQ(r.stats.expansions, 10);
+  EXPECT_EQ(r.stats.nodes, 31);
+  EXPECT_FALSE(r.stats.stopped_by_deadline);
+  checkTree(r, config, world);
+
+  r = planner.plan(req, world, config, budget(300, std::chrono::steady_clock::now()));
+  EXPECT_EQ(r.status, PlanStatus::Ok);  // anytime: the root's children are an answer
+  EXPECT_EQ(r.stats.expansions, 1);
+  EXPECT_TRUE(r.stats.stopped_by_deadline);
+
+  std::atomic<bool> cancel{true};
+  r = planner.plan(req, world, config, budget(300, std::nullopt, &cancel));
+  EXPECT_EQ(r.stats.expansions, 1);
+  EXPECT_TRUE(r.stats.cancelled);
+  EXPECT_EQ(r.status, PlanStatus::Ok);
+
+  config.max_depth = 14;
+  r = planner.plan(req, world, config,
+                   budget(100000, std::chrono::steady_clock::now() + std::chrono::milliseconds(3)));
+  EXPECT_TRUE(r.stats.stopped_by_deadline);
+  EXPECT_LT(r.stats.expansions, 100000);
+  EXPECT_EQ(r.status, PlanStatus::Ok);
+}
+
+TEST(Planner, NodePoolIsReservedOnceAndNeverOutgrown) {
+  const FreeSpace world;
+  SearchConfig config;
+  Planner planner(steeringNet());
+  PlanResult r;
+  planner.plan(walkRequest({1.5, 0.0, 0.0}), world, config, budget(50), r);
+  EXPECT_EQ(r.tree.capacity(), 151u);  // 1 + 3 * 50
+  EXPECT_EQ(r.tree.size(), 151u);
+  const Node* data = r.tree.nodes().data();
+  const std::size_t path_capacity = r.path.capacity();
+  for (int i = 0; i < 5; ++i) {
+    planner.plan(walkRequest({1.5, 0.1 * i, 0.0}), world, config, budget(50), r);
+    EXPECT_EQ(r.tree.nodes().data(), data);
+    EXPECT_EQ(r.tree.capacity(), 151u);
+    EXPECT_EQ(r.path.capacity(), path_capacity);
+  }
+  config.method = SearchMethod::Drl;
+  PlanResult d;
+  planner.plan(walkRequest({1.5, 0.0, 0.0}), world, config, {}, d);
+  EXPECT_EQ(d.tree.capacity(), 19u);  // 1 + 3 * max_depth
+}
+
+TEST(Planner, InvalidRequestsAreAnswered) {
+  const FreeSpace world;
+  SearchConfig config;
+  Planner no_net(nullptr);
+  PlanResult r = no_net.plan(walkRequest({1.5, 0, 0}), world, config, {});
+  EXPECT_EQ(r.status, PlanStatus::InvalidRequest);
+  EXPECT_NE(r.reason.find("needs a Q-network"), std::string::npos);
+  EXPECT_TRUE(r.tree.empty());
+
+  Planner planner(steeringNet());
+  PlanRequest req = walkRequest({1.5, 0, 0});
+  req.history.resize(1);
+  r = planner.plan(req, world, config, {});
+  EXPECT_EQ(r.status, PlanStatus::InvalidRequest);
+  EXPECT_NE(r.reason.find("history"), std::string::npos);
+  EXPECT_TRUE(r.tree.empty());
+
+  req = walkRequest({std::nan(""), 0, 0});
+  EXPECT_EQ(planner.plan(req, world, config, {}).status, PlanStatus::InvalidRequest);
+
+  req = walkRequest({1.5, 0, 0});
+  SearchConfig five = config;
+  five.action_turns = {-0.8, -0.4, 0.0, 0.4, 0.8};
+  r = planner.plan(req, world, five, {});
+  EXPECT_EQ(r.status, PlanStatus::InvalidRequest);
+  EXPECT_NE(r.reason.find("3 actions"), std::string::npos);
+  five.method = SearchMethod::Mcts;  // rollouts need no net: five actions are fine
+  EXPECT_EQ(planner.plan(req, world, five, {}).status, PlanStatus::Ok);
+
+  EXPECT_EQ(planner.plan(req, world, config, budget(0)).status, PlanStatus::InvalidRequest);
+  req.prediction = {{0, 0, 0, 0}, {0.5, std::numeric_limits<double>::infinity(), 0, 0}};
+  EXPECT_EQ(planner.plan(req, world, config, {}).status, PlanStatus::InvalidRequest);
+
+  SearchConfig bad;
+  bad.max_depth = 0;
+  EXPECT_THROW(planner.plan(walkRequest({1.5, 0, 0}), world, bad, {}), std::invalid_argument);
+  bad = {};
+  bad.step_length = -0.3;
+  EXPECT_THROW(planner.plan(walkRequest({1.5, 0, 0}), world, bad, {}), std::invalid_argument);
+}
+
+TEST(Planner, GivenPredictionIsUsedAsIs) {
+  const FreeSpace world;
+  SearchConfig config;
+  Planner planner(steeringNet());
+  PlanRequest req;
+  req.robot = {1.0, 0.0, 0.0};
+  req.prediction = {{0.0, 0.0, 0.0, 0.0}, {0.5, 0.2, 0.1, 0.1}, {1.0, 0.4, 0.3, 4.0}};
+  const PlanResult r = planner.plan(req, world, config, budget(364));
+  ASSERT_EQ(r.human_prediction.size(), 7u);
+  EXPECT_NEAR(r.human_prediction[2].theta, wrapAngle(4.0), 1e-12);
+  for (std::size_t k = 3; k < 7; ++k) {
+    EXPECT_EQ(r.human_prediction[k].x, 0.4);  // the last pose repeats
+  }
+  for (const Node& n : r.tree.nodes()) {
+    const TimedPose& p = r.human_prediction[n.depth];
+    EXPECT_EQ(n.human.x, p.x);
+    EXPECT_EQ(n.human.y, p.y);
+  }
+}
+
+TEST(Planner, NeverAGoalInCollisionOnARealMap) {
+  const OccupancyGrid map = io::loadMapServerMap(FA_SOURCE_DIR "/examples/maps/aws_small_house.yaml");
+  std::vector<Eigen::Vector2d> free_cells;
+  for (int cy = 0; cy < map.info().height; ++cy) {
+    for (int cx = 0; cx < map.info().width; ++cx) {
+      const Eigen::Vector2d c = map.cellCenter(cx, cy);
+      if (map.cell(cx, cy) == CellState::Free && map.poseClear(c.x(), c.y(), 0.05)) {
+        free_cells.push_back(c);
+      }
+    }
+  }
+  ASSERT_GT(free_cells.size(), 10000u);
+  std::mt19937_64 rng(2024);
+  std::uniform_int_distribution<std::size_t> pick(0, free_cells.size() - 1);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), speed(0.0, 1.2);
+  Planner planner(steeringNet());
+  PlanResult r;
+  int ok = 0, no_goal = 0, occluded = 0;
+  for (int i = 0; i < 3000; ++i) {
+    SearchConfig config;
+    config.method = static_cast<SearchMethod>(i % 3);
+    config.seed = static_cast<std::uint64_t>(i);
+    config.predictor = i % 2 ? PredictorKind::Ctrv : PredictorKind::Linear;
+    config.safety_margin = (i % 4) * 0.05;
+    const Eigen::Vector2d robot = free_cells[pick(rng)];
+    const Eigen::Vector2d person = free_cells[pick(rng)];
+    const PlanRequest req =
+        walkRequest({robot.x(), robot.y(), angle(rng)}, person.x(), person.y(), angle(rng), speed(rng));
+    planner.plan(req, map, config, budget(40), r);
+    ASSERT_NE(r.status, PlanStatus::InvalidRequest) << r.reason;
+    if (r.status == PlanStatus::Ok) {
+      ++ok;
+      occluded += r.tree[r.goal_node].status == NodeStatus::Occluded;
+    } else {
+      ++no_goal;
+    }
+    checkTree(r, config, map);
+    if (testing::Test::HasFailure()) {
+      FAIL() << "case " << i;
+    }
+  }
+  // The cases must exercise both outcomes and occlusion, or the test proves little.
+  EXPECT_GT(ok, 1000);
+  EXPECT_GT(no_goal, 10);
+  EXPECT_GT(occluded, 10);
+}
+
+}  // namespace
+}  // namespace followahead
