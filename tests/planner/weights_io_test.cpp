@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -70,6 +71,24 @@ TEST(WeightsJson, RoundTripGivesIdenticalQValues) {
     }
   }
   EXPECT_EQ(weightsToJson(back), weightsToJson(w));
+}
+
+TEST(WeightsJson, EveryFiniteFloatReadsBackBitForBit) {
+  // Shapes are not parsing's concern, so one long vector carries random bit patterns (denormals included).
+  std::mt19937 rng(99);
+  QNetWeights w = randomWeights(1);
+  w.input_mean.resize(100000);
+  for (Eigen::Index i = 0; i < w.input_mean.size(); ++i) {
+    float f;
+    do {
+      const std::uint32_t bits = rng();
+      std::memcpy(&f, &bits, sizeof f);
+    } while (!std::isfinite(f));
+    w.input_mean(i) = f;
+  }
+  const QNetWeights back = parseWeightsJson(weightsToJson(w));
+  ASSERT_EQ(back.input_mean.size(), w.input_mean.size());
+  EXPECT_EQ(std::memcmp(back.input_mean.data(), w.input_mean.data(), sizeof(float) * 100000), 0);
 }
 
 TEST(WeightsJson, FileRoundTripIsAtomic) {

@@ -1,5 +1,6 @@
 #include "followahead/io/weights_io.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -93,10 +94,24 @@ const char* toString(Activation a) {
   return "unknown";
 }
 
+// The double nearest to the shortest decimal that reads back as `f` (0.1f is written "0.1", not
+// "0.10000000149011612"); falls back to the exact value in the (theoretical) case of a double-rounding miss, so
+// the round trip is always bit for bit.
+double shortFloat(float f) {
+  char buf[32];
+  const auto written = std::to_chars(buf, buf + sizeof buf, f);
+  double d = 0.0;
+  const auto read = std::from_chars(buf, written.ptr, d);
+  if (written.ec != std::errc() || read.ec != std::errc() || static_cast<float>(d) != f) {
+    return static_cast<double>(f);
+  }
+  return d;
+}
+
 json vectorJson(const Eigen::VectorXf& v) {
   json out = json::array();
   for (Eigen::Index i = 0; i < v.size(); ++i) {
-    out.push_back(static_cast<double>(v(i)));
+    out.push_back(shortFloat(v(i)));
   }
   return out;
 }
@@ -244,7 +259,7 @@ std::string weightsToJson(const QNetWeights& w) {
   }
   root["layers"] = std::move(layers);
   root["metadata"] = w.metadata;
-  // dump() prints doubles in their shortest round-trip form, so every float reads back bit for bit.
+  // dump() prints doubles in their shortest round-trip form; with shortFloat every float reads back bit for bit.
   return root.dump(1) + "\n";
 }
 

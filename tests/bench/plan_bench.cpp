@@ -1,0 +1,130 @@
+// One plan on a real map (aws_small_house) at 100, 364 (the whole depth-6 tree) and 2000 expansions (depth 8).
+// Counters: nodes per plan, ns of one core per node created. Run: build/tests/bench/fa_bench_plan
+#include <memory>
+#include <random>
+#include <stdexcept>
+
+#include <benchmark/benchmark.h>
+
+#include "followahead/io/map_io.hpp"
+#include "followahead/mcts.hpp"
+
+namespace followahead {
+namespace {
+
+// A fixed random MLP of the given hidden width and depth; only its cost matters here, not its policy (the
+// trained weights come from planner/train).
+std::shared_ptr<const QNet> benchNet(ObservationKind kind, std::vector<int> hidden) {
+  std::mt19937 rng(9);
+  std::normal_distribution<float> n(0.0f, 0.3f);
+  QNetWeights w;
+  w.observation = kind;
+  w.action_turns = {-std::numbers::pi / 4, 0.0, std::numbers::pi / 4};
+  int inputs = observationSize(kind);
+  hidden.push_back(3);
+  for (std::size_t l = 0; l < hidden.size(); ++l) {
+    DenseLayer d;
+    d.weight.resize(hidden[l], inputs);
+    for (Eigen::Index i = 0; i < d.weight.size(); ++i) {
+      d.weight.data()[i] = n(rng);
+    }
+    d.bias = Eigen::VectorXf::Zero(hidden[l]);
+    d.activation = l + 1 == hidden.size() ? Activation::Identity : Activation::Tanh;
+    w.layers.push_back(d);
+    inputs = hidden[l];
+  }
+  return std::make_shared<const QNet>(w);
+}
+
+struct Scene {
+  OccupancyGrid map;
+  PlanRequest request;
+};
+
+// The person in the first open spot of the house (1.2 m clearance), walking +x at 0.6 m/s; the robot 1.5 m
+// ahead of it, facing the same way.
+const Scene& scene() {
+  static const Scene s = [] {
+    Scene sc{io::loadMapServerMap(FA_SOURCE_DIR "/examples/maps/aws_small_house.yaml"), {}};
+    const GridInfo& info = sc.map.info();
+    for (int cy = 0; cy < info.height; ++cy) {
+      for (int cx = 0; cx < info.width; ++cx) {
+        const Eigen::Vector2d c = sc.map.cellCenter(cx, cy);
+        if (sc.map.clearance(c.x(), c.y()) >= 1.2 && sc.map.clearance(c.x() + 1.5, c.y()) >= 1.2 &&
+            sc.map.clearance(c.x() + 3.3, c.y()) >= 0.6) {
+          sc.request.robot = {c.x() + 1.5, c.y(), 0.0};
+          for (int i = 0; i <= 8; ++i) {
+            const double t = 0.25 * i;
+            sc.request.history.push_back({t, c.x() - 1.2 + 0.6 * t, c.y(), std::nullopt});
+          }
+          return sc;
+        }
+      }
+    }
+    throw std::runtime_error("no open spot in the map");
+  }();
+  return s;
+}
+
+void runPlan(benchmark::State& state, SearchMethod method, const std::shared_ptr<const QNet>& net,
+             bool free_space = false) {
+  const Scene& sc = scene();
+  static const FreeSpace open;
+  const World& world = free_space ? static_cast<const World&>(open) : sc.map;
+  SearchConfig config;
+  config.method = method;
+  config.max_depth = static_cast<int>(state.range(1));
+  StopCondition stop;
+  stop.max_expansions = static_cast<int>(state.range(0));
+  Planner planner(net);
+  PlanResult result;
+  planner.plan(sc.request, world, config, stop, result);  // warm: reserves the pool once
+  if (result.status != PlanStatus::Ok) {
+    state.SkipWithError("the plan found no goal");
+    return;
+  }
+  double nodes = 0;
+  for (auto _ : state) {
+    planner.plan(sc.request, world, config, stop, result);
+    benchmark::DoNotOptimize(result.goal);
+    nodes += result.stats.nodes;
+  }
+  state.counters["nodes"] = result.stats.nodes;
+  state.counters["expansions"] = result.stats.expansions;
+  state.counters["collisions"] = result.stats.collisions;
+  state.counters["occlusions"] = result.stats.occlusions;
+  state.counters["ns_per_node"] =
+      benchmark::Counter(nodes * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_PlanMctsDrl_64x64(benchmark::State& state) {
+  static const auto net = benchNet(ObservationKind::RobotFramePoseSinCos, {64, 64});
+  runPlan(state, SearchMethod::MctsDrl, net);
+}
+
+void BM_PlanMctsDrl_16(benchmark::State& state) {
+  static const auto net = benchNet(ObservationKind::RobotFramePose, {16});
+  runPlan(state, SearchMethod::MctsDrl, net);
+}
+
+// The same plan without a map: the search and the net alone.
+void BM_PlanMctsDrl_64x64_FreeSpace(benchmark::State& state) {
+  static const auto net = benchNet(ObservationKind::RobotFramePoseSinCos, {64, 64});
+  runPlan(state, SearchMethod::MctsDrl, net, true);
+}
+
+void BM_PlanMcts_Rollouts(benchmark::State& state) { runPlan(state, SearchMethod::Mcts, nullptr); }
+
+void budgets(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"expansions", "depth"})->Args({100, 6})->Args({364, 6})->Args({2000, 8})->Unit(benchmark::kMicrosecond);
+}
+
+BENCHMARK(BM_PlanMctsDrl_64x64)->Apply(budgets);
+BENCHMARK(BM_PlanMctsDrl_16)->Apply(budgets);
+BENCHMARK(BM_PlanMctsDrl_64x64_FreeSpace)->Apply(budgets);
+BENCHMARK(BM_PlanMcts_Rollouts)->Apply(budgets);
+
+}  // namespace
+}  // namespace followahead
+
+BENCHMARK_MAIN();
