@@ -57,8 +57,9 @@ class Search {
  public:
   Search(const World& world, const SearchConfig& config, const QNet* qnet, QNet::Workspace& ws,
          std::vector<std::int32_t>& frontier, std::vector<float>& frontier_key, std::vector<std::int32_t>& slot,
-         PlanResult& out)
-      : world_(world),
+         int max_expansions, PlanResult& out)
+      : max_expansions_(max_expansions),
+        world_(world),
         config_(config),
         qnet_(qnet),
         ws_(ws),
@@ -233,7 +234,8 @@ class Search {
     }
   }
 
-  // Highest key; ties go to the lowest node index so the result does not depend on slot order.
+  // Highest key; ties go to the lowest node index so the result does not depend on slot order. Keys are floats
+  // (the header's buffer type): UCBs closer than a float's precision count as ties.
   std::int32_t selectFrontier() const {
     std::size_t best = 0;
     for (std::size_t s = 1; s < frontier_key_.size(); ++s) {
@@ -352,10 +354,7 @@ class Search {
     }
   }
 
- public:
-  int max_expansions_ = 0;
-
- private:
+  int max_expansions_;
   const World& world_;
   const SearchConfig& config_;
   const QNet* qnet_;
@@ -461,8 +460,8 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     out.status = PlanStatus::NoGoal;
     out.reason = "robot pose is in collision";
   } else {
-    Search search(world, config, needs_net ? qnet_.get() : nullptr, ws_, frontier_, frontier_key_, scratch_, out);
-    search.max_expansions_ = stop.max_expansions;
+    Search search(world, config, needs_net ? qnet_.get() : nullptr, ws_, frontier_, frontier_key_, scratch_,
+                  stop.max_expansions, out);
     search.run(stop);
   }
   out.stats.nodes = static_cast<int>(out.tree.size());
