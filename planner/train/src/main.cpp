@@ -89,6 +89,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--threads", threads, "dataset generation threads (the result does not depend on it)")
       ->capture_default_str();
+  app.add_option("--min-episode-steps", o.data.min_episode_steps, "shortest one-action episode (steps)")
+      ->capture_default_str();
+  app.add_option("--max-episode-steps", o.data.max_episode_steps, "longest one-action episode (steps)")
+      ->capture_default_str();
   app.add_option("--eval-steps", o.eval.steps, "steps of each closed-loop evaluation walk")->capture_default_str();
   app.add_option("--curve-csv", csv, "training curve CSV (default: OUT without .json + .curve.csv)");
   app.add_option("--curve-png", png, "training curve plot (default: OUT without .json + .curve.png)");
@@ -109,6 +113,9 @@ int main(int argc, char** argv) {
     if (o.train.target_period < 1) throw std::invalid_argument("--target-period must be at least 1");
     if (!(o.train.learning_rate > 0) || o.train.learning_rate > 1)
       throw std::invalid_argument("--lr must be in (0, 1]");
+    if (o.data.min_episode_steps < 1 || o.data.max_episode_steps < o.data.min_episode_steps ||
+        o.data.max_episode_steps > 255)
+      throw std::invalid_argument("episode steps must satisfy 1 <= --min-episode-steps <= --max-episode-steps <= 255");
     if (o.eval.steps < 1) throw std::invalid_argument("--eval-steps must be at least 1");
     o.data.threads = threads;
     o.train.seed = o.data.seed;

@@ -64,7 +64,10 @@ std::string num(double v, const char* fmt = "%.6g") {
 
 std::string hiddenText(const std::vector<int>& hidden) {
   std::string s;
-  for (std::size_t i = 0; i < hidden.size(); ++i) s += (i ? "," : "") + std::to_string(hidden[i]);
+  for (std::size_t i = 0; i < hidden.size(); ++i) {
+    if (i) s += ',';
+    s += std::to_string(hidden[i]);  // appended separately: GCC 12 gives a false -Wrestrict on "," + string
+  }
   return s;
 }
 

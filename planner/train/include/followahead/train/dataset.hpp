@@ -22,8 +22,11 @@ struct DatasetConfig {
   double step_length = SearchConfig{}.step_length;                 ///< metres per step
   double time_step = SearchConfig{}.time_step;                     ///< seconds per step
   double gamma = 0.99;                                             ///< discount of eq. 7
-  int min_episode_steps = 6;  ///< each episode holds one action for a length drawn from [min, max]
-  int max_episode_steps = 10;
+  /// Each episode holds one action for a length drawn from [min, max]. Short on purpose: a tuple's target
+  /// values "hold a for k steps, then act greedily", so long episodes teach that turning is bad (holding a
+  /// 45 deg turn for 6-10 steps is a full loop); see planner/train/README.md for the measured effect.
+  int min_episode_steps = 1;
+  int max_episode_steps = 3;
   double min_person_speed = 0.3;  ///< m/s
   double max_person_speed = 0.6;  ///< m/s
   double max_turn_rate = 0.6;     ///< rad/s, bound of the constant turns and of the wave amplitude

@@ -16,10 +16,10 @@ namespace followahead::train {
 struct TrainConfig {
   std::vector<int> hidden{64, 64};  ///< hidden layer widths
   Activation hidden_activation = Activation::Tanh;
-  std::int64_t iterations = 60'000;  ///< mini-batch updates
+  std::int64_t iterations = 100'000;  ///< mini-batch updates
   int batch = 256;
   double learning_rate = 1e-3;  ///< Adam
-  int target_period = 1'000;    ///< iterations between copies of the online net into the target net
+  int target_period = 500;      ///< iterations between copies of the online net into the target net
   double gamma = 0.99;          ///< must match the dataset's
   double huber_delta = 1.0;
   std::uint64_t seed = 1;        ///< initial weights and mini-batch draws
