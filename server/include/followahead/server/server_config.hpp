@@ -1,0 +1,31 @@
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+
+namespace followahead::server {
+
+/// Start-up settings of fa-server (flags, or FA_* environment variables in main.cpp). Plain data.
+struct ServerConfig {
+  std::string host = "127.0.0.1";
+  int port = 8080;                      ///< 0 = any free port (the bound one is logged and returned)
+  std::filesystem::path weights;        ///< Q-net weights JSON; required
+  std::filesystem::path maps = "examples/maps";  ///< map folder: <id>.yaml (+ image), <id>.bt, <id>.ot
+  std::size_t map_cache_mb = 512;       ///< byte budget of the map cache (LRU); a map larger than it is still served
+  int threads = 0;                      ///< planner threads; 0 = hardware concurrency
+  int queue = -1;                       ///< plans allowed to wait for a planner; -1 = 4 x threads
+  int http_threads = 0;                 ///< connection threads; 0 = threads + queue + 16 (one per keep-alive connection)
+  std::size_t max_body_kb = 4096;       ///< larger bodies answer 413
+  int max_expansions = 20000;           ///< larger options.expansions answer 422
+  std::string log_level = "info";       ///< trace | debug | info | warn | error | off
+  bool access_log = true;
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+  int effectiveThreads() const;
+  int effectiveQueue() const;
+  int effectiveHttpThreads() const;
+};
+
+}  // namespace followahead::server

@@ -1,0 +1,485 @@
+#include "followahead/server/map_cache.hpp"
+
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <system_error>
+
+#include "followahead/io/map_io.hpp"
+#include "followahead/io/octomap_io.hpp"
+#include "followahead/octomap_world.hpp"
+
+namespace fs = std::filesystem;
+
+namespace followahead::server {
+
+const char* toString(MapKind kind) { return kind == MapKind::Grid ? "grid" : "octomap"; }
+const char* toString(MapFormat format) {
+  switch (format) {
+    case MapFormat::Yaml: return "yaml";
+    case MapFormat::Bt: return "bt";
+    case MapFormat::Ot: return "ot";
+  }
+  return "yaml";
+}
+
+bool validMapId(const std::string& id) {
+  if (id.empty() || id.size() > 64) return false;
+  auto alnum = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); };
+  if (!alnum(id[0])) return false;
+  for (char c : id)
+    if (!alnum(c) && c != '.' && c != '_' && c != '-') return false;
+  return true;
+}
+
+namespace {
+
+std::string readAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string uniqueSuffix() {
+  thread_local std::mt19937_64 gen{std::random_device{}()};
+  std::ostringstream s;
+  s << std::hex << gen();
+  return s.str();
+}
+
+// Writes `bytes` to `target` atomically: a temporary file in the same folder, flushed, then renamed over it.
+void writeAtomically(const fs::path& target, const std::string& bytes) {
+  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" + uniqueSuffix());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error("cannot write " + tmp.string());
+    }
+  }
+  fs::rename(tmp, target);
+}
+
+std::uintmax_t sizeOr0(const fs::path& p) {
+  std::error_code ec;
+  auto s = fs::file_size(p, ec);
+  return ec ? 0 : s;
+}
+
+// Width and height from a PNG (IHDR) or PGM/PPM header, without decoding the pixels.
+std::optional<std::pair<int, int>> imageSize(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[24] = {};
+  in.read(head, sizeof head);
+  if (in.gcount() >= 24 && static_cast<unsigned char>(head[0]) == 0x89 && head[1] == 'P' && head[2] == 'N') {
+    auto be32 = [&](int o) {
+      return (static_cast<unsigned char>(head[o]) << 24) | (static_cast<unsigned char>(head[o + 1]) << 16) |
+             (static_cast<unsigned char>(head[o + 2]) << 8) | static_cast<unsigned char>(head[o + 3]);
+    };
+    return std::make_pair(be32(16), be32(20));
+  }
+  if (head[0] == 'P' && (head[1] == '5' || head[1] == '2' || head[1] == '6' || head[1] == '3')) {
+    in.clear();
+    in.seekg(2);
+    int values[2];
+    for (int& v : values) {
+      while (true) {
+        in >> std::ws;
+        if (in.peek() == '#') {
+          std::string comment;
+          std::getline(in, comment);
+          continue;
+        }
+        break;
+      }
+      if (!(in >> v)) return std::nullopt;
+    }
+    return std::make_pair(values[0], values[1]);
+  }
+  return std::nullopt;
+}
+
+// The "res" line of an OctoMap .bt/.ot header.
+double octreeResolution(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (int i = 0; i < 20 && std::getline(in, line); ++i) {
+    if (line.rfind("res ", 0) == 0) return std::atof(line.c_str() + 4);
+    if (line == "data") break;
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+MapCache::MapCache(fs::path folder, std::size_t budget_bytes) : folder_(std::move(folder)), budget_(budget_bytes) {}
+
+std::optional<std::pair<MapFormat, fs::path>> MapCache::locate(const std::string& id) const {
+  if (!validMapId(id)) return std::nullopt;
+  const std::pair<MapFormat, const char*> candidates[] = {
+      {MapFormat::Yaml, ".yaml"}, {MapFormat::Bt, ".bt"}, {MapFormat::Ot, ".ot"}};
+  for (const auto& [format, ext] : candidates) {
+    fs::path p = folder_ / (id + ext);
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) return std::make_pair(format, p);
+  }
+  return std::nullopt;
+}
+
+FileSignature MapCache::signatureOf(const std::vector<fs::path>& files) const {
+  FileSignature sig;
+  for (const auto& f : files) {
+    std::error_code ec;
+    auto t = fs::last_write_time(f, ec);
+    std::int64_t ns = ec ? -1 : std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+    auto size = fs::file_size(f, ec);
+    sig.files.push_back({f, {ns, ec ? static_cast<std::uintmax_t>(-1) : size}});
+  }
+  return sig;
+}
+
+std::vector<fs::path> MapCache::filesOf(const LoadedMap& map) const {
+  std::vector<fs::path> files;
+  for (const auto& [path, stamp] : map.signature.files) files.push_back(path);
+  return files;
+}
+
+std::uint64_t MapCache::readVersion(const std::string& id) const {
+  std::ifstream in(folder_ / (id + ".version"));
+  std::uint64_t v = 0;
+  if (in >> v && v >= 1) return v;
+  return 1;
+}
+
+std::uint64_t MapCache::bumpVersion(const std::string& id) {
+  std::error_code ec;
+  const bool known = locate(id).has_value() || fs::exists(folder_ / (id + ".version"), ec);
+  const std::uint64_t next = known ? readVersion(id) + 1 : 1;
+  writeAtomically(folder_ / (id + ".version"), std::to_string(next) + "\n");
+  return next;
+}
+
+std::shared_ptr<const LoadedMap> MapCache::load(const std::string& id) const {
+  const auto where = locate(id);
+  if (!where) throw MapNotFound("no map '" + id + "' in " + folder_.string());
+  auto map = std::make_shared<LoadedMap>();
+  map->id = id;
+  map->format = where->first;
+  std::vector<fs::path> files{where->second};
+  try {
+    if (where->first == MapFormat::Yaml) {
+      const io::MapYaml yaml = io::readMapYaml(where->second);
+      files.push_back(yaml.image);
+      // Stat before reading, so a file replaced during the load is seen as changed on the next request.
+      map->signature = signatureOf(files);
+      auto grid = std::make_shared<OccupancyGrid>(io::loadMapServerMap(where->second));
+      map->kind = MapKind::Grid;
+      map->grid = grid->info();
+      map->resolution = grid->info().resolution;
+      map->memory_bytes = grid->memoryBytes();
+      map->world = std::move(grid);
+    } else {
+      map->signature = signatureOf(files);
+      auto world = std::make_shared<OctoMapWorld>(io::readOcTree(where->second));
+      map->kind = MapKind::OctoMap;
+      map->grid = world->slice().info();
+      map->resolution = octreeResolution(where->second);
+      map->memory_bytes = world->memoryBytes();
+      map->world = std::move(world);
+    }
+  } catch (const MapNotFound&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw MapUnreadable("map '" + id + "' cannot be loaded: " + e.what());
+  }
+  for (const auto& f : files) map->file_bytes += sizeOr0(f);
+  map->version = readVersion(id);
+  return map;
+}
+
+void MapCache::insertLocked(const std::shared_ptr<const LoadedMap>& map) {
+  Slot& slot = slots_[map->id];
+  if (slot.map) {
+    counters_.bytes -= slot.map->memory_bytes;
+    lru_.erase(slot.lru);
+  }
+  slot.map = map;
+  lru_.push_front(map->id);
+  slot.lru = lru_.begin();
+  counters_.bytes += map->memory_bytes;
+  evictLocked();
+}
+
+void MapCache::evictLocked() {
+  // The most recent map always stays, even when it alone exceeds the budget: it is in use right now.
+  while (counters_.bytes > budget_ && lru_.size() > 1) {
+    const std::string victim = lru_.back();
+    lru_.pop_back();
+    auto it = slots_.find(victim);
+    counters_.bytes -= it->second.map->memory_bytes;
+    it->second.map.reset();
+    if (!it->second.loading) slots_.erase(it);
+    ++counters_.evictions;
+  }
+}
+
+MapCache::Lookup MapCache::get(const std::string& id) {
+  if (!validMapId(id)) throw MapNotFound("'" + id + "' is not a map id");
+  std::unique_lock lock(mutex_);
+  while (true) {
+    auto it = slots_.find(id);
+    if (it != slots_.end() && it->second.loading) {
+      loaded_cv_.wait(lock);
+      continue;
+    }
+    std::shared_ptr<const LoadedMap> cached = it != slots_.end() ? it->second.map : nullptr;
+    if (cached) {
+      lock.unlock();
+      const bool fresh = signatureOf(filesOf(*cached)) == cached->signature;
+      lock.lock();
+      it = slots_.find(id);
+      if (it == slots_.end() || it->second.loading || it->second.map != cached) continue;  // changed meanwhile
+      if (fresh) {
+        lru_.splice(lru_.begin(), lru_, it->second.lru);
+        ++counters_.hits;
+        return {cached, true};
+      }
+      ++counters_.reloads;
+    }
+    ++counters_.misses;
+    slots_[id].loading = true;
+    lock.unlock();
+    std::shared_ptr<const LoadedMap> loaded;
+    try {
+      loaded = load(id);
+    } catch (...) {
+      lock.lock();
+      ++counters_.load_failures;
+      auto failed = slots_.find(id);
+      failed->second.loading = false;
+      if (failed->second.map) {  // the files went bad or away: forget the old map too
+        counters_.bytes -= failed->second.map->memory_bytes;
+        lru_.erase(failed->second.lru);
+      }
+      slots_.erase(failed);
+      loaded_cv_.notify_all();
+      throw;
+    }
+    lock.lock();
+    ++counters_.loads;
+    slots_[id].loading = false;
+    insertLocked(loaded);
+    loaded_cv_.notify_all();
+    return {loaded, false};
+  }
+}
+
+std::vector<MapListing> MapCache::list() {
+  std::map<std::string, MapListing> found;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder_, ec)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string ext = entry.path().extension().string();
+    const std::string id = entry.path().stem().string();
+    if ((ext != ".yaml" && ext != ".bt" && ext != ".ot") || !validMapId(id) || found.count(id)) continue;
+    const auto where = locate(id);  // applies the yaml > bt > ot precedence
+    if (!where) continue;
+    MapListing m;
+    m.id = id;
+    m.format = where->first;
+    m.kind = where->first == MapFormat::Yaml ? MapKind::Grid : MapKind::OctoMap;
+    m.version = readVersion(id);
+    std::shared_ptr<const LoadedMap> cached;
+    {
+      std::lock_guard lock(mutex_);
+      if (auto it = slots_.find(id); it != slots_.end()) cached = it->second.map;
+    }
+    if (cached && signatureOf(filesOf(*cached)) == cached->signature) {
+      m.resolution = cached->resolution;
+      m.width = cached->grid.width;
+      m.height = cached->grid.height;
+      m.origin = cached->grid.origin;
+      m.file_bytes = cached->file_bytes;
+      m.memory_bytes = cached->memory_bytes;
+      m.version = cached->version;
+      m.loaded = true;
+    } else if (m.format == MapFormat::Yaml) {
+      try {
+        const io::MapYaml yaml = io::readMapYaml(where->second);
+        m.resolution = yaml.resolution;
+        m.origin = yaml.origin;
+        if (auto size = imageSize(yaml.image)) {
+          m.width = size->first;
+          m.height = size->second;
+        }
+        m.file_bytes = sizeOr0(where->second) + sizeOr0(yaml.image);
+      } catch (const std::exception&) {
+        continue;  // a broken YAML is not a map; loading it by id reports why
+      }
+    } else {
+      m.resolution = octreeResolution(where->second);
+      m.file_bytes = sizeOr0(where->second);
+    }
+    found.emplace(id, std::move(m));
+  }
+  std::vector<MapListing> out;
+  for (auto& [id, m] : found) out.push_back(std::move(m));
+  return out;
+}
+
+MapListing MapCache::describe(const std::string& id) {
+  const auto lookup = get(id);
+  const LoadedMap& map = *lookup.map;
+  MapListing m;
+  m.id = map.id;
+  m.kind = map.kind;
+  m.format = map.format;
+  m.resolution = map.resolution;
+  m.width = map.grid.width;
+  m.height = map.grid.height;
+  m.origin = map.grid.origin;
+  m.file_bytes = map.file_bytes;
+  m.memory_bytes = map.memory_bytes;
+  m.version = map.version;
+  m.loaded = true;
+  return m;
+}
+
+void MapCache::removeOtherFormats(const std::string& id, MapFormat keep, const std::string& keep_image) {
+  std::error_code ec;
+  if (keep != MapFormat::Yaml) {
+    const fs::path yaml = folder_ / (id + ".yaml");
+    if (fs::exists(yaml, ec)) {
+      try {
+        const fs::path image = io::readMapYaml(yaml).image;
+        // Only the map's own image: another map may share a differently named one.
+        if (image.parent_path() == folder_ && image.stem() == id) fs::remove(image, ec);
+      } catch (const std::exception&) {
+      }
+      fs::remove(yaml, ec);
+    }
+  } else {
+    for (const char* ext : {".pgm", ".png"}) {
+      const std::string name = id + ext;
+      if (name != keep_image) fs::remove(folder_ / name, ec);
+    }
+  }
+  if (keep != MapFormat::Bt) fs::remove(folder_ / (id + ".bt"), ec);
+  if (keep != MapFormat::Ot) fs::remove(folder_ / (id + ".ot"), ec);
+}
+
+std::shared_ptr<const LoadedMap> MapCache::storeUploaded(const std::string& id) {
+  auto map = load(id);
+  std::lock_guard lock(mutex_);
+  ++counters_.loads;
+  insertLocked(map);
+  return map;
+}
+
+namespace {
+
+std::string yamlText(const std::string& image, double resolution, const Pose2D& origin, bool negate,
+                     double occupied_thresh, double free_thresh) {
+  std::ostringstream y;
+  y.precision(17);
+  y << "image: " << image << "\nresolution: " << resolution << "\norigin: [" << origin.x << ", " << origin.y
+    << ", " << origin.theta << "]\nnegate: " << (negate ? 1 : 0) << "\noccupied_thresh: " << occupied_thresh
+    << "\nfree_thresh: " << free_thresh << "\n";
+  return y.str();
+}
+
+}  // namespace
+
+std::shared_ptr<const LoadedMap> MapCache::putGrid(const std::string& id, const OccupancyGrid& grid) {
+  std::lock_guard write(write_mutex_);
+  // saveMapServerMap writes YAML + PGM side by side; do it in a private folder, then rename both in (image
+  // first, so the YAML never names a missing image).
+  const fs::path staging = folder_ / (".upload-" + id + "-" + uniqueSuffix());
+  fs::create_directory(staging);
+  try {
+    io::saveMapServerMap(grid, staging / (id + ".yaml"));
+    const io::MapYaml yaml = io::readMapYaml(staging / (id + ".yaml"));
+    const std::string image_name = yaml.image.filename().string();
+    // Re-write the YAML ourselves so it names the image relative to its own folder.
+    writeAtomically(staging / (id + ".yaml"), yamlText(image_name, grid.info().resolution, grid.info().origin,
+                                                         false, yaml.occupied_thresh, yaml.free_thresh));
+    fs::rename(yaml.image, folder_ / image_name);
+    removeOtherFormats(id, MapFormat::Yaml, image_name);
+    bumpVersion(id);
+    fs::rename(staging / (id + ".yaml"), folder_ / (id + ".yaml"));
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    throw MapUnreadable(std::string("cannot store the map: ") + e.what());
+  }
+  std::error_code ec;
+  fs::remove_all(staging, ec);
+  return storeUploaded(id);
+}
+
+std::shared_ptr<const LoadedMap> MapCache::putImage(const std::string& id, const std::string& image,
+                                                    const std::string& extension, double resolution,
+                                                    Pose2D origin, bool negate, double occupied_thresh,
+                                                    double free_thresh) {
+  io::MapYaml params;
+  params.resolution = resolution;
+  params.origin = origin;
+  params.negate = negate;
+  params.occupied_thresh = occupied_thresh;
+  params.free_thresh = free_thresh;
+  try {
+    (void)io::gridFromImageBytes(image, params);  // validates the image before anything touches the folder
+  } catch (const std::exception& e) {
+    throw MapUnreadable(std::string("the image is not a usable map: ") + e.what());
+  }
+  std::lock_guard write(write_mutex_);
+  const std::string image_name = id + "." + extension;
+  writeAtomically(folder_ / image_name, image);
+  removeOtherFormats(id, MapFormat::Yaml, image_name);
+  bumpVersion(id);
+  writeAtomically(folder_ / (id + ".yaml"),
+                  yamlText(image_name, resolution, origin, negate, occupied_thresh, free_thresh));
+  return storeUploaded(id);
+}
+
+std::shared_ptr<const LoadedMap> MapCache::putOctoMap(const std::string& id, const std::string& bt_bytes) {
+  try {
+    (void)io::readOcTreeBinary(bt_bytes);
+  } catch (const std::exception& e) {
+    throw MapUnreadable(std::string("the body is not an OctoMap .bt stream: ") + e.what());
+  }
+  std::lock_guard write(write_mutex_);
+  writeAtomically(folder_ / (id + ".bt"), bt_bytes);
+  removeOtherFormats(id, MapFormat::Bt, "");
+  bumpVersion(id);
+  return storeUploaded(id);
+}
+
+void MapCache::remove(const std::string& id) {
+  std::lock_guard write(write_mutex_);
+  if (!locate(id)) throw MapNotFound("no map '" + id + "'");
+  // Removing "every format but X" for each X leaves none.
+  removeOtherFormats(id, MapFormat::Bt, "");
+  std::error_code ec;
+  fs::remove(folder_ / (id + ".bt"), ec);
+  std::lock_guard lock(mutex_);
+  if (auto it = slots_.find(id); it != slots_.end() && it->second.map) {
+    counters_.bytes -= it->second.map->memory_bytes;
+    lru_.erase(it->second.lru);
+    it->second.map.reset();
+    if (!it->second.loading) slots_.erase(it);
+  }
+}
+
+MapCacheCounters MapCache::counters() const {
+  std::lock_guard lock(mutex_);
+  MapCacheCounters c = counters_;
+  c.entries = lru_.size();
+  return c;
+}
+
+}  // namespace followahead::server
