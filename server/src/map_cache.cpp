@@ -34,13 +34,6 @@ bool validMapId(const std::string& id) {
 
 namespace {
 
-std::string readAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string uniqueSuffix() {
   thread_local std::mt19937_64 gen{std::random_device{}()};
   std::ostringstream s;

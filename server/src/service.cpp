@@ -274,7 +274,7 @@ void Service::routes() {
   });
 
   // Every 4xx/5xx that no handler gave a body (unknown route, 413, httplib's own 400s) becomes problem+json.
-  s.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
+  s.set_error_handler(httplib::Server::HandlerWithResponse([this](const httplib::Request& req, httplib::Response& res) {
     if (!res.has_header("X-Request-ID")) res.set_header("X-Request-ID", newRequestId(++request_counter_));
     if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
     Problem p;
@@ -295,7 +295,7 @@ void Service::routes() {
     }
     sendProblem(res, req, p);
     return httplib::Server::HandlerResponse::Handled;
-  });
+  }));
 
   s.set_exception_handler([](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
     std::string what = "unknown exception";

@@ -78,8 +78,8 @@ class Service {
   std::string infoJson() const;
 
   ServerConfig config_;
+  std::string weights_sha256_;  ///< declared before qnet_: loadWeights() fills it while qnet_ is initialised
   std::shared_ptr<const QNet> qnet_;
-  std::string weights_sha256_;
   SchemaValidator validator_;
   MapCache maps_;
   Metrics metrics_;

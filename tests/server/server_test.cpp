@@ -1,0 +1,534 @@
+// Integration tests: the real build/server/fa-server on a free loopback port, real HTTP (cpp-httplib client),
+// every answer checked against schemas/ with the same valijson schemas the server embeds.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include "followahead/io/weights_io.hpp"
+#include "followahead/server/schema_validator.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+namespace {
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path binaryDir() {
+  const char* env = std::getenv("FA_BINARY_DIR");
+  return env ? fs::path(env) : fs::path(FA_BINARY_DIR);
+}
+
+const followahead::server::SchemaValidator& schemas() {
+  static const followahead::server::SchemaValidator v;
+  return v;
+}
+
+void expectValid(const std::string& schema, const json& doc) {
+  const auto errors = schemas().validate(schema, doc);
+  for (const auto& e : errors) ADD_FAILURE() << schema << ": " << e.pointer << ": " << e.message;
+}
+
+// A small, valid, seeded random Q-net (until the bundled models/qnet-default.json exists on this branch).
+fs::path makeWeights(const fs::path& dir) {
+  followahead::QNetWeights w;
+  w.observation = followahead::ObservationKind::RobotFramePoseSinCos;
+  w.input_mean = Eigen::VectorXf::Zero(4);
+  w.input_scale = Eigen::VectorXf::Ones(4);
+  w.action_turns = {-std::numbers::pi / 4, 0.0, std::numbers::pi / 4};
+  std::mt19937 gen(42);
+  std::normal_distribution<float> n(0.0f, 0.3f);
+  auto layer = [&](int out, int in, followahead::Activation a) {
+    followahead::DenseLayer l;
+    l.weight = Eigen::MatrixXf::NullaryExpr(out, in, [&] { return n(gen); });
+    l.bias = Eigen::VectorXf::NullaryExpr(out, [&] { return n(gen); });
+    l.activation = a;
+    return l;
+  };
+  w.layers = {layer(16, 4, followahead::Activation::Tanh), layer(3, 16, followahead::Activation::Identity)};
+  const fs::path p = dir / "weights.json";
+  followahead::io::writeWeightsFile(w, p);
+  return p;
+}
+
+// One fa-server process. Starts with --port 0 and reads the bound port from its log line.
+class ServerProcess {
+ public:
+  ServerProcess(const fs::path& workdir, std::vector<std::string> args) : log_(workdir / "server.log") {
+    std::vector<std::string> argv{(binaryDir() / "server" / "fa-server").string(), "--port", "0"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    pid_ = fork();
+    if (pid_ == 0) {
+      FILE* f = std::freopen(log_.c_str(), "w", stdout);
+      (void)f;
+      dup2(fileno(stdout), fileno(stderr));
+      std::vector<char*> cargs;
+      for (auto& a : argv) cargs.push_back(a.data());
+      cargs.push_back(nullptr);
+      execv(cargs[0], cargs.data());
+      _exit(127);
+    }
+    const auto until = std::chrono::steady_clock::now() + 20s;
+    const std::regex listening("listening on http://127\\.0\\.0\\.1:([0-9]+)");
+    while (std::chrono::steady_clock::now() < until) {
+      std::smatch m;
+      const std::string text = readFile(log_);
+      if (std::regex_search(text, m, listening)) {
+        port_ = std::stoi(m[1]);
+        break;
+      }
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        exited_ = true;
+        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        return;
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    while (port_ > 0 && std::chrono::steady_clock::now() < until) {
+      if (auto r = client().Get("/readyz"); r && r->status == 200) return;
+      std::this_thread::sleep_for(10ms);
+    }
+  }
+  ~ServerProcess() {
+    if (!exited_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port_);
+    c.set_tcp_nodelay(true);
+    c.set_read_timeout(30, 0);
+    return c;
+  }
+  int port() const { return port_; }
+  std::string log() const { return readFile(log_); }
+
+  /// Sends `sig` and waits up to `timeout` for the exit; returns the exit code (or -1 on timeout).
+  int signalAndWait(int sig, std::chrono::milliseconds timeout, std::chrono::milliseconds* took = nullptr) {
+    const auto start = std::chrono::steady_clock::now();
+    kill(pid_, sig);
+    while (std::chrono::steady_clock::now() - start < timeout) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        exited_ = true;
+        if (took) *took = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start);
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(5ms);
+    }
+    return -1;
+  }
+  /// For a process that should fail at start: its exit code.
+  int exitCode() {
+    if (!exited_) {
+      int status = 0;
+      waitpid(pid_, &status, 0);
+      exited_ = true;
+      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+    return exit_code_;
+  }
+  bool exited() const { return exited_; }
+
+ private:
+  fs::path log_;
+  pid_t pid_ = -1;
+  int port_ = -1;
+  bool exited_ = false;
+  int exit_code_ = -1;
+};
+
+class ServerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("fa_server_test_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "maps");
+    for (const char* f : {"aws_small_house.yaml", "aws_small_house.pgm", "aws_bookstore.yaml", "aws_bookstore.pgm",
+                          "willow_garage.yaml", "willow_garage.pgm", "geb079.bt"})
+      fs::copy_file(fs::path(FA_SOURCE_DIR) / "examples/maps" / f, dir_ / "maps" / f);
+    weights_ = makeWeights(dir_);
+  }
+  void TearDown() override {
+    server_.reset();
+    fs::remove_all(dir_);
+  }
+  ServerProcess& start(std::vector<std::string> extra = {}) {
+    std::vector<std::string> args{"--weights", weights_.string(), "--maps", (dir_ / "maps").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    server_ = std::make_unique<ServerProcess>(dir_, args);
+    EXPECT_GT(server_->port(), 0) << server_->log();
+    return *server_;
+  }
+  static json request(const char* name) {
+    return json::parse(readFile(fs::path(FA_SOURCE_DIR) / "examples/requests" / name));
+  }
+  static httplib::Result post(httplib::Client& c, const json& body, const char* path = "/v1/plan") {
+    return c.Post(path, body.dump(), "application/json");
+  }
+  // Checks a problem+json answer: status, content type, schema, request id, and (optionally) the pointer.
+  static json expectProblem(const httplib::Result& r, int status, const std::string& pointer = "\x01") {
+    EXPECT_TRUE(r);
+    if (!r) return {};
+    EXPECT_EQ(r->status, status) << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json");
+    const json body = json::parse(r->body);
+    expectValid("problem.schema.json", body);
+    EXPECT_EQ(body["status"], status);
+    EXPECT_EQ(body["request_id"], r->get_header_value("X-Request-ID"));
+    EXPECT_FALSE(r->get_header_value("X-Request-ID").empty());
+    if (pointer != "\x01") {
+      bool found = false;
+      for (const auto& e : body.value("errors", json::array()))
+        if (e["pointer"] == pointer) found = true;
+      EXPECT_TRUE(found) << "no error at " << pointer << " in " << body.dump();
+    }
+    return body;
+  }
+  static double metric(httplib::Client& c, const std::string& line_prefix) {
+    auto r = c.Get("/metrics");
+    EXPECT_TRUE(r);
+    std::istringstream in(r->body);
+    std::string line;
+    while (std::getline(in, line))
+      if (line.rfind(line_prefix + " ", 0) == 0) return std::stod(line.substr(line_prefix.size() + 1));
+    return 0.0;
+  }
+
+  fs::path dir_;
+  fs::path weights_;
+  std::unique_ptr<ServerProcess> server_;
+};
+
+TEST_F(ServerTest, OperationsRoutesAndRequestIds) {
+  auto& s = start();
+  auto c = s.client();
+  for (const char* path : {"/livez", "/healthz", "/readyz"}) {
+    auto r = c.Get(path);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 200) << path;
+    EXPECT_FALSE(r->get_header_value("X-Request-ID").empty());
+  }
+  auto echoed = c.Get("/livez", httplib::Headers{{"X-Request-ID", "abc-123"}});
+  EXPECT_EQ(echoed->get_header_value("X-Request-ID"), "abc-123");
+  auto two = c.Get("/livez");
+  EXPECT_NE(two->get_header_value("X-Request-ID"), c.Get("/livez")->get_header_value("X-Request-ID"));
+
+  auto info = c.Get("/v1/info");
+  ASSERT_EQ(info->status, 200);
+  const json j = json::parse(info->body);
+  expectValid("info.schema.json", j);
+  EXPECT_EQ(j["weights"]["sha256"], followahead::io::sha256Hex(readFile(weights_)));
+  EXPECT_EQ(j["limits"]["max_expansions"], 20000);
+
+  auto metrics = c.Get("/metrics");
+  ASSERT_EQ(metrics->status, 200);
+  EXPECT_THAT(metrics->get_header_value("Content-Type"), ::testing::StartsWith("text/plain"));
+  EXPECT_THAT(metrics->body, ::testing::HasSubstr(
+                                 R"(followahead_http_requests_total{method="GET",route="/livez",status="200"} 3)"));
+  EXPECT_THAT(metrics->body, ::testing::HasSubstr("# TYPE followahead_plan_duration_seconds histogram"));
+  EXPECT_THAT(s.log(), ::testing::HasSubstr("id=abc-123"));  // the access log line carries the request id
+  EXPECT_THAT(s.log(), ::testing::HasSubstr(followahead::io::sha256Hex(readFile(weights_))));
+}
+
+TEST_F(ServerTest, PlanInFreeSpaceMatchesTheSchemaForEveryTreeMode) {
+  auto& s = start();
+  auto c = s.client();
+  json req = request("plan_free_space.json");
+  auto r = post(c, req);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+  const json full = json::parse(r->body);
+  expectValid("plan-response.schema.json", full);
+  EXPECT_EQ(full["status"], "ok");
+  EXPECT_TRUE(full["map"].is_null());
+  EXPECT_EQ(full["stats"]["map_cache"], "none");
+  EXPECT_EQ(full["stats"]["expansions"], 300);
+  EXPECT_EQ(full["tree"]["nodes"].size(), full["stats"]["nodes"].get<std::size_t>());
+  EXPECT_TRUE(full["tree"]["nodes"][0]["parent"].is_null());
+  EXPECT_EQ(full["path"].back(), full["goal"]);
+  EXPECT_EQ(full["human_prediction"].size(), 7u);  // now + 6 steps
+
+  req["options"]["tree"] = "path";
+  const json path = json::parse(post(c, req)->body);
+  expectValid("plan-response.schema.json", path);
+  ASSERT_EQ(path["tree"]["nodes"].size(), path["path"].size());
+  for (std::size_t i = 1; i < path["tree"]["nodes"].size(); ++i)
+    EXPECT_EQ(path["tree"]["nodes"][i]["parent"], path["tree"]["nodes"][i - 1]["id"]);
+  EXPECT_EQ(path["goal"], full["goal"]);  // mcts_drl is deterministic
+
+  req["options"]["tree"] = "none";
+  const json none = json::parse(post(c, req)->body);
+  expectValid("plan-response.schema.json", none);
+  EXPECT_TRUE(none["tree"].is_null());
+
+  const json pred = json::parse(post(c, request("plan_prediction.json"))->body);
+  expectValid("plan-response.schema.json", pred);
+  EXPECT_EQ(pred["human_prediction"][1]["x"], 1.3);
+}
+
+TEST_F(ServerTest, EveryErrorClassIsProblemJson) {
+  auto& s = start({"--max-body-kb", "64", "--max-expansions", "1000"});
+  auto c = s.client();
+  const json good = request("plan_free_space.json");
+
+  expectProblem(c.Post("/v1/plan", "{\"robot\": ", "application/json"), 400, "");
+  json bad = good;
+  bad["robot"]["x"] = "zero";
+  expectProblem(post(c, bad), 400, "/robot/x");
+  bad = good;
+  bad.erase("robot");
+  expectProblem(post(c, bad), 400);
+  bad = good;
+  bad["options"]["method"] = "astar";
+  expectProblem(post(c, bad), 400, "/options/method");
+  bad = good;
+  bad["map"] = {{"id", "../etc/passwd"}};
+  expectProblem(post(c, bad), 400, "/map/id");
+
+  std::string inf = good.dump();
+  inf.replace(inf.find("\"x\":0.0"), 7, "\"x\":1e999");
+  expectProblem(c.Post("/v1/plan", inf, "application/json"), 422, "/robot/x");
+  bad = good;
+  bad["human"]["history"][2]["t"] = 10.5;
+  expectProblem(post(c, bad), 422, "/human/history/2/t");
+  bad = good;
+  bad["human"]["history"] = json::array({good["human"]["history"][0]});
+  expectProblem(post(c, bad), 422, "/human/history");
+  bad = good;
+  bad["options"]["expansions"] = 1001;
+  expectProblem(post(c, bad), 422, "/options/expansions");
+
+  bad = good;
+  bad["map"] = {{"id", "no_such_map"}};
+  expectProblem(post(c, bad), 404, "/map/id");
+  expectProblem(c.Get("/v1/maps/no_such_map"), 404);
+  expectProblem(c.Get("/v2/nothing"), 404);
+
+  auto r = c.Get("/v1/plan");
+  expectProblem(r, 405);
+  EXPECT_EQ(r->get_header_value("Allow"), "POST");
+  expectProblem(c.Delete("/v1/maps"), 405);
+
+  expectProblem(c.Post("/v1/plan", std::string(100 * 1024, ' '), "application/json"), 413);
+  expectProblem(c.Post("/v1/plan", good.dump(), "text/plain"), 415);
+  expectProblem(c.Put("/v1/maps/x", "hello", "text/plain"), 415);
+
+  // No input crashed it, and nothing answered 500.
+  EXPECT_EQ(c.Get("/livez")->status, 200);
+  EXPECT_THAT(c.Get("/metrics")->body, ::testing::Not(::testing::HasSubstr("status=\"500\"")));
+}
+
+TEST_F(ServerTest, MapCacheHitMissReloadAndEviction) {
+  auto& s = start({"--map-cache-mb", "1"});
+  auto c = s.client();
+  json req = request("plan_house.json");
+  json a = json::parse(post(c, req)->body);
+  expectValid("plan-response.schema.json", a);
+  EXPECT_EQ(a["stats"]["map_cache"], "miss");
+  EXPECT_EQ(a["map"]["id"], "aws_small_house");
+  EXPECT_EQ(a["map"]["version"], 1);
+  EXPECT_EQ(json::parse(post(c, req)->body)["stats"]["map_cache"], "hit");
+  EXPECT_EQ(metric(c, "followahead_map_loads_total"), 1);
+
+  // A changed file (new size and mtime) is reloaded.
+  {
+    std::ofstream y(dir_ / "maps/aws_small_house.yaml", std::ios::app);
+    y << "# edited\n";
+  }
+  EXPECT_EQ(json::parse(post(c, req)->body)["stats"]["map_cache"], "miss");
+  EXPECT_EQ(metric(c, "followahead_map_loads_total"), 2);
+  EXPECT_EQ(metric(c, "followahead_map_reloads_total"), 1);
+
+  // Each real map is larger than the 1 MiB budget: loading another evicts the first.
+  req["map"]["id"] = "aws_bookstore";
+  ASSERT_EQ(post(c, req)->status, 200);
+  EXPECT_GE(metric(c, "followahead_map_cache_evictions_total"), 1);
+  EXPECT_EQ(metric(c, "followahead_map_cache_entries"), 1);
+  req["map"]["id"] = "aws_small_house";
+  EXPECT_EQ(json::parse(post(c, req)->body)["stats"]["map_cache"], "miss");
+
+  const json list = json::parse(c.Get("/v1/maps")->body);
+  expectValid("map-list.schema.json", list);
+  ASSERT_EQ(list["maps"].size(), 4u);
+  for (const auto& m : list["maps"]) {
+    expectValid("map-info.schema.json", m);
+    if (m["id"] == "willow_garage") {
+      EXPECT_EQ(m["width"], 1160);  // read from the PGM header without loading
+      EXPECT_FALSE(m["loaded"]);
+    }
+    if (m["id"] == "geb079") EXPECT_EQ(m["kind"], "octomap");
+  }
+}
+
+TEST_F(ServerTest, ConcurrentFirstLoadsLoadOnce) {
+  auto& s = start({"--threads", "2", "--queue", "64"});
+  json req = request("plan_house.json");
+  req["map"]["id"] = "willow_garage";
+  std::vector<std::thread> threads;
+  std::atomic<int> ok{0};
+  for (int i = 0; i < 8; ++i)
+    threads.emplace_back([&] {
+      auto c = s.client();
+      if (auto r = post(c, req); r && r->status == 200) ++ok;
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(ok, 8);
+  auto c = s.client();
+  EXPECT_EQ(metric(c, "followahead_map_loads_total"), 1);
+}
+
+TEST_F(ServerTest, ParallelClientsAllAnswered) {
+  auto& s = start({"--threads", "2", "--queue", "64"});
+  std::vector<std::thread> threads;
+  std::atomic<int> ok{0};
+  for (int i = 0; i < 6; ++i)
+    threads.emplace_back([&, i] {
+      auto c = s.client();
+      json req = request("plan_free_space.json");
+      req["options"]["tree"] = "none";
+      req["robot"]["y"] = 0.1 * i;
+      for (int k = 0; k < 10; ++k)
+        if (auto r = post(c, req); r && r->status == 200 && json::parse(r->body)["status"] == "ok") ++ok;
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(ok, 60);
+}
+
+TEST_F(ServerTest, FullQueueAnswers503WithRetryAfter) {
+  auto& s = start({"--threads", "1", "--queue", "0", "--max-expansions", "1000000"});
+  json slow = request("plan_free_space.json");
+  slow["options"] = {{"expansions", 1000000}, {"deadline_ms", 600}, {"tree", "none"}};
+  std::thread busy([&] {
+    auto c = s.client();
+    auto r = post(c, slow);
+    EXPECT_EQ(r->status, 200);
+  });
+  std::this_thread::sleep_for(200ms);
+  auto c = s.client();
+  auto r = post(c, request("plan_free_space.json"));
+  expectProblem(r, 503);
+  EXPECT_EQ(r->get_header_value("Retry-After"), "1");
+  busy.join();
+  EXPECT_EQ(post(c, request("plan_free_space.json"))->status, 200);
+  EXPECT_EQ(metric(c, "followahead_plans_rejected_total"), 1);
+}
+
+TEST_F(ServerTest, SigtermFinishesThePlanInFlightAndExitsZero) {
+  auto& s = start({"--max-expansions", "1000000"});
+  json slow = request("plan_free_space.json");
+  slow["options"] = {{"expansions", 1000000}, {"deadline_ms", 1000}, {"tree", "none"}};
+  int status = 0;
+  std::thread inflight([&] {
+    auto c = s.client();
+    auto r = post(c, slow);
+    status = r ? r->status : -1;
+  });
+  std::this_thread::sleep_for(300ms);
+  std::chrono::milliseconds took{};
+  EXPECT_EQ(s.signalAndWait(SIGTERM, 5000ms, &took), 0) << s.log();
+  inflight.join();
+  EXPECT_EQ(status, 200);
+  EXPECT_LT(took.count(), 5000);
+}
+
+TEST_F(ServerTest, UploadEveryFormatPersistsAcrossRestartAndDelete) {
+  {
+    auto& s = start();
+    auto c = s.client();
+    const std::string grid = request("map_grid.json").dump();
+    auto r = c.Put("/v1/maps/room", grid, "application/json");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 201) << r->body;
+    json info = json::parse(r->body);
+    expectValid("map-info.schema.json", info);
+    EXPECT_EQ(info["version"], 1);
+    EXPECT_EQ(info["width"], 8);
+    r = c.Put("/v1/maps/room", grid, "application/json");
+    ASSERT_EQ(r->status, 200);
+    EXPECT_EQ(json::parse(r->body)["version"], 2);
+    EXPECT_TRUE(fs::exists(dir_ / "maps/room.yaml"));
+
+    // PGM and PNG bodies with the geometry in the query.
+    r = c.Put("/v1/maps/shop?resolution=0.05&origin_x=-1&origin_y=-2",
+              readFile(fs::path(FA_SOURCE_DIR) / "examples/maps/aws_bookstore.pgm"), "image/x-portable-graymap");
+    ASSERT_EQ(r->status, 201) << r->body;
+    EXPECT_EQ(json::parse(r->body)["origin"]["x"], -1.0);
+    r = c.Put("/v1/maps/hall?resolution=0.05", readFile(fs::path(FA_SOURCE_DIR) / "examples/maps/aws_small_warehouse.png"),
+              "image/png");
+    ASSERT_EQ(r->status, 201) << r->body;
+    // An OctoMap replaces the grid of the same id.
+    r = c.Put("/v1/maps/room?format=bt", readFile(dir_ / "maps/geb079.bt"), "application/octet-stream");
+    ASSERT_EQ(r->status, 200) << r->body;
+    info = json::parse(r->body);
+    EXPECT_EQ(info["kind"], "octomap");
+    EXPECT_EQ(info["version"], 3);
+    EXPECT_FALSE(fs::exists(dir_ / "maps/room.yaml"));
+
+    expectProblem(c.Put("/v1/maps/shop2", "not an image", "image/png"), 400);  // no resolution
+    expectProblem(c.Put("/v1/maps/shop2?resolution=0.05", "not an image", "image/png"), 422);
+    expectProblem(c.Put("/v1/maps/shop2?format=bt", "garbage", "application/octet-stream"), 422);
+    json wrong = request("map_grid.json");
+    wrong["width"] = 9;
+    expectProblem(c.Put("/v1/maps/shop2", wrong.dump(), "application/json"), 422, "/data");
+    expectProblem(c.Put("/v1/maps/.hidden", grid, "application/json"), 400);
+    EXPECT_FALSE(fs::exists(dir_ / "maps/shop2.yaml"));
+    EXPECT_EQ(s.signalAndWait(SIGTERM, 5000ms), 0);
+  }
+  {
+    auto& s = start();
+    auto c = s.client();
+    auto r = c.Get("/v1/maps/room");
+    ASSERT_EQ(r->status, 200);
+    EXPECT_EQ(json::parse(r->body)["version"], 3);
+    json req = request("plan_free_space.json");
+    req["map"] = {{"id", "shop"}};
+    req["robot"] = {{"x", 8.0}, {"y", 8.0}, {"theta", 0.0}};
+    auto plan = post(c, req);
+    ASSERT_EQ(plan->status, 200) << plan->body;
+    expectValid("plan-response.schema.json", json::parse(plan->body));
+    EXPECT_EQ(c.Delete("/v1/maps/shop")->status, 204);
+    expectProblem(c.Get("/v1/maps/shop"), 404);
+    expectProblem(c.Delete("/v1/maps/shop"), 404);
+    expectProblem(post(c, req), 404, "/map/id");
+  }
+}
+
+TEST_F(ServerTest, StartupFailsFastOnBadWeights) {
+  std::ofstream(dir_ / "broken.json") << "{\"layers\": 3}";
+  server_ = std::make_unique<ServerProcess>(
+      dir_, std::vector<std::string>{"--weights", (dir_ / "broken.json").string(), "--maps", (dir_ / "maps").string()});
+  EXPECT_EQ(server_->exitCode(), 2);
+  EXPECT_THAT(server_->log(), ::testing::HasSubstr("broken.json"));
+  server_ = std::make_unique<ServerProcess>(
+      dir_, std::vector<std::string>{"--weights", (dir_ / "missing.json").string(), "--maps", (dir_ / "maps").string()});
+  EXPECT_EQ(server_->exitCode(), 2);
+  EXPECT_THAT(server_->log(), ::testing::HasSubstr("cannot be opened"));
+}
+
+}  // namespace
