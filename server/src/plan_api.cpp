@@ -56,6 +56,12 @@ std::optional<Problem> parseJsonBody(const std::string& body, nlohmann::json& do
     Problem p{ProblemKind::MalformedJson, std::string("the body is not valid JSON: ") + e.what(), {}};
     p.errors.push_back({"", "syntax error at byte " + std::to_string(e.byte)});
     return p;
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number literal beyond double's range (1e999): valid JSON syntax, but not a finite number.
+    return Problem{ProblemKind::Unprocessable, std::string("a number is not finite: ") + e.what(),
+                   {{"", "number out of range"}}};
+  } catch (const nlohmann::json::exception& e) {
+    return Problem{ProblemKind::MalformedJson, e.what(), {{"", e.what()}}};
   }
   return std::nullopt;
 }

@@ -17,7 +17,8 @@ void ServerConfig::validate() const {
   if (queue < -1 || queue > 100000) fail("queue: must be -1..100000");
   if (http_threads < 0 || http_threads > 4096) fail("http-threads: must be 0..4096");
   if (max_body_kb < 1) fail("max-body-kb: must be at least 1");
-  if (max_expansions < 1) fail("max-expansions: must be at least 1");
+  // The planner refuses more than 100000 expansions a plan (its node pool is sized from the budget).
+  if (max_expansions < 1 || max_expansions > 100000) fail("max-expansions: must be 1..100000");
   static const char* levels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};
   if (std::find(std::begin(levels), std::end(levels), log_level) == std::end(levels))
     fail("log-level: one of trace, debug, info, warn, error, critical, off");

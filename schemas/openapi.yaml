@@ -1,0 +1,166 @@
+openapi: 3.0.3
+info:
+  title: followahead planning service (fa-server)
+  version: 0.1.0
+  description: |
+    A robot walks ahead of a person. POST the robot pose, the person's recent poses and a map id; get a goal
+    and the Monte Carlo search tree. Units: metres, radians counter-clockwise, seconds, map frame (REP-103).
+    The JSON Schemas next to this file are the contract; the server embeds and enforces them.
+    Every answer carries X-Request-ID (the caller's, echoed, or a new one). Every 4xx/5xx answer is
+    application/problem+json (problem.schema.json). No input yields a 500.
+servers:
+  - url: http://127.0.0.1:8080
+components:
+  parameters:
+    MapId:
+      name: id
+      in: path
+      required: true
+      schema: {type: string, pattern: '^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$'}
+    RequestId:
+      name: X-Request-ID
+      in: header
+      required: false
+      description: echoed when 1..128 printable ASCII characters, else replaced by a new id
+      schema: {type: string}
+  headers:
+    RequestId:
+      description: the request's id, also in the problem body and the access log line
+      schema: {type: string}
+  responses:
+    Problem:
+      description: RFC 9457 problem details
+      headers:
+        X-Request-ID: {$ref: '#/components/headers/RequestId'}
+      content:
+        application/problem+json:
+          schema: {$ref: 'problem.schema.json'}
+    Overloaded:
+      description: every planner is busy and the bounded queue (--queue) is full
+      headers:
+        Retry-After: {description: seconds, schema: {type: integer}}
+        X-Request-ID: {$ref: '#/components/headers/RequestId'}
+      content:
+        application/problem+json:
+          schema: {$ref: 'problem.schema.json'}
+    MapInfo:
+      description: the map
+      headers:
+        X-Request-ID: {$ref: '#/components/headers/RequestId'}
+      content:
+        application/json:
+          schema: {$ref: 'map-info.schema.json'}
+paths:
+  /v1/plan:
+    post:
+      summary: Plan the robot's next goal ahead of the person
+      parameters: [{$ref: '#/components/parameters/RequestId'}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: 'plan-request.schema.json'}
+            examples:
+              free_space: {externalValue: '../examples/requests/plan_free_space.json'}
+              house: {externalValue: '../examples/requests/plan_house.json'}
+      responses:
+        '200':
+          description: planned (status ok) or no collision-free move exists (status no_goal, goal null)
+          headers:
+            X-Request-ID: {$ref: '#/components/headers/RequestId'}
+          content:
+            application/json:
+              schema: {$ref: 'plan-response.schema.json'}
+        '400': {$ref: '#/components/responses/Problem', description: malformed JSON or schema violation}
+        '404': {$ref: '#/components/responses/Problem'}
+        '405': {$ref: '#/components/responses/Problem'}
+        '413': {$ref: '#/components/responses/Problem'}
+        '415': {$ref: '#/components/responses/Problem'}
+        '422': {$ref: '#/components/responses/Problem'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/maps:
+    get:
+      summary: Every map in the map folder, loaded or not
+      responses:
+        '200':
+          description: the maps
+          content:
+            application/json:
+              schema: {$ref: 'map-list.schema.json'}
+  /v1/maps/{id}:
+    parameters: [{$ref: '#/components/parameters/MapId'}]
+    get:
+      summary: One map (loads it into the cache)
+      responses:
+        '200': {$ref: '#/components/responses/MapInfo'}
+        '400': {$ref: '#/components/responses/Problem'}
+        '404': {$ref: '#/components/responses/Problem'}
+        '422': {$ref: '#/components/responses/Problem'}
+    put:
+      summary: Create or replace a map (written atomically; replacing bumps its version)
+      parameters:
+        - {name: format, in: query, schema: {enum: [bt]}, description: 'bt: the body is an OctoMap .bt stream'}
+        - {name: resolution, in: query, schema: {type: number}, description: image bodies only, metres per pixel (required)}
+        - {name: origin_x, in: query, schema: {type: number, default: 0}}
+        - {name: origin_y, in: query, schema: {type: number, default: 0}}
+        - {name: origin_theta, in: query, schema: {type: number, default: 0}}
+        - {name: negate, in: query, schema: {type: integer, enum: [0, 1], default: 0}}
+        - {name: occupied_thresh, in: query, schema: {type: number, default: 0.65}}
+        - {name: free_thresh, in: query, schema: {type: number, default: 0.196}}
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: 'map-upload.schema.json'}
+          image/png:
+            schema: {type: string, format: binary}
+          image/x-portable-graymap:
+            schema: {type: string, format: binary}
+          application/octet-stream:
+            schema: {type: string, format: binary}
+      responses:
+        '200': {$ref: '#/components/responses/MapInfo'}
+        '201': {$ref: '#/components/responses/MapInfo'}
+        '400': {$ref: '#/components/responses/Problem'}
+        '413': {$ref: '#/components/responses/Problem'}
+        '415': {$ref: '#/components/responses/Problem'}
+        '422': {$ref: '#/components/responses/Problem'}
+    delete:
+      summary: Remove the map's files (its version counter is kept)
+      responses:
+        '204': {description: removed}
+        '400': {$ref: '#/components/responses/Problem'}
+        '404': {$ref: '#/components/responses/Problem'}
+  /v1/info:
+    get:
+      summary: Version, weights SHA-256 and architecture, planner defaults, limits
+      responses:
+        '200':
+          description: info
+          content:
+            application/json:
+              schema: {$ref: 'info.schema.json'}
+  /livez:
+    get:
+      summary: Alive (also /healthz)
+      responses:
+        '200': {description: 'alive: {"status":"alive"}'}
+  /healthz:
+    get:
+      summary: Alias of /livez
+      responses:
+        '200': {description: alive}
+  /readyz:
+    get:
+      summary: Ready (weights loaded, listening); 503 while shutting down
+      responses:
+        '200': {description: 'ready: {"status":"ready"}'}
+        '503': {$ref: '#/components/responses/Problem'}
+  /metrics:
+    get:
+      summary: Prometheus text format, names prefixed followahead_, base units
+      responses:
+        '200':
+          description: metrics
+          content:
+            text/plain: {schema: {type: string}}

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# End-to-end benchmark of fa-server over loopback with keep-alive (wrk):
+#   1. latency p50/p99 of POST /v1/plan at 364 expansions with tree=full, one connection (no queueing);
+#   2. plans/s at 100 expansions with tree=none, 8 connections on 2 wrk threads.
+# It also reads the server's plan-time histogram from /metrics before and after each run, so the server's own
+# overhead (HTTP + parse + validation + serialisation) = mean latency - mean plan time.
+# Usage: tests/bench/server_bench.sh [build-dir] [seconds]   (needs wrk, curl, python3)
+set -euo pipefail
+src=$(cd "$(dirname "$0")/../.." && pwd)
+build=${1:-$src/build}
+secs=${2:-10}
+port=${FA_BENCH_PORT:-18711}
+tmp=$(mktemp -d)
+trap 'kill $pid 2> /dev/null || true; wait $pid 2> /dev/null || true; rm -rf "$tmp"' EXIT
+
+weights=${FA_WEIGHTS:-$src/models/qnet-default.json}
+if [ ! -f "$weights" ]; then
+  echo "no $weights: using random 64-64 weights of the same shape" >&2
+  python3 - "$tmp/w.json" << 'PY'
+import json, random, sys
+random.seed(1)
+def layer(o, i, a): return {"weight": [[random.gauss(0, 0.3) for _ in range(i)] for _ in range(o)],
+                            "bias": [random.gauss(0, 0.3) for _ in range(o)], "activation": a}
+json.dump({"version": 1, "observation": "robot_frame_pose_sincos", "input_mean": [0] * 4, "input_scale": [1] * 4,
+           "action_turns": [-0.7853981633974483, 0, 0.7853981633974483], "step_length": 0.3, "time_step": 0.5,
+           "layers": [layer(64, 4, "tanh"), layer(64, 64, "tanh"), layer(3, 64, "identity")]}, open(sys.argv[1], "w"))
+PY
+  weights=$tmp/w.json
+fi
+
+"$build/server/fa-server" --port "$port" --weights "$weights" --maps "$src/examples/maps" --no-access-log \
+  --log-level warn --queue 64 &
+pid=$!
+for _ in $(seq 100); do curl -fs "http://127.0.0.1:$port/readyz" > /dev/null && break; sleep 0.1; done
+
+python3 - "$src/examples/requests/plan_house.json" "$tmp" << 'PY'
+import json, sys
+req = json.load(open(sys.argv[1]))
+req["options"] = {"expansions": 364, "tree": "full"}
+json.dump(req, open(sys.argv[2] + "/full.json", "w"))
+req["options"] = {"expansions": 100, "tree": "none"}
+json.dump(req, open(sys.argv[2] + "/none.json", "w"))
+PY
+
+plan_stats() {  # "<count> <sum seconds>" of followahead_plan_duration_seconds
+  curl -fs "http://127.0.0.1:$port/metrics" |
+    awk '/^followahead_plan_duration_seconds_count/ {c=$2} /^followahead_plan_duration_seconds_sum/ {s=$2} END {print c, s}'
+}
+run() {  # name body wrk-args...
+  local name=$1 body=$2; shift 2
+  curl -fs -H 'Content-Type: application/json' --data @"$body" "http://127.0.0.1:$port/v1/plan" > "$tmp/$name.out"
+  echo "== $name: answer $(wc -c < "$tmp/$name.out") bytes"
+  read -r c0 s0 <<< "$(plan_stats)"
+  FA_BODY=$body wrk --latency -d "${secs}s" "$@" -s "$src/tests/bench/server_plan.lua" "http://127.0.0.1:$port" |
+    tee "$tmp/$name.wrk" | grep -E 'Latency|50%|99%|Requests/sec|Non-2xx|requests in'
+  read -r c1 s1 <<< "$(plan_stats)"
+  python3 -c "import sys; c=$c1-$c0; print(f'   plans {c}, mean plan time {1e3*($s1-$s0)/max(c,1):.3f} ms')"
+}
+run full "$tmp/full.json" -t1 -c1
+run none "$tmp/none.json" -t2 -c8
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), load $(cut -d' ' -f1-3 /proc/loadavg)"
