@@ -79,6 +79,8 @@ class ServerProcess {
   ServerProcess(const fs::path& workdir, std::vector<std::string> args) : log_(workdir / "server.log") {
     std::vector<std::string> argv{(binaryDir() / "server" / "fa-server").string(), "--port", "0"};
     argv.insert(argv.end(), args.begin(), args.end());
+    std::fflush(stdout);  // else the child re-flushes the parent's buffered output
+    std::fflush(stderr);
     pid_ = fork();
     if (pid_ == 0) {
       FILE* f = std::freopen(log_.c_str(), "w", stdout);
