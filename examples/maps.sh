@@ -8,7 +8,7 @@ echo "== list";            curl -fsS "$FA_URL/v1/maps" | pretty
 echo "== describe";        curl -fsS "$FA_URL/v1/maps/aws_small_house" | pretty
 echo "== PUT grid JSON";   curl -fsS -X PUT -H 'Content-Type: application/json' \
                              --data @"$HERE/requests/map_grid.json" "$FA_URL/v1/maps/demo_room" | pretty
-echo "== PUT again (version 2)"; curl -fsS -X PUT -H 'Content-Type: application/json' \
+echo "== PUT again: the version goes up by one"; curl -fsS -X PUT -H 'Content-Type: application/json' \
                              --data @"$HERE/requests/map_grid.json" "$FA_URL/v1/maps/demo_room" | pretty
 echo "== PUT PGM";         curl -fsS -X PUT -H 'Content-Type: image/x-portable-graymap' \
                              --data-binary @"$HERE/maps/aws_bookstore.pgm" \

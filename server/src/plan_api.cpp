@@ -4,8 +4,7 @@
 #include <limits>
 
 #include <nlohmann/json.hpp>
-#include <rapidjson/stringbuffer.h>
-#include <rapidjson/writer.h>
+#include <cstdio>
 
 #include "followahead/server/schema_validator.hpp"
 
@@ -157,97 +156,177 @@ std::optional<Problem> decodePlanRequest(const std::string& body, const SchemaVa
 
 namespace {
 
-using Writer = rapidjson::Writer<rapidjson::StringBuffer>;
+// The answer is written by hand into one pre-sized string: constant fragments are memcpy'd and numbers are
+// printed fixed-point. With RapidJSON's Writer, key escaping and shortest-form doubles cost about as much as
+// the plan itself for a full tree (1093 nodes, 180 KB).
+class Out {
+ public:
+  explicit Out(std::size_t reserve) { s_.reserve(reserve); }
+  template <std::size_t N>
+  void lit(const char (&text)[N]) { s_.append(text, N - 1); }
+  void raw(const char* text) { s_.append(text); }
 
-void number(Writer& w, double v) {
-  if (std::isfinite(v)) w.Double(v);
-  else w.Null();
-}
+  /// Fixed-point, at most 6 decimals (micrometres, microradians), always with a decimal point; null when
+  /// not finite.
+  void num(double v) {
+    if (!std::isfinite(v)) return lit("null");
+    if (!(std::fabs(v) < 9e12)) {
+      char buf[32];
+      const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
+      s_.append(buf, static_cast<std::size_t>(n));
+      return;
+    }
+    const long long n = std::llround(v * 1e6);
+    char buf[32];
+    char* const end = buf + sizeof buf;
+    char* p = end;
+    unsigned long long u = n < 0 ? static_cast<unsigned long long>(-n) : static_cast<unsigned long long>(n);
+    unsigned long long frac = u % 1000000ULL, whole = u / 1000000ULL;
+    if (frac == 0) {
+      *--p = '0';
+    } else {
+      int digits = 6;
+      while (frac % 10 == 0) {
+        frac /= 10;
+        --digits;
+      }
+      for (int i = 0; i < digits; ++i, frac /= 10) *--p = static_cast<char>('0' + frac % 10);
+    }
+    *--p = '.';
+    do {
+      *--p = static_cast<char>('0' + whole % 10);
+      whole /= 10;
+    } while (whole != 0);
+    if (n < 0) *--p = '-';
+    s_.append(p, static_cast<std::size_t>(end - p));
+  }
+  void integer(long long v) {
+    char buf[24];
+    const int n = std::snprintf(buf, sizeof buf, "%lld", v);
+    s_.append(buf, static_cast<std::size_t>(n));
+  }
+  void uinteger(unsigned long long v) {
+    char buf[24];
+    char* const end = buf + sizeof buf;
+    char* p = end;
+    do {
+      *--p = static_cast<char>('0' + v % 10);
+      v /= 10;
+    } while (v != 0);
+    s_.append(p, static_cast<std::size_t>(end - p));
+  }
+  /// A JSON string with the escapes RFC 8259 requires.
+  void str(const std::string& text) {
+    s_.push_back('"');
+    for (char c : text) {
+      const auto u = static_cast<unsigned char>(c);
+      if (c == '"' || c == '\\') {
+        s_.push_back('\\');
+        s_.push_back(c);
+      } else if (u < 0x20) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", u);
+        s_.append(buf);
+      } else {
+        s_.push_back(c);
+      }
+    }
+    s_.push_back('"');
+  }
+  void pose(const Pose2D& p) {
+    lit("{\"x\":"); num(p.x);
+    lit(",\"y\":"); num(p.y);
+    lit(",\"theta\":"); num(p.theta);
+    lit("}");
+  }
+  void timedPose(const TimedPose& p) {
+    lit("{\"t\":"); num(p.t);
+    lit(",\"x\":"); num(p.x);
+    lit(",\"y\":"); num(p.y);
+    lit(",\"theta\":"); num(p.theta);
+    lit("}");
+  }
+  void node(const SearchTree& tree, std::int32_t index) {
+    const Node& n = tree[static_cast<std::size_t>(index)];
+    lit("{\"id\":"); uinteger(static_cast<unsigned long long>(index));
+    lit(",\"parent\":"); if (n.parent < 0) lit("null"); else uinteger(static_cast<unsigned long long>(n.parent));
+    lit(",\"depth\":"); uinteger(n.depth);
+    lit(",\"action\":"); if (n.action < 0) lit("null"); else uinteger(static_cast<unsigned long long>(n.action));
+    lit(",\"robot\":"); pose(n.robot);
+    lit(",\"human\":"); pose(n.human);
+    lit(",\"visits\":"); uinteger(n.visits);
+    lit(",\"value\":"); num(n.visits > 0 ? n.value / n.visits : n.own_value);
+    lit(",\"status\":\""); raw(toString(n.status)); lit("\"}");
+  }
+  std::string take() { return std::move(s_); }
 
-void pose(Writer& w, const Pose2D& p) {
-  w.StartObject();
-  w.Key("x"); number(w, p.x);
-  w.Key("y"); number(w, p.y);
-  w.Key("theta"); number(w, p.theta);
-  w.EndObject();
-}
-
-void timedPose(Writer& w, const TimedPose& p) {
-  w.StartObject();
-  w.Key("t"); number(w, p.t);
-  w.Key("x"); number(w, p.x);
-  w.Key("y"); number(w, p.y);
-  w.Key("theta"); number(w, p.theta);
-  w.EndObject();
-}
-
-void node(Writer& w, const SearchTree& tree, std::int32_t index) {
-  const Node& n = tree[static_cast<std::size_t>(index)];
-  w.StartObject();
-  w.Key("id"); w.Int(index);
-  w.Key("parent"); if (n.parent < 0) w.Null(); else w.Int(n.parent);
-  w.Key("depth"); w.Uint(n.depth);
-  w.Key("action"); if (n.action < 0) w.Null(); else w.Int(n.action);
-  w.Key("robot"); pose(w, n.robot);
-  w.Key("human"); pose(w, n.human);
-  w.Key("visits"); w.Uint(n.visits);
-  w.Key("value"); number(w, n.visits > 0 ? n.value / n.visits : n.own_value);
-  w.Key("status"); w.String(toString(n.status));
-  w.EndObject();
-}
+ private:
+  std::string s_;
+};
 
 }  // namespace
 
 std::string planResponseJson(const PlanResult& r, TreeOutput tree, const PlanMapInfo& map, double plan_ms) {
-  rapidjson::StringBuffer buffer;
-  Writer w(buffer);
-  w.SetMaxDecimalPlaces(6);  // micrometres and microradians: plenty, and a third shorter than shortest-form
+  Out o(512 + (tree == TreeOutput::Full ? r.tree.size() * 200 : 0) + r.path.size() * 64 +
+        r.human_prediction.size() * 80);
   const bool ok = r.status == PlanStatus::Ok;
-  w.StartObject();
-  w.Key("status"); w.String(ok ? "ok" : "no_goal");
-  if (!ok) { w.Key("reason"); w.String(r.reason.c_str()); }
-  w.Key("goal"); if (ok) pose(w, r.goal); else w.Null();
-  w.Key("value"); number(w, r.value);
-  w.Key("path"); w.StartArray(); for (const auto& p : r.path) pose(w, p); w.EndArray();
-  w.Key("human_prediction"); w.StartArray(); for (const auto& p : r.human_prediction) timedPose(w, p); w.EndArray();
-  w.Key("tree");
-  if (tree == TreeOutput::None) {
-    w.Null();
+  o.lit("{\"status\":");
+  if (ok) {
+    o.lit("\"ok\"");
   } else {
-    w.StartObject();
-    w.Key("nodes");
-    w.StartArray();
+    o.lit("\"no_goal\",\"reason\":");
+    o.str(r.reason);
+  }
+  o.lit(",\"goal\":");
+  if (ok) o.pose(r.goal); else o.lit("null");
+  o.lit(",\"value\":"); o.num(r.value);
+  o.lit(",\"path\":[");
+  for (std::size_t i = 0; i < r.path.size(); ++i) {
+    if (i) o.lit(",");
+    o.pose(r.path[i]);
+  }
+  o.lit("],\"human_prediction\":[");
+  for (std::size_t i = 0; i < r.human_prediction.size(); ++i) {
+    if (i) o.lit(",");
+    o.timedPose(r.human_prediction[i]);
+  }
+  o.lit("],\"tree\":");
+  if (tree == TreeOutput::None) {
+    o.lit("null");
+  } else {
+    o.lit("{\"nodes\":[");
     if (tree == TreeOutput::Full) {
-      for (std::size_t i = 0; i < r.tree.size(); ++i) node(w, r.tree, static_cast<std::int32_t>(i));
+      for (std::size_t i = 0; i < r.tree.size(); ++i) {
+        if (i) o.lit(",");
+        o.node(r.tree, static_cast<std::int32_t>(i));
+      }
     } else if (!r.tree.empty()) {
       std::vector<std::int32_t> ids;
       r.tree.pathTo(r.goal_node >= 0 ? r.goal_node : 0, ids);
-      for (auto id : ids) node(w, r.tree, id);
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        if (i) o.lit(",");
+        o.node(r.tree, ids[i]);
+      }
     }
-    w.EndArray();
-    w.EndObject();
+    o.lit("]}");
   }
-  w.Key("stats");
-  w.StartObject();
-  w.Key("expansions"); w.Int(r.stats.expansions);
-  w.Key("nodes"); w.Int(r.stats.nodes);
-  w.Key("collisions"); w.Int(r.stats.collisions);
-  w.Key("occlusions"); w.Int(r.stats.occlusions);
-  w.Key("plan_ms"); number(w, plan_ms);
-  w.Key("stopped_by_deadline"); w.Bool(r.stats.stopped_by_deadline);
-  w.Key("map_cache"); w.String(map.cache);
-  w.EndObject();
-  w.Key("map");
+  o.lit(",\"stats\":{\"expansions\":"); o.integer(r.stats.expansions);
+  o.lit(",\"nodes\":"); o.integer(r.stats.nodes);
+  o.lit(",\"collisions\":"); o.integer(r.stats.collisions);
+  o.lit(",\"occlusions\":"); o.integer(r.stats.occlusions);
+  o.lit(",\"plan_ms\":"); o.num(plan_ms);
+  o.lit(",\"stopped_by_deadline\":"); if (r.stats.stopped_by_deadline) o.lit("true"); else o.lit("false");
+  o.lit(",\"map_cache\":\""); o.raw(map.cache); o.lit("\"}");
+  o.lit(",\"map\":");
   if (map.id.empty()) {
-    w.Null();
+    o.lit("null");
   } else {
-    w.StartObject();
-    w.Key("id"); w.String(map.id.c_str());
-    w.Key("version"); w.Uint64(map.version);
-    w.EndObject();
+    o.lit("{\"id\":"); o.str(map.id);
+    o.lit(",\"version\":"); o.uinteger(map.version);
+    o.lit("}");
   }
-  w.EndObject();
-  return std::string(buffer.GetString(), buffer.GetSize());
+  o.lit("}");
+  return o.take();
 }
 
 }  // namespace followahead::server

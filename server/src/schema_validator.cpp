@@ -85,10 +85,13 @@ std::vector<FieldError> SchemaValidator::validate(const std::string& name, const
   const auto it = impl_->schemas.find(name);
   if (it == impl_->schemas.end()) throw std::out_of_range("no embedded schema " + name);
   valijson::Validator validator(valijson::Validator::kStrongTypes);
-  valijson::ValidationResults results;
   valijson::adapters::NlohmannJsonAdapter adapter(doc);
   std::vector<FieldError> errors;
-  if (validator.validate(*it->second, adapter, &results)) return errors;
+  // Fast path: without a results object valijson keeps no per-property context strings (several times
+  // faster); only an invalid document is validated again to collect the errors.
+  if (validator.validate(*it->second, adapter, nullptr)) return errors;
+  valijson::ValidationResults results;
+  validator.validate(*it->second, adapter, &results);
   // valijson reports the innermost failure first, then one summary line per enclosing schema; keep the
   // innermost message per pointer, deepest pointers first.
   valijson::ValidationResults::Error error;

@@ -367,6 +367,7 @@ void Service::routes() {
       return sendProblem(res, req, {ProblemKind::UnsupportedMediaType,
                                     "POST /v1/plan takes application/json, not '" +
                                         req.get_header_value("Content-Type") + "'", {}});
+    const auto received = Clock::now();
     PlanQuery query;
     if (auto p = decodePlanRequest(req.body, validator_, config_.max_expansions, query)) return sendProblem(res, req, *p);
 
@@ -387,6 +388,7 @@ void Service::routes() {
       }
     }
 
+    const auto decoded = Clock::now();
     PlannerPool::Slot* slot = pool_.acquire();
     if (slot == nullptr) {
       metrics_.countRejected();
@@ -416,8 +418,16 @@ void Service::routes() {
     metrics_.observePlan(seconds, static_cast<int>(slot->result.tree.size()), toString(status));
     if (auto kind = problemFor(status))
       return sendProblem(res, req, {*kind, slot->result.reason, {{"", slot->result.reason}}});
+    const auto planned = Clock::now();
     res.status = 200;
     res.set_content(planResponseJson(slot->result, query.tree, map_info, seconds * 1e3), "application/json");
+    // Where the handler's time went (W3C Server-Timing, milliseconds): decode = parse + schema + checks (+ map
+    // lookup), wait = queue, plan = planner, write = JSON answer. The benchmark reads it.
+    auto ms = [](Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };
+    char timing[160];
+    std::snprintf(timing, sizeof timing, "decode;dur=%.3f, wait;dur=%.3f, plan;dur=%.3f, write;dur=%.3f",
+                  ms(decoded - received), ms(start - decoded), ms(planned - start), ms(Clock::now() - planned));
+    res.set_header("Server-Timing", timing);
   });
   only("/v1/plan", "POST", {"POST"});
 

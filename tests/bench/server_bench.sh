@@ -56,6 +56,29 @@ run() {  # name body wrk-args...
   read -r c1 s1 <<< "$(plan_stats)"
   python3 -c "import sys; c=$c1-$c0; print(f'   plans {c}, mean plan time {1e3*($s1-$s0)/max(c,1):.3f} ms')"
 }
+timing() {  # name body: medians of the Server-Timing phases over 300 sequential keep-alive requests
+  python3 - "$port" "$2" "$1" << 'PY'
+import http.client, json, statistics, sys, time
+port, body, name = int(sys.argv[1]), open(sys.argv[2]).read(), sys.argv[3]
+conn = http.client.HTTPConnection("127.0.0.1", port)
+phases, totals = {}, []
+for _ in range(300):
+    t0 = time.perf_counter()
+    conn.request("POST", "/v1/plan", body, {"Content-Type": "application/json"})
+    r = conn.getresponse(); r.read()
+    totals.append(1e3 * (time.perf_counter() - t0))
+    for part in r.getheader("Server-Timing").split(","):
+        k, v = part.strip().split(";dur=")
+        phases.setdefault(k, []).append(float(v))
+med = {k: statistics.median(v) for k, v in phases.items()}
+own = med["decode"] + med["write"]
+print(f"   {name}: median ms  " + "  ".join(f"{k} {v:.3f}" for k, v in med.items()) +
+      f"  | client round trip {statistics.median(totals):.3f}; decode+write = {100 * own / med['plan']:.0f}% of plan")
+PY
+}
 run full "$tmp/full.json" -t1 -c1
 run none "$tmp/none.json" -t2 -c8
+echo "== Server-Timing (python http.client, one keep-alive connection)"
+timing full "$tmp/full.json"
+timing none "$tmp/none.json"
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), load $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -332,6 +332,8 @@ TEST_F(ServerTest, EveryErrorClassIsProblemJson) {
   bad["map"] = {{"id", "no_such_map"}};
   expectProblem(post(c, bad), 404, "/map/id");
   expectProblem(c.Get("/v1/maps/no_such_map"), 404);
+  expectProblem(c.Get("/v1/maps/-not-an-id"), 400);
+  expectProblem(c.Delete("/v1/maps/.."), 400);
   expectProblem(c.Get("/v2/nothing"), 404);
 
   auto r = c.Get("/v1/plan");
@@ -560,6 +562,35 @@ TEST_F(ServerTest, StartupFailsFastOnBadWeights) {
       dir_, std::vector<std::string>{"--weights", (dir_ / "missing.json").string(), "--maps", (dir_ / "maps").string()});
   EXPECT_EQ(server_->exitCode(), 2);
   EXPECT_THAT(server_->log(), ::testing::HasSubstr("cannot be opened"));
+}
+
+// A robot whose every move collides gets 200 with status no_goal, a reason and a null goal.
+TEST_F(ServerTest, NoGoalIsAnAnswerNotAnError) {
+  auto& s = start();
+  auto c = s.client();
+  ASSERT_EQ(c.Put("/v1/maps/tiny", request("map_grid.json").dump(), "application/json")->status, 201);
+  json req = request("plan_free_space.json");
+  req["map"] = {{"id", "tiny"}};  // 0.6 x 0.4 m of free cells: a 0.3 m robot collides everywhere
+  auto r = post(c, req);
+  ASSERT_EQ(r->status, 200) << r->body.substr(0, 400);
+  const json j = json::parse(r->body);
+  expectValid("plan-response.schema.json", j);
+  EXPECT_EQ(j["status"], "no_goal");
+  EXPECT_TRUE(j["goal"].is_null());
+  EXPECT_FALSE(j["reason"].get<std::string>().empty());
+  EXPECT_EQ(j["map"]["id"], "tiny");
+}
+
+// Without --weights the server loads the bundled models/qnet-default.json (from branch train).
+TEST_F(ServerTest, DefaultWeightsAreTheBundledFile) {
+  const fs::path bundled = fs::path(FA_SOURCE_DIR) / "models/qnet-default.json";
+  if (!fs::exists(bundled)) GTEST_SKIP() << bundled << " is not on this branch yet";
+  server_ = std::make_unique<ServerProcess>(dir_, std::vector<std::string>{"--maps", (dir_ / "maps").string()});
+  ASSERT_GT(server_->port(), 0) << server_->log();
+  auto c = server_->client();
+  const json info = json::parse(c.Get("/v1/info")->body);
+  EXPECT_EQ(info["weights"]["sha256"], followahead::io::sha256Hex(readFile(bundled)));
+  EXPECT_EQ(post(c, request("plan_free_space.json"))->status, 200);
 }
 
 }  // namespace

@@ -42,8 +42,8 @@ struct PlanMapInfo {
   const char* cache = "none";  ///< "hit" | "miss" | "none"
 };
 
-/// The 200 answer (plan-response.schema.json), written with RapidJSON's Writer straight from the structs.
-/// `result.status` must be Ok or NoGoal. Non-finite numbers are written as null-free finite values (0).
+/// The 200 answer (plan-response.schema.json), written straight from the structs by a small hand-rolled writer.
+/// `result.status` must be Ok or NoGoal. A non-finite number is written as null (the schema then rejects it).
 std::string planResponseJson(const PlanResult& result, TreeOutput tree, const PlanMapInfo& map,
                              double plan_ms);
 
