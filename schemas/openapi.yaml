@@ -68,6 +68,9 @@ paths:
           description: planned (status ok) or no collision-free move exists (status no_goal, goal null)
           headers:
             X-Request-ID: {$ref: '#/components/headers/RequestId'}
+            Server-Timing:
+              description: 'milliseconds spent in the handler: decode (parse, schema, checks, map lookup), wait (queue), plan, write'
+              schema: {type: string, example: 'decode;dur=0.101, wait;dur=0.000, plan;dur=0.580, write;dur=0.197'}
           content:
             application/json:
               schema: {$ref: 'plan-response.schema.json'}
