@@ -1,6 +1,7 @@
 // Integration tests: the real build/server/fa-server on a free loopback port, real HTTP (cpp-httplib client),
 // every answer checked against schemas/ with the same valijson schemas the server embeds.
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -76,13 +77,17 @@ fs::path makeWeights(const fs::path& dir) {
 // One fa-server process. Starts with --port 0 and reads the bound port from its log line.
 class ServerProcess {
  public:
-  ServerProcess(const fs::path& workdir, std::vector<std::string> args) : log_(workdir / "server.log") {
+  // Each process gets its own log file: a restarted server must never be found through the old one's
+  // "listening on" line.
+  ServerProcess(const fs::path& workdir, std::vector<std::string> args)
+      : log_(workdir / ("server-" + std::to_string(++started_) + ".log")) {
     std::vector<std::string> argv{(binaryDir() / "server" / "fa-server").string(), "--port", "0"};
     argv.insert(argv.end(), args.begin(), args.end());
     std::fflush(stdout);  // else the child re-flushes the parent's buffered output
     std::fflush(stderr);
     pid_ = fork();
     if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the test process, even if it crashes
       FILE* f = std::freopen(log_.c_str(), "w", stdout);
       (void)f;
       dup2(fileno(stdout), fileno(stderr));
@@ -158,6 +163,7 @@ class ServerProcess {
   bool exited() const { return exited_; }
 
  private:
+  static inline int started_ = 0;
   fs::path log_;
   pid_t pid_ = -1;
   int port_ = -1;
