@@ -29,6 +29,7 @@ target_link_libraries(followahead_server PUBLIC followahead_planner followahead_
                                          PRIVATE PkgConfig::HTTPLIB spdlog::spdlog valijson yaml-cpp
                                                  followahead_octomap)
 target_compile_definitions(followahead_server PRIVATE FA_VERSION="${PROJECT_VERSION}")
+include(viewer/viewer.cmake)  # the debug viewer page and its PNG routes
 
 add_executable(fa-server main.cpp)
 target_link_libraries(fa-server PRIVATE followahead_server CLI11::CLI11 spdlog::spdlog)

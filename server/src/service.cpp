@@ -363,63 +363,15 @@ void Service::routes() {
   only("/v1/info", "GET", {"GET"});
 
   s.Post("/v1/plan", [this](const httplib::Request& req, httplib::Response& res) {
-    if (!mediaTypeIs(req, "application/json"))
-      return sendProblem(res, req, {ProblemKind::UnsupportedMediaType,
-                                    "POST /v1/plan takes application/json, not '" +
-                                        req.get_header_value("Content-Type") + "'", {}});
-    PlanQuery query;
-    if (auto p = decodePlanRequest(req.body, validator_, config_.max_expansions, query)) return sendProblem(res, req, *p);
-
-    static const FreeSpace free_space;
-    const World* world = &free_space;
-    std::shared_ptr<const LoadedMap> map;  // keeps the map alive for this plan even if evicted meanwhile
-    PlanMapInfo map_info;
-    if (query.map_id) {
-      try {
-        auto lookup = maps_.get(*query.map_id);
-        map = std::move(lookup.map);
-        map_info = {map->id, map->version, lookup.hit ? "hit" : "miss"};
-        world = map->world.get();
-      } catch (const MapNotFound& e) {
-        return sendProblem(res, req, {ProblemKind::NotFound, e.what(), {{"/map/id", "no such map"}}});
-      } catch (const MapUnreadable& e) {
-        return sendProblem(res, req, {ProblemKind::Unprocessable, e.what(), {{"/map/id", "the map cannot be loaded"}}});
-      }
-    }
-
-    PlannerPool::Slot* slot = pool_.acquire();
-    if (slot == nullptr) {
-      metrics_.countRejected();
-      res.set_header("Retry-After", "1");
-      return sendProblem(res, req, {ProblemKind::Overloaded,
-                                    "all " + std::to_string(pool_.planners()) + " planners are busy and " +
-                                        std::to_string(pool_.queueLimit()) + " plans are waiting; retry later", {}});
-    }
-    struct Release {
-      PlannerPool& pool;
-      PlannerPool::Slot* slot;
-      ~Release() { pool.release(slot); }
-    } release{pool_, slot};
-
-    StopCondition stop;
-    stop.max_expansions = query.expansions;
-    const auto start = Clock::now();
-    if (query.deadline_ms)
-      stop.deadline = start + std::chrono::microseconds(static_cast<std::int64_t>(*query.deadline_ms * 1000.0));
-    PlanStatus status;
-    try {
-      status = slot->planner.plan(query.request, *world, query.config, stop, slot->result);
-    } catch (const std::invalid_argument& e) {
-      return sendProblem(res, req, {ProblemKind::Unprocessable, e.what(), {{"/options", e.what()}}});
-    }
-    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    metrics_.observePlan(seconds, static_cast<int>(slot->result.tree.size()), toString(status));
-    if (auto kind = problemFor(status))
-      return sendProblem(res, req, {*kind, slot->result.reason, {{"", slot->result.reason}}});
-    res.status = 200;
-    res.set_content(planResponseJson(slot->result, query.tree, map_info, seconds * 1e3), "application/json");
+    handlePlan(req, res, [](const PlanQuery& query, const World&, const PlanResult& result, const PlanMapInfo& map,
+                            double plan_ms, httplib::Response& out) {
+      out.status = 200;
+      out.set_content(planResponseJson(result, query.tree, map, plan_ms), "application/json");
+    });
   });
   only("/v1/plan", "POST", {"POST"});
+  registerViewerRoutes(s, maps_, [this](const httplib::Request& req, httplib::Response& res,
+                                        const PlanAnswer& answer) { handlePlan(req, res, answer); });
 
   s.Get("/v1/maps", [this](const httplib::Request&, httplib::Response& res) {
     nlohmann::ordered_json list = nlohmann::ordered_json::array();
@@ -529,6 +481,63 @@ void Service::routes() {
   });
   s.Post(map_path, methodNotAllowed("GET, PUT, DELETE"));
   s.Patch(map_path, methodNotAllowed("GET, PUT, DELETE"));
+}
+
+void Service::handlePlan(const httplib::Request& req, httplib::Response& res, const PlanAnswer& answer) {
+  if (!mediaTypeIs(req, "application/json"))
+    return sendProblem(res, req, {ProblemKind::UnsupportedMediaType,
+                                  "POST /v1/plan takes application/json, not '" +
+                                      req.get_header_value("Content-Type") + "'", {}});
+  PlanQuery query;
+  if (auto p = decodePlanRequest(req.body, validator_, config_.max_expansions, query)) return sendProblem(res, req, *p);
+
+  static const FreeSpace free_space;
+  const World* world = &free_space;
+  std::shared_ptr<const LoadedMap> map;  // keeps the map alive for this plan even if evicted meanwhile
+  PlanMapInfo map_info;
+  if (query.map_id) {
+    try {
+      auto lookup = maps_.get(*query.map_id);
+      map = std::move(lookup.map);
+      map_info = {map->id, map->version, lookup.hit ? "hit" : "miss"};
+      world = map->world.get();
+    } catch (const MapNotFound& e) {
+      return sendProblem(res, req, {ProblemKind::NotFound, e.what(), {{"/map/id", "no such map"}}});
+    } catch (const MapUnreadable& e) {
+      return sendProblem(res, req, {ProblemKind::Unprocessable, e.what(), {{"/map/id", "the map cannot be loaded"}}});
+    }
+  }
+
+  PlannerPool::Slot* slot = pool_.acquire();
+  if (slot == nullptr) {
+    metrics_.countRejected();
+    res.set_header("Retry-After", "1");
+    return sendProblem(res, req, {ProblemKind::Overloaded,
+                                  "all " + std::to_string(pool_.planners()) + " planners are busy and " +
+                                      std::to_string(pool_.queueLimit()) + " plans are waiting; retry later", {}});
+  }
+  struct Release {
+    PlannerPool& pool;
+    PlannerPool::Slot* slot;
+    ~Release() { pool.release(slot); }
+  } release{pool_, slot};
+
+  StopCondition stop;
+  stop.max_expansions = query.expansions;
+  const auto start = Clock::now();
+  if (query.deadline_ms)
+    stop.deadline = start + std::chrono::microseconds(static_cast<std::int64_t>(*query.deadline_ms * 1000.0));
+  PlanStatus status;
+  try {
+    status = slot->planner.plan(query.request, *world, query.config, stop, slot->result);
+  } catch (const std::invalid_argument& e) {
+    return sendProblem(res, req, {ProblemKind::Unprocessable, e.what(), {{"/options", e.what()}}});
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  metrics_.observePlan(seconds, static_cast<int>(slot->result.tree.size()), toString(status));
+  if (auto kind = problemFor(status))
+    return sendProblem(res, req, {*kind, slot->result.reason, {{"", slot->result.reason}}});
+  answer(query, *world, slot->result, map_info, seconds * 1e3, res);
 }
 
 }  // namespace followahead::server

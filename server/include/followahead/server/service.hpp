@@ -14,6 +14,7 @@
 #include "followahead/server/plan_api.hpp"
 #include "followahead/server/schema_validator.hpp"
 #include "followahead/server/server_config.hpp"
+#include "followahead/server/viewer_routes.hpp"
 
 namespace httplib {
 class Server;
@@ -75,6 +76,8 @@ class Service {
 
  private:
   void routes();
+  /// POST /v1/plan up to a 200 answer, which `answer` writes (JSON for /v1/plan, PNG for /v1/plan/render).
+  void handlePlan(const httplib::Request& req, httplib::Response& res, const PlanAnswer& answer);
   std::string infoJson() const;
 
   ServerConfig config_;
