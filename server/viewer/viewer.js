@@ -265,7 +265,8 @@
     draw();
   }
 
-  const meanValue = (n) => (n.visits > 0 ? n.value / n.visits : n.value);
+  // The API's node value is already the mean backed-up value w/n (the own value when never visited).
+  const meanValue = (n) => n.value;
   function rampColor(t) {
     t = Math.min(Math.max(t, 0), 1);
     const c = COLORS.low.map((a, k) => Math.round(a + (COLORS.high[k] - a) * t));
@@ -372,14 +373,13 @@
 
     const r = state.response;
     const nodes = r && r.tree && Array.isArray(r.tree.nodes) ? r.tree.nodes : [];
-    let vmin = Infinity, vmax = -Infinity;
-    for (const n of nodes) {
-      if (n.parent === null || n.status !== 'ok') continue;
-      const v = meanValue(n);
-      if (Number.isFinite(v)) { vmin = Math.min(vmin, v); vmax = Math.max(vmax, v); }
-    }
-    if (!(vmin <= vmax)) vmin = vmax = 0;
+    // Shading spans the 5th..95th percentile of the ok values, as the server's PNG does (outliers aside).
+    const values = nodes.filter((n) => n.parent !== null && n.status === 'ok' && Number.isFinite(meanValue(n)))
+      .map(meanValue).sort((x, y) => x - y);
+    const vmin = values.length ? values[Math.floor(values.length * 0.05)] : 0;
+    const vmax = values.length ? values[Math.floor((values.length - 1) * 0.95)] : 0;
     state.valueRange = [vmin, vmax];
+    $('value-range').textContent = values.length ? `edge shading: value ${vmin.toFixed(2)} … ${vmax.toFixed(2)} (p5…p95)` : '';
     const byId = new Map(nodes.map((n) => [n.id, n]));
     const edgeWidth = Math.min(Math.max(state.view.scale * 0.02, 1), 3);
     for (const status of ['ok', 'occluded', 'collision']) {
@@ -453,7 +453,7 @@
     const n = state.response.tree.nodes[i];
     const f = (v) => (typeof v === 'number' ? v.toFixed(3) : String(v));
     tip.textContent = [`node ${n.id}  depth ${n.depth}  ${n.status}`, `visits ${n.visits}`,
-      `value ${f(n.value)}  (mean ${f(meanValue(n))})`, `robot ${f(n.robot.x)}, ${f(n.robot.y)}, θ ${f(n.robot.theta)}`,
+      `value ${f(n.value)} (mean w/n)`, `robot ${f(n.robot.x)}, ${f(n.robot.y)}, θ ${f(n.robot.theta)}`,
       n.human ? `human ${f(n.human.x)}, ${f(n.human.y)}` : ''].filter(Boolean).join('\n');
     tip.style.left = `${p.x + 14}px`;
     tip.style.top = `${p.y + 10}px`;

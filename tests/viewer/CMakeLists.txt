@@ -4,7 +4,7 @@ add_executable(viewer_render_tests plan_render_test.cpp)
 target_link_libraries(viewer_render_tests PRIVATE followahead_io GTest::gtest_main)
 target_compile_definitions(viewer_render_tests PRIVATE FA_SOURCE_DIR="${FA_SOURCE_DIR}"
                                                        FA_BINARY_DIR="${CMAKE_BINARY_DIR}")
-gtest_discover_tests(viewer_render_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(viewer_render_tests TEST_PREFIX "viewer." DISCOVERY_TIMEOUT 60)
 
 if(NOT TARGET fa-server)
   return()
@@ -19,7 +19,7 @@ target_link_libraries(viewer_route_tests PRIVATE followahead_io PkgConfig::VIEWE
 target_compile_definitions(viewer_route_tests PRIVATE FA_SOURCE_DIR="${FA_SOURCE_DIR}"
                                                       FA_BINARY_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(viewer_route_tests fa-server)
-gtest_discover_tests(viewer_route_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(viewer_route_tests TEST_PREFIX "viewer." DISCOVERY_TIMEOUT 60)
 
 # The browser test: needs node, npm (for `npm ci` on first run) and Chromium; skipped when any is missing.
 find_program(FA_NODE node)

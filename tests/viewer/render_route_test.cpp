@@ -13,14 +13,16 @@
 #include <sstream>
 #include <thread>
 
+// Eigen (through the planner headers) before httplib.h: httplib pulls in <resolv.h>, whose `_res` macro breaks
+// Eigen's parameter names.
+#include "followahead/io/plan_render.hpp"
+#include "followahead/io/weights_io.hpp"
+#include "test_weights.hpp"
+
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
-
-#include "followahead/io/plan_render.hpp"
-#include "followahead/io/weights_io.hpp"
-#include "test_weights.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -153,7 +155,9 @@ TEST_F(RenderRoute, MapImageIsTheGridOnePixelPerCell) {
   // map_server's trinary colours only.
   for (int v = 0; v < 256; ++v) {
     cv::Mat eq = img == v;
-    if (cv::countNonZero(eq) > 0) EXPECT_TRUE(v == 0 || v == 205 || v == 254) << "grey level " << v;
+    if (cv::countNonZero(eq) > 0) {
+      EXPECT_TRUE(v == 0 || v == 205 || v == 254) << "grey level " << v;
+    }
   }
 }
 

@@ -151,7 +151,7 @@ void drawLegend(cv::Mat& img, const PlanResult& result, double value_min, double
     std::snprintf(head, sizeof head, "%s: %.60s", toString(result.status), result.reason.c_str());
   }
   char range[96];
-  std::snprintf(range, sizeof range, "mean value %.2f .. %.2f", value_min, value_max);
+  std::snprintf(range, sizeof range, "shading: value %.2f .. %.2f (p5..p95)", value_min, value_max);
 
   int text_w = 0;
   for (const auto* s : {head, range}) {
@@ -320,14 +320,20 @@ cv::Mat renderPlanImage(const OccupancyGrid* grid, const PlanRequest& request, c
   Painter paint{img, tf, line_px};
 
   const auto& nodes = result.tree.nodes();
-  double vmin = std::numeric_limits<double>::infinity(), vmax = -vmin;
+  // Shading spans the 5th..95th percentile of the ok nodes' mean values: a few outliers (deep rollouts that
+  // found -1 everywhere) would otherwise squeeze every other edge into one colour.
+  std::vector<double> values;
+  values.reserve(nodes.size());
   for (std::size_t i = 1; i < nodes.size(); ++i) {
-    if (nodes[i].status != NodeStatus::Ok) continue;
     const double v = meanValue(nodes[i]);
-    if (!std::isfinite(v)) continue;
-    vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+    if (nodes[i].status == NodeStatus::Ok && std::isfinite(v)) values.push_back(v);
   }
-  if (!(vmin <= vmax)) vmin = vmax = 0.0;
+  double vmin = 0.0, vmax = 0.0;
+  if (!values.empty()) {
+    std::sort(values.begin(), values.end());
+    vmin = values[values.size() * 5 / 100];
+    vmax = values[(values.size() - 1) * 95 / 100];
+  }
 
   auto edge = [&](std::size_t i) {
     const Node& n = nodes[i];
