@@ -105,8 +105,9 @@ async function main() {
     const response = await planned;
     const sent = response.request().postDataJSON();
     const answer = await response.json();
-    check(response.status() === 200 && answer.status === 'ok', 'the click planned', `${response.status()} ${answer.status}`);
+    check(response.status() === 200 && answer.status === 'ok', 'the click planned', `${response.status()} ${answer.status || JSON.stringify(answer)} ${JSON.stringify(sent)}`);
     check(sent.map && sent.map.id === mapId && sent.human.history.length === history.length, 'the request names the map and the walk');
+    if (response.status() !== 200 || answer.status !== 'ok') throw new Error('no plan to check further');
     await page.waitForFunction((n) => Number(document.getElementById('canvas').dataset.planCount) >= n, 1);
 
     // Where the click landed in the map frame, computed here from the page's view (centre + scale).
