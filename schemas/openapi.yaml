@@ -78,6 +78,41 @@ paths:
         '415': {$ref: '#/components/responses/Problem'}
         '422': {$ref: '#/components/responses/Problem'}
         '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/plan/render:
+    post:
+      summary: The same plan drawn as a PNG (the paper's Fig. 1, with legend and scale bar), for curl and bug reports
+      description: |
+        Same body, parsing, validation, map cache and errors as POST /v1/plan; the answer is the picture instead
+        of the JSON. A map picture keeps the map's aspect ratio (the grid's own frame, north up when the origin's
+        yaw is 0); a free-space plan gets a white canvas around everything drawn. Tree edges: ok shaded by value,
+        collision red, occluded blue; the predicted person path magenta; the goal a green (0, 200, 0) star.
+      parameters:
+        - {$ref: '#/components/parameters/RequestId'}
+        - {name: max_size, in: query, schema: {type: integer, minimum: 64, maximum: 8192, default: 1400}, description: pixels of the longer side at most}
+        - {name: min_size, in: query, schema: {type: integer, minimum: 16, maximum: 8192, default: 700}, description: pixels of the longer side at least}
+        - {name: legend, in: query, schema: {enum: ['0', '1', 'true', 'false'], default: '1'}}
+        - {name: scale_bar, in: query, schema: {enum: ['0', '1', 'true', 'false'], default: '1'}}
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: 'plan-request.schema.json'}
+      responses:
+        '200':
+          description: the picture (also for status no_goal, then without a goal star)
+          headers:
+            X-Request-ID: {$ref: '#/components/headers/RequestId'}
+            X-Plan-Status: {description: 'ok | no_goal', schema: {type: string}}
+            X-Plan-Ms: {description: planning time, milliseconds, schema: {type: number}}
+          content:
+            image/png: {schema: {type: string, format: binary}}
+        '400': {$ref: '#/components/responses/Problem', description: malformed JSON, schema violation or bad query parameter}
+        '404': {$ref: '#/components/responses/Problem'}
+        '405': {$ref: '#/components/responses/Problem'}
+        '413': {$ref: '#/components/responses/Problem'}
+        '415': {$ref: '#/components/responses/Problem'}
+        '422': {$ref: '#/components/responses/Problem'}
+        '503': {$ref: '#/components/responses/Overloaded'}
   /v1/maps:
     get:
       summary: Every map in the map folder, loaded or not
@@ -131,6 +166,26 @@ paths:
         '204': {description: removed}
         '400': {$ref: '#/components/responses/Problem'}
         '404': {$ref: '#/components/responses/Problem'}
+  /v1/maps/{id}/image:
+    parameters: [{$ref: '#/components/parameters/MapId'}]
+    get:
+      summary: The map's grid as a PNG, one pixel per cell (an OctoMap's 2D collision slice), for the viewer
+      description: 8-bit grey, top row = highest y; free 254, occupied 0, unknown 205 (map_server's trinary values).
+      responses:
+        '200':
+          description: the grid
+          headers:
+            X-Map-Resolution: {description: metres per cell, schema: {type: number}}
+            X-Map-Origin-X: {description: map-frame x of the lower-left corner of cell (0, 0), metres, schema: {type: number}}
+            X-Map-Origin-Y: {description: map-frame y of that corner, metres, schema: {type: number}}
+            X-Map-Origin-Theta: {description: yaw of the grid in the map frame, radians, schema: {type: number}}
+            X-Map-Version: {schema: {type: integer}}
+          content:
+            image/png: {schema: {type: string, format: binary}}
+        '400': {$ref: '#/components/responses/Problem'}
+        '404': {$ref: '#/components/responses/Problem'}
+        '405': {$ref: '#/components/responses/Problem'}
+        '422': {$ref: '#/components/responses/Problem'}
   /v1/info:
     get:
       summary: Version, weights SHA-256 and architecture, planner defaults, limits
@@ -164,3 +219,21 @@ paths:
           description: metrics
           content:
             text/plain: {schema: {type: string}}
+  /:
+    get:
+      summary: Redirects to the debug viewer (/viewer/)
+      responses:
+        '302': {description: 'Location: /viewer/'}
+  /viewer/{file}:
+    parameters:
+      - {name: file, in: path, required: true, schema: {type: string}, description: 'empty (index.html), viewer.js or viewer.css'}
+    get:
+      summary: The debug viewer page (server/viewer/, embedded in the binary)
+      responses:
+        '200':
+          description: the file
+          content:
+            text/html: {schema: {type: string}}
+            text/javascript: {schema: {type: string}}
+            text/css: {schema: {type: string}}
+        '404': {$ref: '#/components/responses/Problem'}
