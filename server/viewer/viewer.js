@@ -44,6 +44,8 @@
     const { w, h } = size();
     return { x: (sx - w / 2) / state.view.scale + state.view.cx, y: state.view.cy - (sy - h / 2) / state.view.scale };
   }
+  // Positions the user makes are kept to the millimetre, so recorded requests read cleanly.
+  const mm = (v) => Math.round(v * 1000) / 1000;
   function eventPoint(ev) {
     const r = canvas.getBoundingClientRect();
     return { x: ev.clientX - r.left, y: ev.clientY - r.top };
@@ -455,9 +457,13 @@
     tip.textContent = [`node ${n.id}  depth ${n.depth}  ${n.status}`, `visits ${n.visits}`,
       `value ${f(n.value)} (mean w/n)`, `robot ${f(n.robot.x)}, ${f(n.robot.y)}, θ ${f(n.robot.theta)}`,
       n.human ? `human ${f(n.human.x)}, ${f(n.human.y)}` : ''].filter(Boolean).join('\n');
-    tip.style.left = `${p.x + 14}px`;
-    tip.style.top = `${p.y + 10}px`;
     tip.hidden = false;
+    // Keep the tooltip inside the canvas: flip to the left of / above the cursor near the far edges.
+    const { w, h } = size();
+    const left = p.x + 14 + tip.offsetWidth > w ? p.x - 14 - tip.offsetWidth : p.x + 14;
+    const top = p.y + 10 + tip.offsetHeight > h ? p.y - 10 - tip.offsetHeight : p.y + 10;
+    tip.style.left = `${Math.max(0, left)}px`;
+    tip.style.top = `${Math.max(0, top)}px`;
     tip.dataset.node = String(n.id);
   }
 
@@ -469,13 +475,13 @@
     const out = [];
     let last = null, t = 0;
     for (const p of points) {
-      if (!last) { out.push({ t: 0, x: p.x, y: p.y }); last = p; continue; }
+      if (!last) { out.push({ t: 0, x: mm(p.x), y: mm(p.y) }); last = p; continue; }
       const d = Math.hypot(p.x - last.x, p.y - last.y);
-      if (d >= WALK_SPACING) { t += d / WALK_SPEED; out.push({ t: +t.toFixed(3), x: p.x, y: p.y }); last = p; }
+      if (d >= WALK_SPACING) { t += d / WALK_SPEED; out.push({ t: mm(t), x: mm(p.x), y: mm(p.y) }); last = p; }
     }
     for (let i = 0; i < out.length; i++) {
       const a = out[Math.max(i - 1, 0)], b = out[Math.min(i + 1, out.length - 1)];
-      if (a !== b) out[i].theta = Math.atan2(b.y - a.y, b.x - a.x);
+      if (a !== b) out[i].theta = mm(Math.atan2(b.y - a.y, b.x - a.x));
     }
     return out;
   }
@@ -490,7 +496,7 @@
     } else if (tool() === 'robot') {
       const walk = state.history;
       const theta = walk.length >= 2 && walk[walk.length - 1].theta !== undefined ? walk[walk.length - 1].theta : 0;
-      state.robot = { x: w.x, y: w.y, theta };
+      state.robot = { x: mm(w.x), y: mm(w.y), theta: mm(theta) };
       state.drag = { kind: 'robot', start: p };
     } else {
       state.drag = { kind: 'person', points: [w] };
@@ -509,7 +515,7 @@
       d.last = p;
     } else if (d.kind === 'robot') {
       if (Math.hypot(p.x - d.start.x, p.y - d.start.y) > 6) {
-        state.robot.theta = Math.atan2(-(p.y - d.start.y), p.x - d.start.x);
+        state.robot.theta = mm(Math.atan2(-(p.y - d.start.y), p.x - d.start.x));
       }
     } else {
       d.points.push(w);
@@ -530,6 +536,7 @@
     draw();
     if (d.kind !== 'pan' && $('auto-plan').checked && ready()) plan();
   });
+  canvas.addEventListener('pointerleave', () => { $('tooltip').hidden = true; });
   canvas.addEventListener('wheel', (ev) => {
     ev.preventDefault();
     const p = eventPoint(ev);

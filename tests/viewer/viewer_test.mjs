@@ -82,10 +82,10 @@ async function main() {
       return { x: box.x + s.x, y: box.y + s.y };
     };
     // Zoom in on the scene first (wheel at its centre), so the tree is big enough to hover.
-    const centre = await toPage(-1.5, 1.0);
+    const centre = await toPage(-0.8, 1.0);
     const scaleBefore = await page.evaluate(() => window.__viewer.state.view.scale);
     await page.mouse.move(centre.x, centre.y);
-    for (let i = 0; i < 4; i++) { await page.mouse.wheel(0, -300); await sleep(30); }
+    for (let i = 0; i < 3; i++) { await page.mouse.wheel(0, -300); await sleep(30); }
     const scaleAfter = await page.evaluate(() => window.__viewer.state.view.scale);
     check(scaleAfter > scaleBefore * 2, 'the wheel zooms in', `${scaleBefore.toFixed(1)} -> ${scaleAfter.toFixed(1)} px/m`);
 
@@ -140,6 +140,9 @@ async function main() {
     check(/visits \d+/.test(tip) && /value -?\d/.test(tip) && /(ok|collision|occluded)/.test(tip), 'hovering a node shows visits, value, status', tip.replace(/\n/g, ' | '));
     await page.screenshot({ path: path.join(args.out, 'viewer_plan.png') });
 
+    check(problems.length === 0, 'no console errors while loading and planning', problems.join(' ; '));
+    const before = problems.length;
+
     // ---- an API error is displayed: expansions above the server's cap ----
     await page.fill('#opt-expansions', '100000000');
     const failed = page.waitForResponse((r) => r.url().endsWith('/v1/plan') && r.request().method() === 'POST');
@@ -173,7 +176,17 @@ async function main() {
     await page.waitForFunction(() => document.getElementById('error').hidden);
     check(await page.locator('#opt-expansions').inputValue() === '150', 'the recorded options are adopted');
 
-    check(problems.length === 0, 'no console errors', problems.join(' ; '));
+    // Chromium logs every 4xx fetch as "Failed to load resource"; those two are the errors provoked above.
+    const expectedStatuses = [bad.status(), mal.status()];
+    const unexpected = problems.slice(before).filter((p) => {
+      const m = /Failed to load resource: the server responded with a status of (\d+)/.exec(p);
+      if (!m) return true;
+      const i = expectedStatuses.indexOf(Number(m[1]));
+      if (i < 0) return true;
+      expectedStatuses.splice(i, 1);
+      return false;
+    });
+    check(unexpected.length === 0, 'no console errors but the two provoked 4xx answers', unexpected.join(' ; '));
   } finally {
     await context.close();
     fs.rmSync(profile, { recursive: true, force: true });
