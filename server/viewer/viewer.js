@@ -100,7 +100,7 @@
     state.map = null;
     state.response = null;
     $('map-info').textContent = '';
-    if (!id) { fitView(); draw(); return; }
+    if (!id) { fitView(); draw(); if (ready()) plan(); return; }
     const res = await fetch(`/v1/maps/${encodeURIComponent(id)}/image`);
     if (!res.ok) { showError(await problemFrom(res)); draw(); return; }
     const num = (name, dflt) => { const v = parseFloat(res.headers.get(name)); return Number.isFinite(v) ? v : dflt; };
@@ -152,6 +152,9 @@
     } catch (e) {
       showError({ status: 0, title: 'request failed', detail: String(e), errors: [] });
     } finally {
+      // A new answer (or none) invalidates the hovered node.
+      state.hover = -1;
+      $('tooltip').hidden = true;
       state.pending--;
       $('plan').disabled = false;
       draw();

@@ -140,6 +140,24 @@ async function main() {
     check(/visits \d+/.test(tip) && /value -?\d/.test(tip) && /(ok|collision|occluded)/.test(tip), 'hovering a node shows visits, value, status', tip.replace(/\n/g, ' | '));
     await page.screenshot({ path: path.join(args.out, 'viewer_plan.png') });
 
+    // ---- free space: the same walk and robot on the white canvas ----
+    const freePlanned = page.waitForResponse((r) => r.url().endsWith('/v1/plan') && r.request().method() === 'POST');
+    await page.selectOption('#map', '');
+    const free = await freePlanned;
+    const freeSent = free.request().postDataJSON();
+    const freeAnswer = await free.json();
+    check(free.status() === 200 && freeAnswer.status === 'ok' && freeSent.map === undefined, 'free space plans without a map');
+    await page.waitForFunction((n) => Number(document.getElementById('canvas').dataset.planCount) >= n, 2);
+    const freeView = await page.evaluate(() => ({ ...window.__viewer.state.view, w: canvas.clientWidth, h: canvas.clientHeight }));
+    const freeGoal = { x: (freeAnswer.goal.x - freeView.cx) * freeView.scale + freeView.w / 2,
+                       y: freeView.h / 2 - (freeAnswer.goal.y - freeView.cy) * freeView.scale };
+    const freeDrawn = await page.$eval('#canvas', (c) => ({ x: Number(c.dataset.goalX), y: Number(c.dataset.goalY) }));
+    check(Math.hypot(freeDrawn.x - freeGoal.x, freeDrawn.y - freeGoal.y) < 0.5, 'free space: the goal marker is at the API goal');
+    await page.screenshot({ path: path.join(args.out, 'viewer_free_space.png') });
+    const back = page.waitForResponse((r) => r.url().endsWith('/v1/plan') && r.request().method() === 'POST');
+    await page.selectOption('#map', mapId);
+    check((await back).status() === 200, 'switching back to the map plans again');
+
     check(problems.length === 0, 'no console errors while loading and planning', problems.join(' ; '));
     const before = problems.length;
 
@@ -176,17 +194,13 @@ async function main() {
     await page.waitForFunction(() => document.getElementById('error').hidden);
     check(await page.locator('#opt-expansions').inputValue() === '150', 'the recorded options are adopted');
 
-    // Chromium logs every 4xx fetch as "Failed to load resource"; those two are the errors provoked above.
-    const expectedStatuses = [bad.status(), mal.status()];
+    // Chromium logs every 4xx fetch as "Failed to load resource"; only the statuses provoked above may appear.
+    const provoked = [bad.status(), mal.status()];
     const unexpected = problems.slice(before).filter((p) => {
       const m = /Failed to load resource: the server responded with a status of (\d+)/.exec(p);
-      if (!m) return true;
-      const i = expectedStatuses.indexOf(Number(m[1]));
-      if (i < 0) return true;
-      expectedStatuses.splice(i, 1);
-      return false;
+      return !m || !provoked.includes(Number(m[1]));
     });
-    check(unexpected.length === 0, 'no console errors but the two provoked 4xx answers', unexpected.join(' ; '));
+    check(unexpected.length === 0, 'no console errors but the provoked 4xx answers', unexpected.join(' ; '));
   } finally {
     await context.close();
     fs.rmSync(profile, { recursive: true, force: true });
