@@ -88,8 +88,8 @@ paths:
         collision red, occluded blue; the predicted person path magenta; the goal a green (0, 200, 0) star.
       parameters:
         - {$ref: '#/components/parameters/RequestId'}
-        - {name: max_size, in: query, schema: {type: integer, minimum: 64, maximum: 8192, default: 1400}, description: pixels of the longer side at most}
-        - {name: min_size, in: query, schema: {type: integer, minimum: 16, maximum: 8192, default: 700}, description: pixels of the longer side at least}
+        - {name: max_size, in: query, schema: {type: integer, minimum: 64, maximum: 4096, default: 1400}, description: pixels of the longer side at most}
+        - {name: min_size, in: query, schema: {type: integer, minimum: 16, maximum: 4096, default: 700}, description: pixels of the longer side at least}
         - {name: legend, in: query, schema: {enum: ['0', '1', 'true', 'false'], default: '1'}}
         - {name: scale_bar, in: query, schema: {enum: ['0', '1', 'true', 'false'], default: '1'}}
       requestBody:

@@ -133,8 +133,8 @@ void registerViewerRoutes(httplib::Server& http, MapCache& maps, PlanPipeline pl
   http.Post("/v1/plan/render", [plan](const httplib::Request& req, httplib::Response& res) {
     io::RenderOptions options;
     Problem bad{ProblemKind::BadParameter, "", {}};
-    intParam(req, "max_size", 64, 8192, options.max_size, bad);
-    intParam(req, "min_size", 16, 8192, options.min_size, bad);
+    intParam(req, "max_size", 64, 4096, options.max_size, bad);
+    intParam(req, "min_size", 16, 4096, options.min_size, bad);
     options.min_size = std::min(options.min_size, options.max_size);
     boolParam(req, "legend", options.legend, bad);
     boolParam(req, "scale_bar", options.scale_bar, bad);

@@ -233,10 +233,12 @@ TEST_F(RenderRoute, BadRequestsGetTheSameProblemsAsPlan) {
   auto text = client_->Post("/v1/plan/render", planBody("").dump(), "text/plain");
   ASSERT_TRUE(text);
   EXPECT_EQ(text->status, 415);
-  auto bad_param = client_->Post("/v1/plan/render?max_size=huge", planBody("").dump(), "application/json");
-  ASSERT_TRUE(bad_param);
-  EXPECT_EQ(bad_param->status, 400);
-  EXPECT_EQ(bad_param->get_header_value("Content-Type"), "application/problem+json");
+  for (const char* query : {"max_size=huge", "max_size=100000", "legend=maybe"}) {
+    auto bad_param = client_->Post(std::string("/v1/plan/render?") + query, planBody("").dump(), "application/json");
+    ASSERT_TRUE(bad_param);
+    EXPECT_EQ(bad_param->status, 400) << query;
+    EXPECT_EQ(bad_param->get_header_value("Content-Type"), "application/problem+json");
+  }
   auto get = client_->Get("/v1/plan/render");
   ASSERT_TRUE(get);
   EXPECT_EQ(get->status, 405);

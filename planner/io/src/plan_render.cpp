@@ -229,8 +229,8 @@ cv::Point2d PixelTransform::toPixel(double x, double y) const {
 
 void RenderOptions::validate() const {
   if (min_size < 16) throw std::invalid_argument("RenderOptions.min_size must be >= 16");
-  if (max_size < min_size || max_size > 8192) {
-    throw std::invalid_argument("RenderOptions.max_size must be in [min_size, 8192]");
+  if (max_size < min_size || max_size > 4096) {
+    throw std::invalid_argument("RenderOptions.max_size must be in [min_size, 4096]");
   }
   if (!(free_space_margin >= 0.0) || !std::isfinite(free_space_margin)) {
     throw std::invalid_argument("RenderOptions.free_space_margin must be finite and >= 0");

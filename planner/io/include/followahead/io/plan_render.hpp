@@ -35,7 +35,7 @@ struct PixelTransform {
 
 /// How renderPlanImage draws. validate() throws std::invalid_argument naming the field.
 struct RenderOptions {
-  int max_size = 1400;    ///< pixels of the image's longer side at most (big maps are shrunk)
+  int max_size = 1400;    ///< pixels of the image's longer side at most (big maps are shrunk); <= 4096
   int min_size = 700;     ///< pixels of the longer side at least (small maps are enlarged)
   double free_space_margin = 1.0;  ///< metres of white canvas around everything drawn, free space only
   bool legend = true;
