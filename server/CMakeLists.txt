@@ -33,6 +33,7 @@ target_link_libraries(followahead_server PUBLIC followahead_planner followahead_
 target_compile_definitions(followahead_server PRIVATE FA_VERSION="${PROJECT_VERSION}")
 # GCC 12 at -O3 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329).
 target_compile_options(followahead_server PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+include(viewer/viewer.cmake)  # the debug viewer page and its PNG routes
 
 add_executable(fa-server main.cpp)
 target_link_libraries(fa-server PRIVATE followahead_server CLI11::CLI11 spdlog::spdlog)
