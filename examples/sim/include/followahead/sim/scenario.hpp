@@ -1,0 +1,135 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "followahead/pose.hpp"
+#include "followahead/world.hpp"
+
+namespace followahead::sim {
+
+/// Thrown for a scenario file that cannot be used. what() is "<file>: <field>: <problem>", the field written as a
+/// dotted path ("person.path[2].straight"), so the user knows which line to fix.
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(const std::string& file, const std::string& field, const std::string& problem);
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+/// The person's ground-truth motion: poses densely sampled in time (map frame, seconds from the run's start).
+/// Before the first sample the person is extrapolated backwards at its initial velocity (it walked into the
+/// scene), after the last one it stands still. Immutable; thread-safe.
+class PersonTrajectory {
+ public:
+  PersonTrajectory() = default;
+  /// `samples` strictly increasing in t, starting at t = 0, at least two. Throws std::invalid_argument.
+  explicit PersonTrajectory(std::vector<TimedPose> samples);
+
+  /// Pose at time t (linear interpolation of position, heading of the segment's motion, or the sample's heading
+  /// while standing).
+  TimedPose poseAt(double t) const;
+  double duration() const { return samples_.empty() ? 0.0 : samples_.back().t; }
+  const std::vector<TimedPose>& samples() const { return samples_; }
+  double length() const;
+
+ private:
+  std::vector<TimedPose> samples_;
+};
+
+/// One piece of a segment path: walk straight, walk an arc (turn by `turn` at the turn rate), or stand.
+struct PathSegment {
+  enum class Kind { Straight, Turn, Wait } kind = Kind::Straight;
+  double amount = 0.0;     ///< Straight: metres (> 0); Turn: radians, + counter-clockwise; Wait: seconds (> 0)
+  double speed = 0.0;      ///< m/s along the path (> 0; for Wait unused)
+  double turn_rate = 0.0;  ///< rad/s magnitude during a Turn (> 0); the arc radius is speed / turn_rate
+};
+
+/// Integrates segments from `start` at `sample_dt` seconds. Throws std::invalid_argument on a bad segment.
+PersonTrajectory trajectoryFromSegments(const Pose2D& start, const std::vector<PathSegment>& segments,
+                                        double sample_dt = 0.05);
+
+/// Walks the polyline through `waypoints` (x, y in metres), segment i at speeds[i] m/s (one speed for all when
+/// speeds has one entry). Heading: the segment's direction. Throws std::invalid_argument.
+PersonTrajectory trajectoryFromPolyline(const std::vector<Pose2D>& waypoints, const std::vector<double>& speeds,
+                                        double sample_dt = 0.05);
+
+/// A track of the ETH/UCY CSVs (`track_id,t,x,y`), cut to [from, to] seconds of the track's own clock (to < 0:
+/// to the end), moved rigidly so its first sample lies at `place` (x, y) and its initial direction of motion
+/// (first 1.2 s) points along place.theta. Time restarts at 0. Throws std::invalid_argument (unknown id, too
+/// short, unreadable file).
+PersonTrajectory trajectoryFromTrack(const std::filesystem::path& csv, int track_id, double from, double to,
+                                     const Pose2D& place);
+
+/// Summary of one track of a CSV, for choosing tracks to replay (fa-sim tracks).
+struct TrackInfo {
+  int id = 0;
+  double duration = 0.0;    ///< s
+  double length = 0.0;      ///< m
+  double mean_speed = 0.0;  ///< m/s
+  double max_speed = 0.0;   ///< m/s between consecutive samples
+};
+std::vector<TrackInfo> listTracks(const std::filesystem::path& csv);
+
+/// Where a scenario's map comes from. An empty `file` is obstacle-free space (the paper's Table II setting).
+struct MapSpec {
+  std::filesystem::path file;  ///< map_server YAML, absolute after parsing
+  std::string id;              ///< map id used with --server (file stem, or given)
+};
+
+struct RobotSpec {
+  Pose2D start;
+  double radius = 0.3;  ///< m; the body radius used for collisions in the simulator and by the planner
+};
+
+struct ObservationSpec {
+  double window = 3.0;       ///< s of person history sent with each plan (the paper's 3 s)
+  double rate = 10.0;        ///< Hz at which the person is observed
+  double noise_std = 0.0;    ///< m; Gaussian noise on observed x, y (and noise_std rad on theta)
+  bool heading = true;       ///< send the observed heading (theta) with each sample
+};
+
+/// Everything one closed-loop experiment needs: a parsed scenario file.
+struct Scenario {
+  std::string name;         ///< file stem unless given
+  std::string description;
+  std::filesystem::path source;  ///< the scenario file
+  MapSpec map;
+  RobotSpec robot;
+  ObservationSpec observation;
+  PersonTrajectory person;
+  double person_radius = 0.25;  ///< m; the person's path must keep this clearance from obstacles
+  double duration = 0.0;        ///< s simulated (default: the person's path, plus 2 s)
+  double dt = 0.5;              ///< s between plans (the paper's delta t)
+  int expansions = 300;         ///< search budget per plan
+  std::vector<double> arrows_at;  ///< s: times where figures draw pose arrows
+};
+
+/// Directory that `@data/...` paths in scenario files resolve against (the shared data set). The default is the
+/// build's FA_SHARED_DATA_DIR.
+std::filesystem::path defaultDataDir();
+
+/// Parses a scenario file (YAML or JSON; JSON is read as YAML). Relative paths resolve against the file's folder;
+/// `@data/` against `data_dir`. Checks every field and throws ScenarioError naming the first bad one. Does not load
+/// the map; checkAgainstWorld() does the map-dependent checks.
+Scenario loadScenario(const std::filesystem::path& file, const std::filesystem::path& data_dir = defaultDataDir());
+/// Same from text; `file` is used for messages and to resolve relative paths.
+Scenario parseScenario(const std::string& text, const std::filesystem::path& file,
+                       const std::filesystem::path& data_dir = defaultDataDir());
+
+/// Checks that the robot's start is clear at its radius and that the person's path keeps person_radius from
+/// obstacles (sampled every 0.1 s). Throws ScenarioError ("robot.start" / "person.path").
+void checkAgainstWorld(const Scenario& scenario, const World& world);
+
+/// Loads the scenario's world: its map (OccupancyGrid) or FreeSpace. Throws ScenarioError ("map") when the map
+/// cannot be loaded.
+std::shared_ptr<const World> loadWorld(const Scenario& scenario);
+
+}  // namespace followahead::sim

@@ -1,0 +1,130 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "followahead/config.hpp"
+#include "followahead/mcts.hpp"
+#include "followahead/plan.hpp"
+#include "followahead/qnet.hpp"
+#include "followahead/sim/scenario.hpp"
+#include "followahead/sim/unicycle.hpp"
+#include "followahead/world.hpp"
+
+namespace followahead::sim {
+
+/// A named way of choosing the robot's goal. The three paper methods map onto SearchMethod; each added variant
+/// has its own name so that "mcts_drl" always means the paper's method.
+struct MethodSpec {
+  std::string name;                  ///< "drl", "mcts", "mcts_drl", "mcts_drl_ctrv", "stand"
+  SearchMethod search = SearchMethod::MctsDrl;
+  PredictorKind predictor = PredictorKind::Linear;
+  bool stand = false;                ///< the robot never moves (a baseline for tests: no planner call)
+  bool random = false;               ///< results depend on the seed (run over many seeds)
+};
+
+/// Looks a method up by name; returns false for an unknown name.
+bool findMethod(const std::string& name, MethodSpec& out);
+/// All method names, the paper's three first.
+std::vector<std::string> methodNames();
+
+/// Something that answers plans: the library in-process, or a running fa-server.
+class PlanBackend {
+ public:
+  virtual ~PlanBackend() = default;
+  /// Plans with the given settings. `out.status`, `out.goal`, `out.path` and `out.stats` must be filled.
+  virtual void plan(const PlanRequest& request, const SearchConfig& config, int expansions, PlanResult& out) = 0;
+  virtual std::string describe() const = 0;
+};
+
+/// The planner library in this process, planning on `world`. Not thread-safe (one Planner).
+class LocalBackend final : public PlanBackend {
+ public:
+  LocalBackend(std::shared_ptr<const QNet> qnet, std::shared_ptr<const World> world);
+  void plan(const PlanRequest& request, const SearchConfig& config, int expansions, PlanResult& out) override;
+  std::string describe() const override { return "library"; }
+
+ private:
+  Planner planner_;
+  std::shared_ptr<const World> world_;
+};
+
+/// A running fa-server at `url` (http://host:port). The scenario's map is uploaded once with PUT /v1/maps/{id}
+/// (nav_msgs/OccupancyGrid-shaped JSON); `map_id` empty plans in free space. Keep-alive, TCP_NODELAY.
+/// Throws std::runtime_error when the server cannot be reached or answers an error.
+class HttpBackend final : public PlanBackend {
+ public:
+  HttpBackend(const std::string& url, std::string map_id, const World* world_to_upload);
+  ~HttpBackend() override;
+  void plan(const PlanRequest& request, const SearchConfig& config, int expansions, PlanResult& out) override;
+  std::string describe() const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// One planning step of a run, scored at its time (the end of the previous control interval).
+struct StepRecord {
+  double t = 0.0;             ///< s
+  Pose2D robot;               ///< true robot pose
+  Pose2D person;              ///< true person pose
+  double distance = 0.0;      ///< m
+  double alpha_deg = 0.0;     ///< eq. 1's alpha, [0, 180]
+  double alpha_signed_deg = 0.0;  ///< signed: + when the robot is to the person's left
+  double reward = 0.0;        ///< eq. 1
+  bool occluded = false;      ///< no line of sight from robot to person (World::lineOfSight)
+  bool in_collision = false;  ///< the robot touched an obstacle during the interval that ended here
+  bool has_goal = false;      ///< the plan made at this step returned a goal
+  Pose2D goal;
+  double plan_ms = 0.0;       ///< wall-clock of the plan call (0 for "stand")
+  int expansions = 0;
+  int nodes = 0;
+};
+
+/// The figures of one run (see the list). Means and shares are over the scored steps (t > 0).
+struct RunMetrics {
+  int steps = 0;
+  double reward_sum = 0.0;
+  double distance_mean = 0.0, distance_std = 0.0;
+  double alpha_mean = 0.0, alpha_std = 0.0;                 ///< unsigned, degrees
+  double alpha_signed_mean = 0.0, alpha_signed_std = 0.0;   ///< signed, degrees (the paper's Table II)
+  double share_in_band = 0.0;      ///< distance in [1, 2] m
+  int collisions = 0;              ///< contact events: free -> touching an obstacle (20 Hz)
+  double collision_time = 0.0;     ///< s spent touching
+  double share_occluded = 0.0;
+  int no_goal = 0;                 ///< plans without a goal
+  double plan_ms_mean = 0.0, plan_ms_p50 = 0.0, plan_ms_p95 = 0.0, plan_ms_max = 0.0;
+};
+
+struct RunResult {
+  std::string scenario;
+  std::string method;
+  std::uint64_t seed = 0;
+  std::string backend;
+  std::vector<StepRecord> steps;      ///< index 0 is t = 0 (not scored)
+  std::vector<TimedPose> robot_trace; ///< every control tick (20 Hz), for figures
+  RunMetrics metrics;
+};
+
+struct SimOptions {
+  UnicycleLimits limits;
+  std::uint64_t seed = 0;  ///< seeds the observation noise and the MCTS rollouts
+};
+
+/// Runs one closed loop: every scenario.dt the backend plans from the true robot pose and the observed person
+/// history (scenario.observation); between plans the robot pursues the returned path at limits.rate; it cannot
+/// enter obstacles (a blocked move is a contact, counted). Scoring uses the true poses.
+/// `world` is the simulator's ground truth (collisions, occlusion); the backend plans on its own copy.
+RunResult simulate(const Scenario& scenario, const World& world, PlanBackend* backend, const MethodSpec& method,
+                   const SimOptions& options);
+
+/// Metrics of a list of steps (index 0 skipped) plus the collision figures.
+RunMetrics computeMetrics(const std::vector<StepRecord>& steps, int collisions, double collision_time);
+
+/// Signed alpha in degrees: the angle from the person's heading to the person-to-robot vector, (-180, 180].
+double signedAheadAngleDeg(const Pose2D& robot, const Pose2D& person);
+
+}  // namespace followahead::sim

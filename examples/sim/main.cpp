@@ -1,0 +1,172 @@
+// fa-sim: the closed-loop follow-ahead simulator (see examples/sim/README.md).
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "followahead/io/weights_io.hpp"
+#include "followahead/sim/figure.hpp"
+#include "followahead/sim/report.hpp"
+#include "followahead/sim/scenario.hpp"
+#include "followahead/sim/simulator.hpp"
+#include "followahead/sim/synthetic_maps.hpp"
+
+namespace fs = std::filesystem;
+using namespace followahead;
+using namespace followahead::sim;
+
+namespace {
+
+std::shared_ptr<const QNet> loadQNet(const fs::path& file, bool required) {
+  if (!fs::exists(file)) {
+    if (required) throw std::runtime_error("weights file " + file.string() + " not found (--weights FILE)");
+    return nullptr;
+  }
+  return std::make_shared<const QNet>(io::readWeightsFile(file));
+}
+
+BackendFactory makeFactory(const std::string& server, std::shared_ptr<const QNet> qnet) {
+  return [server, qnet](const Scenario& sc, std::shared_ptr<const World> world) -> std::unique_ptr<PlanBackend> {
+    if (!server.empty()) return std::make_unique<HttpBackend>(server, sc.map.id, world.get());
+    return std::make_unique<LocalBackend>(qnet, world);
+  };
+}
+
+void printMetrics(const RunResult& r) {
+  const RunMetrics& m = r.metrics;
+  std::printf("%-28s %-14s seed %-3llu reward %7.2f  d %.2f±%.2f m  |alpha| %5.1f±%5.1f deg  in[1,2] %.2f  "
+              "contacts %d  occluded %.2f  no_goal %d  plan %.2f ms (p95 %.2f)\n",
+              r.scenario.c_str(), r.method.c_str(), static_cast<unsigned long long>(r.seed), m.reward_sum,
+              m.distance_mean, m.distance_std, m.alpha_mean, m.alpha_std, m.share_in_band, m.collisions,
+              m.share_occluded, m.no_goal, m.plan_ms_mean, m.plan_ms_p95);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fa-sim: closed-loop follow-ahead simulator and the paper-reproduction report"};
+  app.require_subcommand(1);
+  const fs::path source_dir(FA_SOURCE_DIR);
+  std::string weights = (source_dir / "models/qnet-default.json").string();
+  std::string server;
+  app.add_option("--weights", weights, "Q-net weights JSON")->capture_default_str();
+  app.add_option("--server", server, "plan through a running fa-server at this URL (http://127.0.0.1:8080)");
+
+  auto* run = app.add_subcommand("run", "run one scenario with one method");
+  std::vector<std::string> scenario_files;
+  std::string method_name = "mcts_drl", png, csv;
+  int seed = 0, seeds = 1;
+  double noise = -1.0;
+  run->add_option("scenario", scenario_files, "scenario file(s) (YAML or JSON)")->required()->check(CLI::ExistingFile);
+  run->add_option("--method", method_name, "drl | mcts | mcts_drl | mcts_drl_ctrv | stand")->capture_default_str();
+  run->add_option("--seed", seed, "first seed")->capture_default_str();
+  run->add_option("--seeds", seeds, "number of seeds (seed, seed+1, ...)")->capture_default_str();
+  run->add_option("--noise", noise, "override observation.noise_std (m)");
+  run->add_option("--png", png, "write the figure of the (last) run");
+  run->add_option("--csv", csv, "write the steps of the (last) run");
+
+  auto* report = app.add_subcommand("report", "run the suite and write REPORT.md, runs.csv and the figures");
+  std::string scenarios_dir = (source_dir / "examples/scenarios").string();
+  std::string out_dir = (source_dir / "examples/results").string();
+  std::string weights_note;
+  int report_seeds = 20;
+  report->add_option("--scenarios", scenarios_dir, "folder with suite.yaml")->capture_default_str();
+  report->add_option("--out", out_dir, "output folder")->capture_default_str();
+  report->add_option("--seeds", report_seeds, "seeds of the random methods")->capture_default_str();
+  report->add_option("--weights-note", weights_note, "a note on the weights put into the report");
+
+  auto* maps = app.add_subcommand("make-maps", "write the synthetic maps of the suite (map_server YAML + PGM)");
+  std::string maps_dir = (source_dir / "examples/scenarios/maps").string();
+  maps->add_option("dir", maps_dir, "output folder")->capture_default_str();
+
+  auto* check = app.add_subcommand("check", "parse scenario files and check them against their maps");
+  std::vector<std::string> check_files;
+  check->add_option("scenario", check_files, "scenario file(s)")->required();
+
+  auto* tracks = app.add_subcommand("tracks", "list the tracks of an ETH/UCY CSV (to pick one to replay)");
+  std::string track_csv;
+  double min_duration = 20.0, max_speed = 0.7;
+  tracks->add_option("csv", track_csv, "track CSV (track_id,t,x,y)")->required()->check(CLI::ExistingFile);
+  tracks->add_option("--min-duration", min_duration, "s")->capture_default_str();
+  tracks->add_option("--max-mean-speed", max_speed, "m/s")->capture_default_str();
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*maps) {
+      for (const fs::path& p : writeSuiteMaps(maps_dir)) std::cout << "wrote " << p.string() << "\n";
+      return 0;
+    }
+    if (*check) {
+      int bad = 0;
+      for (const std::string& f : check_files) {
+        try {
+          const Scenario sc = loadScenario(f);
+          checkAgainstWorld(sc, *loadWorld(sc));
+          std::cout << "ok " << f << " (" << sc.duration << " s, person path " << sc.person.length() << " m)\n";
+        } catch (const ScenarioError& e) {
+          std::cerr << e.what() << "\n";
+          ++bad;
+        }
+      }
+      return bad ? 2 : 0;
+    }
+    if (*tracks) {
+      std::printf("%6s %9s %9s %9s %9s\n", "id", "dur_s", "len_m", "mean_m/s", "max_m/s");
+      for (const TrackInfo& t : listTracks(track_csv))
+        if (t.duration >= min_duration && t.mean_speed <= max_speed)
+          std::printf("%6d %9.1f %9.1f %9.2f %9.2f\n", t.id, t.duration, t.length, t.mean_speed, t.max_speed);
+      return 0;
+    }
+    if (*report) {
+      auto qnet = loadQNet(weights, false);
+      if (!qnet) {
+        std::cerr << "fa-sim: no weights at " << weights << ": the report needs them (drl, mcts_drl)\n";
+        return 2;
+      }
+      ReportOptions ro;
+      ro.scenarios_dir = scenarios_dir;
+      ro.out_dir = out_dir;
+      ro.weights_file = weights;
+      ro.seeds = report_seeds;
+      ro.weights_note = weights_note;
+      const int failed = generateReport(ro, makeFactory(server, qnet), qnet);
+      std::cout << "wrote " << (fs::path(out_dir) / "REPORT.md").string() << " (" << failed << " check(s) failed)\n";
+      return 0;
+    }
+    if (*run) {
+      MethodSpec method;
+      if (!findMethod(method_name, method)) {
+        std::cerr << "fa-sim: unknown method '" << method_name << "'\n";
+        return 2;
+      }
+      auto qnet = loadQNet(weights, method.search != SearchMethod::Mcts && !method.stand && server.empty());
+      for (const std::string& f : scenario_files) {
+        Scenario sc = loadScenario(f);
+        if (noise >= 0) sc.observation.noise_std = noise;
+        auto world = loadWorld(sc);
+        checkAgainstWorld(sc, *world);
+        auto backend = method.stand ? nullptr : makeFactory(server, qnet)(sc, world);
+        RunResult last;
+        for (int s = seed; s < seed + seeds; ++s) {
+          SimOptions so;
+          so.seed = static_cast<std::uint64_t>(s);
+          last = simulate(sc, *world, backend.get(), method, so);
+          printMetrics(last);
+        }
+        if (!csv.empty()) writeStepsCsv(last, csv);
+        if (!png.empty()) {
+          FigureOptions fo;
+          fo.arrows_at = sc.arrows_at;
+          fo.title = sc.name + "  [" + method.name + "]";
+          writePng(drawRun(last, *world, fo), png);
+        }
+      }
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "fa-sim: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

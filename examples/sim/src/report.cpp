@@ -1,0 +1,373 @@
+#include "followahead/sim/report.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "followahead/io/weights_io.hpp"
+#include "followahead/sim/figure.hpp"
+
+namespace followahead::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+void writeStepsCsv(const RunResult& run, const fs::path& path) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  std::ofstream out(path);
+  out << "t,robot_x,robot_y,robot_theta,person_x,person_y,person_theta,distance,alpha_deg,alpha_signed_deg,reward,"
+         "occluded,collision,has_goal,goal_x,goal_y,goal_theta,plan_ms,expansions,nodes\n";
+  char buf[512];
+  for (const StepRecord& s : run.steps) {
+    std::snprintf(buf, sizeof buf, "%.2f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%.2f,%.4f,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%d,%d\n",
+                  s.t, s.robot.x, s.robot.y, s.robot.theta, s.person.x, s.person.y, s.person.theta, s.distance,
+                  s.alpha_deg, s.alpha_signed_deg, s.reward, s.occluded, s.in_collision, s.has_goal, s.goal.x, s.goal.y,
+                  s.goal.theta, s.plan_ms, s.expansions, s.nodes);
+    out << buf;
+  }
+}
+
+std::string metricsCsvHeader() {
+  return "scenario,method,seed,backend,steps,reward_sum,distance_mean,distance_std,alpha_mean,alpha_std,"
+         "alpha_signed_mean,alpha_signed_std,share_in_band,collisions,collision_time_s,share_occluded,no_goal,"
+         "plan_ms_mean,plan_ms_p50,plan_ms_p95,plan_ms_max";
+}
+
+std::string metricsCsvRow(const RunResult& r) {
+  const RunMetrics& m = r.metrics;
+  char buf[768];
+  std::snprintf(buf, sizeof buf, "%s,%s,%llu,%s,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.4f,%d,%.2f,%.4f,%d,%.3f,%.3f,%.3f,%.3f",
+                r.scenario.c_str(), r.method.c_str(), static_cast<unsigned long long>(r.seed), r.backend.c_str(), m.steps,
+                m.reward_sum, m.distance_mean, m.distance_std, m.alpha_mean, m.alpha_std, m.alpha_signed_mean,
+                m.alpha_signed_std, m.share_in_band, m.collisions, m.collision_time, m.share_occluded, m.no_goal,
+                m.plan_ms_mean, m.plan_ms_p50, m.plan_ms_p95, m.plan_ms_max);
+  return buf;
+}
+
+namespace {
+
+struct RunEntry {
+  std::string scenario_file;
+  std::string label;
+  std::map<std::string, std::string> paper;  ///< method -> the paper's figure, as printed
+  std::string pair;                          ///< figure drawn beside this entry's (same method), e.g. without obstacle
+};
+
+struct Group {
+  std::string id, title, table, text, paper_figure;
+  std::vector<std::string> methods;
+  std::vector<std::string> figure_methods;
+  std::vector<RunEntry> runs;
+};
+
+/// Results of one (scenario, method): one run per seed.
+struct Cell {
+  std::vector<RunResult> runs;
+  double mean(double RunMetrics::*f) const {
+    double s = 0;
+    for (const RunResult& r : runs) s += r.metrics.*f;
+    return runs.empty() ? 0.0 : s / static_cast<double>(runs.size());
+  }
+  double stdev(double RunMetrics::*f) const {
+    const double m = mean(f);
+    double s = 0;
+    for (const RunResult& r : runs) s += (r.metrics.*f - m) * (r.metrics.*f - m);
+    return runs.empty() ? 0.0 : std::sqrt(s / static_cast<double>(runs.size()));
+  }
+  int collisions() const {
+    int c = 0;
+    for (const RunResult& r : runs) c += r.metrics.collisions;
+    return c;
+  }
+  int runsWithCollision() const {
+    int c = 0;
+    for (const RunResult& r : runs) c += r.metrics.collisions > 0;
+    return c;
+  }
+  /// The run whose reward is the median (for figures of random methods).
+  const RunResult& median() const {
+    std::vector<std::size_t> idx(runs.size());
+    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+      return runs[a].metrics.reward_sum < runs[b].metrics.reward_sum;
+    });
+    return runs[idx[idx.size() / 2]];
+  }
+};
+
+std::vector<std::string> strings(const YAML::Node& n) {
+  std::vector<std::string> out;
+  if (n && n.IsSequence())
+    for (const auto& v : n) out.push_back(v.as<std::string>());
+  return out;
+}
+
+std::vector<Group> readSuite(const fs::path& file) {
+  YAML::Node root = YAML::LoadFile(file.string());
+  std::vector<Group> groups;
+  for (const auto& g : root["groups"]) {
+    Group gr;
+    gr.id = g["id"].as<std::string>();
+    gr.title = g["title"].as<std::string>();
+    gr.table = g["table"].as<std::string>("runs");
+    gr.text = g["text"].as<std::string>("");
+    gr.paper_figure = g["paper_figure"].as<std::string>("");
+    gr.methods = strings(g["methods"]);
+    gr.figure_methods = strings(g["figure_methods"]);
+    if (gr.figure_methods.empty()) gr.figure_methods = gr.methods;
+    for (const auto& r : g["runs"]) {
+      RunEntry e;
+      e.scenario_file = r["scenario"].as<std::string>();
+      e.label = r["label"].as<std::string>(e.scenario_file);
+      e.pair = r["pair"].as<std::string>("");
+      if (r["paper"])
+        for (const auto& kv : r["paper"]) e.paper[kv.first.as<std::string>()] = kv.second.as<std::string>();
+      gr.runs.push_back(e);
+    }
+    groups.push_back(gr);
+  }
+  return groups;
+}
+
+std::string pm(const Cell& c, double RunMetrics::*f, const char* format) {
+  if (c.runs.size() <= 1) return fmt(format, c.mean(f));
+  return fmt(format, c.mean(f)) + " ± " + fmt(format, c.stdev(f));
+}
+
+std::string pmWithin(const RunResult& r, double mean, double sd, const char* format) {
+  (void)r;
+  return fmt(format, mean) + " ± " + fmt(format, sd);
+}
+
+}  // namespace
+
+int generateReport(const ReportOptions& opt, const BackendFactory& factory, std::shared_ptr<const QNet> qnet) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const std::vector<Group> groups = readSuite(opt.scenarios_dir / "suite.yaml");
+  fs::create_directories(opt.out_dir / "figures");
+  fs::create_directories(opt.out_dir / "steps");
+
+  // Every (scenario file, method) once, even when several groups show it.
+  std::map<std::string, std::map<std::string, Cell>> cells;
+  std::map<std::string, Scenario> scenarios;
+  std::map<std::string, std::shared_ptr<const World>> worlds;
+  std::ofstream runs_csv(opt.out_dir / "runs.csv");
+  runs_csv << metricsCsvHeader() << "\n";
+  for (const Group& g : groups) {
+    for (const RunEntry& e : g.runs) {
+      if (!scenarios.count(e.scenario_file)) {
+        Scenario sc = loadScenario(opt.scenarios_dir / e.scenario_file);
+        auto world = loadWorld(sc);
+        checkAgainstWorld(sc, *world);
+        scenarios[e.scenario_file] = sc;
+        worlds[e.scenario_file] = world;
+      }
+      const Scenario& sc = scenarios[e.scenario_file];
+      auto world = worlds[e.scenario_file];
+      std::unique_ptr<PlanBackend> backend;
+      for (const std::string& mname : g.methods) {
+        if (cells[e.scenario_file].count(mname)) continue;
+        MethodSpec method;
+        if (!findMethod(mname, method)) throw std::runtime_error("suite.yaml: unknown method " + mname);
+        if (!backend && !method.stand) backend = factory(sc, world);
+        Cell& cell = cells[e.scenario_file][mname];
+        const int seeds = method.random ? opt.seeds : 1;
+        for (int s = 0; s < seeds; ++s) {
+          SimOptions so;
+          so.seed = static_cast<std::uint64_t>(s);
+          cell.runs.push_back(simulate(sc, *world, backend.get(), method, so));
+          runs_csv << metricsCsvRow(cell.runs.back()) << "\n";
+        }
+        std::cerr << "  " << sc.name << " / " << mname << ": " << seeds << " run(s), reward "
+                  << fmt("%.2f", cell.mean(&RunMetrics::reward_sum)) << "\n";
+      }
+    }
+  }
+
+  // Figures: per (scenario, method) the (median) run; steps CSV beside it.
+  auto figureOf = [&](const std::string& file, const std::string& method) {
+    const Cell& c = cells.at(file).at(method);
+    const RunResult& r = c.median();
+    FigureOptions fo;
+    fo.arrows_at = scenarios.at(file).arrows_at;
+    fo.title = scenarios.at(file).name + "  [" + method + (c.runs.size() > 1 ? ", median seed " + std::to_string(r.seed) : "") + "]";
+    writeStepsCsv(r, opt.out_dir / "steps" / (scenarios.at(file).name + "__" + method + ".csv"));
+    return drawRun(r, *worlds.at(file), fo);
+  };
+
+  int failed = 0;
+  std::ostringstream md;
+  std::ostringstream checks;
+  md << "# fa-sim report: reproducing Section IV of the paper\n\n"
+     << "Generated by `scripts/report.sh` (fa-sim report). Do not edit by hand: edit `examples/scenarios/` or the "
+        "simulator and regenerate. The paper is \"An MCTS-DRL Based Obstacle and Occlusion Avoidance Methodology in "
+        "Robotic Follow-Ahead Applications\" (Leisiazar, Park, Lim, Chen; IROS 2023); its figures are not in our copy "
+        "of the paper, so each section names the figure it corresponds to and quotes its caption's claim.\n\n";
+  md << "- Weights: `" << opt.weights_file.filename().string() << "`";
+  if (fs::exists(opt.weights_file)) md << ", SHA-256 `" << io::sha256Hex(readText(opt.weights_file)).substr(0, 16) << "…`";
+  md << "\n";
+  if (qnet) {
+    for (const auto& [k, v] : qnet->weights().metadata) md << "  - " << k << ": " << v << "\n";
+  }
+  if (!opt.weights_note.empty()) md << "- **Note on the weights:** " << opt.weights_note << "\n";
+  md << "- Simulator: plan every 0.5 s from the true robot pose and 3 s of observed person poses (10 Hz); the robot "
+        "pursues the returned path at 20 Hz with v in [0.5, 0.65] m/s (or standing within 0.15 m of the goal), "
+        "|omega| <= 2 rad/s; a move into an obstacle (clearance < robot radius 0.3 m) is blocked and counted as a "
+        "contact. Scores use the true poses at each 0.5 s step (eq. 1).\n"
+     << "- Random methods (`mcts`) run over " << opt.seeds << " seeds (mean ± std over seeds); `drl` and `mcts_drl` "
+        "are deterministic. `mcts_drl_ctrv` is our variant (the CTRV predictor in place of the paper's line fit); it "
+        "never replaces `mcts_drl`.\n"
+     << "- Every number below is also in `runs.csv` (one row per run); the figures' runs are in `steps/`.\n\n";
+
+  for (const Group& g : groups) {
+    md << "## " << g.title << "\n\n";
+    if (!g.paper_figure.empty()) md << "*Paper:* " << g.paper_figure << "\n\n";
+    if (!g.text.empty()) md << g.text << "\n\n";
+    if (g.table == "rewards") {
+      md << "| walk | method | paper: sum of rewards | ours: sum of rewards | steps | contacts (runs with any) | occluded | d in [1,2] m |\n"
+         << "|---|---|---|---|---|---|---|---|\n";
+      for (const RunEntry& e : g.runs) {
+        for (const std::string& mname : g.methods) {
+          const Cell& c = cells[e.scenario_file][mname];
+          const auto pit = e.paper.find(mname);
+          md << "| " << e.label << " | " << mname << " | " << (pit == e.paper.end() ? "—" : pit->second) << " | "
+             << pm(c, &RunMetrics::reward_sum, "%.2f") << " | " << c.runs.front().metrics.steps << " | "
+             << c.collisions() << " (" << c.runsWithCollision() << "/" << c.runs.size() << ") | "
+             << pm(c, &RunMetrics::share_occluded, "%.2f") << " | " << pm(c, &RunMetrics::share_in_band, "%.2f") << " |\n";
+        }
+        // The claim of Table I: MCTS-DRL above MCTS (mean) and above DRL.
+        if (cells[e.scenario_file].count("mcts_drl") && cells[e.scenario_file].count("mcts") &&
+            cells[e.scenario_file].count("drl")) {
+          const double ours = cells[e.scenario_file]["mcts_drl"].mean(&RunMetrics::reward_sum);
+          const double m = cells[e.scenario_file]["mcts"].mean(&RunMetrics::reward_sum);
+          const double d = cells[e.scenario_file]["drl"].mean(&RunMetrics::reward_sum);
+          const bool ok = ours > m && ours > d;
+          failed += !ok;
+          checks << "- " << (ok ? "PASS" : "**FAIL**") << ": " << e.label << ": mcts_drl " << fmt("%.2f", ours)
+                 << " vs mcts mean " << fmt("%.2f", m) << " and drl " << fmt("%.2f", d) << " (Table I ordering)\n";
+        }
+      }
+      md << "\n";
+    } else if (g.table == "distance") {
+      md << "| walk | method | paper (Table II, MCTS-DRL) | ours: distance (m) | ours: alpha signed (deg) | ours: |alpha| (deg) | d in [1,2] m | sum of rewards | contacts |\n"
+         << "|---|---|---|---|---|---|---|---|---|\n";
+      for (const RunEntry& e : g.runs) {
+        for (const std::string& mname : g.methods) {
+          const Cell& c = cells[e.scenario_file][mname];
+          const RunMetrics& m0 = c.runs.front().metrics;
+          const auto pit = e.paper.find(mname);
+          std::string dist, alpha_s, alpha_u;
+          if (c.runs.size() == 1) {
+            dist = pmWithin(c.runs.front(), m0.distance_mean, m0.distance_std, "%.2f");
+            alpha_s = pmWithin(c.runs.front(), m0.alpha_signed_mean, m0.alpha_signed_std, "%.1f");
+            alpha_u = pmWithin(c.runs.front(), m0.alpha_mean, m0.alpha_std, "%.1f");
+          } else {
+            dist = pm(c, &RunMetrics::distance_mean, "%.2f") + " (seed means)";
+            alpha_s = pm(c, &RunMetrics::alpha_signed_mean, "%.1f");
+            alpha_u = pm(c, &RunMetrics::alpha_mean, "%.1f");
+          }
+          md << "| " << e.label << " | " << mname << " | " << (pit == e.paper.end() ? "—" : pit->second) << " | "
+             << dist << " | " << alpha_s << " | " << alpha_u << " | " << pm(c, &RunMetrics::share_in_band, "%.2f")
+             << " | " << pm(c, &RunMetrics::reward_sum, "%.2f") << " | " << c.collisions() << " |\n";
+          if (mname == "mcts_drl") {
+            const double dm = c.mean(&RunMetrics::distance_mean);
+            const bool ok = dm >= 1.0 && dm <= 2.0;
+            failed += !ok;
+            checks << "- " << (ok ? "PASS" : "**FAIL**") << ": free space, " << e.label << ": mcts_drl mean distance "
+                   << fmt("%.2f", dm) << " m (must lie in [1, 2] m)\n";
+          }
+        }
+      }
+      md << "\n";
+    } else {
+      md << "| scenario | method | sum of rewards | distance (m) | |alpha| (deg) | d in [1,2] m | contacts | occluded | no goal | plan ms p50 / p95 |\n"
+         << "|---|---|---|---|---|---|---|---|---|---|\n";
+      for (const RunEntry& e : g.runs) {
+        for (const std::string& mname : g.methods) {
+          const Cell& c = cells[e.scenario_file][mname];
+          const RunMetrics& m0 = c.runs.front().metrics;
+          md << "| " << e.label << " | " << mname << " | " << pm(c, &RunMetrics::reward_sum, "%.2f") << " | "
+             << (c.runs.size() == 1 ? pmWithin(c.runs.front(), m0.distance_mean, m0.distance_std, "%.2f")
+                                    : pm(c, &RunMetrics::distance_mean, "%.2f"))
+             << " | "
+             << (c.runs.size() == 1 ? pmWithin(c.runs.front(), m0.alpha_mean, m0.alpha_std, "%.1f")
+                                    : pm(c, &RunMetrics::alpha_mean, "%.1f"))
+             << " | " << pm(c, &RunMetrics::share_in_band, "%.2f") << " | " << c.collisions() << " | "
+             << pm(c, &RunMetrics::share_occluded, "%.2f") << " | " << m0.no_goal << " | "
+             << fmt("%.2f", c.mean(&RunMetrics::plan_ms_p50)) << " / " << fmt("%.2f", c.mean(&RunMetrics::plan_ms_p95))
+             << " |\n";
+        }
+      }
+      md << "\n";
+    }
+    // Figures of this group.
+    std::vector<std::string> drawn;
+    for (const RunEntry& e : g.runs) {
+      if (std::find(drawn.begin(), drawn.end(), e.scenario_file) != drawn.end()) continue;
+      std::vector<cv::Mat> panels;
+      std::string name = g.id + "__" + scenarios.at(e.scenario_file).name;
+      if (!e.pair.empty()) {
+        // "Without" beside "with", the layout of the paper's Figs. 5-7.
+        for (const std::string& mname : g.figure_methods) {
+          panels.push_back(figureOf(e.pair, mname));
+          panels.push_back(figureOf(e.scenario_file, mname));
+        }
+        drawn.push_back(e.pair);
+      } else {
+        for (const std::string& mname : g.figure_methods) panels.push_back(figureOf(e.scenario_file, mname));
+      }
+      drawn.push_back(e.scenario_file);
+      const fs::path png = opt.out_dir / "figures" / (name + ".png");
+      writePng(sideBySide(panels), png);
+      md << "![" << e.label << "](figures/" << png.filename().string() << ")\n\n";
+    }
+  }
+
+  // Collision-free claim: mcts_drl never touches an obstacle, in any scenario.
+  for (const auto& [file, by_method] : cells) {
+    auto it = by_method.find("mcts_drl");
+    if (it == by_method.end()) continue;
+    const int c = it->second.collisions();
+    failed += c > 0;
+    checks << "- " << (c == 0 ? "PASS" : "**FAIL**") << ": " << scenarios.at(file).name << ": mcts_drl contacts = " << c << "\n";
+  }
+
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  std::ostringstream head;
+  head << "## What it must show (checked automatically at each regeneration)\n\n" << checks.str()
+       << "\n" << failed << " check(s) failed. Generation took " << fmt("%.0f", secs) << " s.\n\n";
+  const fs::path notes = opt.out_dir / "analysis.md";
+  std::ofstream out(opt.out_dir / "REPORT.md");
+  std::string body = md.str();
+  // The checks go right after the header (before the first section).
+  const std::size_t first = body.find("\n## ");
+  out << body.substr(0, first + 1) << head.str();
+  if (fs::exists(notes)) out << readText(notes) << "\n";
+  out << body.substr(first + 1);
+  return failed;
+}
+
+}  // namespace followahead::sim
