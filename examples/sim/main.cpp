@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "followahead/io/map_io.hpp"
 #include "followahead/io/weights_io.hpp"
 #include "followahead/sim/figure.hpp"
 #include "followahead/sim/report.hpp"
@@ -74,6 +75,8 @@ int main(int argc, char** argv) {
   report->add_option("--scenarios", scenarios_dir, "folder with suite.yaml")->capture_default_str();
   report->add_option("--out", out_dir, "output folder")->capture_default_str();
   report->add_option("--seeds", report_seeds, "seeds of the random methods")->capture_default_str();
+  int jobs = 2;
+  report->add_option("--jobs", jobs, "threads for the seeds of random methods")->capture_default_str();
   report->add_option("--weights-note", weights_note, "a note on the weights put into the report");
 
   auto* maps = app.add_subcommand("make-maps", "write the synthetic maps of the suite (map_server YAML + PGM)");
@@ -83,6 +86,11 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "parse scenario files and check them against their maps");
   std::vector<std::string> check_files;
   check->add_option("scenario", check_files, "scenario file(s)")->required();
+
+  auto* show = app.add_subcommand("show-map", "draw a map_server map with a metre grid (to pick waypoints)");
+  std::string show_map, show_png;
+  show->add_option("map", show_map, "map_server YAML")->required()->check(CLI::ExistingFile);
+  show->add_option("png", show_png, "output PNG")->required();
 
   auto* tracks = app.add_subcommand("tracks", "list the tracks of an ETH/UCY CSV (to pick one to replay)");
   std::string track_csv;
@@ -111,6 +119,10 @@ int main(int argc, char** argv) {
       }
       return bad ? 2 : 0;
     }
+    if (*show) {
+      writePng(drawMap(io::loadMapServerMap(show_map), 20.0), show_png);
+      return 0;
+    }
     if (*tracks) {
       std::printf("%6s %9s %9s %9s %9s\n", "id", "dur_s", "len_m", "mean_m/s", "max_m/s");
       for (const TrackInfo& t : listTracks(track_csv))
@@ -130,6 +142,7 @@ int main(int argc, char** argv) {
       ro.weights_file = weights;
       ro.seeds = report_seeds;
       ro.weights_note = weights_note;
+      ro.jobs = jobs;
       const int failed = generateReport(ro, makeFactory(server, qnet), qnet);
       std::cout << "wrote " << (fs::path(out_dir) / "REPORT.md").string() << " (" << failed << " check(s) failed)\n";
       return 0;

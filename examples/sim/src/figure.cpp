@@ -87,11 +87,15 @@ cv::Mat drawRun(const RunResult& run, const World& world, const FigureOptions& o
       }
     }
   }
-  // 1 m grid, faint.
+  // 1 m grid, faint, on free space only (drawn on a layer, then kept where the map is white).
+  cv::Mat grid_layer = plot.clone();
   for (double x = std::ceil(min_x); x <= max_x; x += 1.0)
-    cv::line(plot, fr.px(x, min_y), fr.px(x, max_y), cv::Scalar(225, 225, 225), 1);
+    cv::line(grid_layer, fr.px(x, min_y), fr.px(x, max_y), cv::Scalar(225, 225, 225), 1);
   for (double y = std::ceil(min_y); y <= max_y; y += 1.0)
-    cv::line(plot, fr.px(min_x, y), fr.px(max_x, y), cv::Scalar(225, 225, 225), 1);
+    cv::line(grid_layer, fr.px(min_x, y), fr.px(max_x, y), cv::Scalar(225, 225, 225), 1);
+  cv::Mat white;
+  cv::inRange(plot, cv::Scalar(255, 255, 255), cv::Scalar(255, 255, 255), white);
+  grid_layer.copyTo(plot, white);
 
   // Person: a rainbow line through the scored steps at 0.5 s and the finer trace in between.
   for (std::size_t i = 1; i < run.steps.size(); ++i) {
@@ -151,6 +155,37 @@ cv::Mat drawRun(const RunResult& run, const World& world, const FigureOptions& o
   }
   cv::putText(canvas, "t (s)", cv::Point(bx - 2, by0 - 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   return canvas;
+}
+
+cv::Mat drawMap(const OccupancyGrid& grid, double pixels_per_metre) {
+  const GridInfo& info = grid.info();
+  const WorldBounds b = grid.bounds();
+  const double scale = pixels_per_metre;
+  const int w = static_cast<int>(std::ceil((b.max_x - b.min_x) * scale));
+  const int h = static_cast<int>(std::ceil((b.max_y - b.min_y) * scale));
+  const Frame fr{b.min_x, b.max_y, scale};
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (int v = 0; v < h; ++v) {
+    auto* row = img.ptr<cv::Vec3b>(v);
+    for (int u = 0; u < w; ++u) {
+      const Eigen::Vector2i c = grid.worldToCell(b.min_x + (u + 0.5) / scale, b.max_y - (v + 0.5) / scale);
+      const CellState s = grid.cell(c.x(), c.y());
+      if (s == CellState::Occupied) row[u] = cv::Vec3b(40, 40, 40);
+      else if (s == CellState::Unknown) row[u] = cv::Vec3b(190, 190, 190);
+    }
+  }
+  (void)info;
+  for (double x = std::ceil(b.min_x); x <= b.max_x; x += 1.0) {
+    const bool major = std::fmod(std::abs(x), 5.0) < 1e-9;
+    cv::line(img, fr.px(x, b.min_y), fr.px(x, b.max_y), major ? cv::Scalar(255, 120, 120) : cv::Scalar(255, 210, 210), 1);
+    if (major) cv::putText(img, fmt("%.0f", x), fr.px(x, b.min_y) + cv::Point(2, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(200, 0, 0), 1);
+  }
+  for (double y = std::ceil(b.min_y); y <= b.max_y; y += 1.0) {
+    const bool major = std::fmod(std::abs(y), 5.0) < 1e-9;
+    cv::line(img, fr.px(b.min_x, y), fr.px(b.max_x, y), major ? cv::Scalar(255, 120, 120) : cv::Scalar(255, 210, 210), 1);
+    if (major) cv::putText(img, fmt("%.0f", y), fr.px(b.min_x, y) + cv::Point(2, -3), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(200, 0, 0), 1);
+  }
+  return img;
 }
 
 cv::Mat sideBySide(const std::vector<cv::Mat>& images) {

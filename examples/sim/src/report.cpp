@@ -8,6 +8,7 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include <yaml-cpp/yaml.h>
 
@@ -195,12 +196,36 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
         if (!backend && !method.stand) backend = factory(sc, world);
         Cell& cell = cells[e.scenario_file][mname];
         const int seeds = method.random ? opt.seeds : 1;
-        for (int s = 0; s < seeds; ++s) {
-          SimOptions so;
-          so.seed = static_cast<std::uint64_t>(s);
-          cell.runs.push_back(simulate(sc, *world, backend.get(), method, so));
-          runs_csv << metricsCsvRow(cell.runs.back()) << "\n";
+        cell.runs.resize(static_cast<std::size_t>(seeds));
+        if (seeds == 1 || opt.jobs <= 1) {
+          for (int s = 0; s < seeds; ++s) {
+            SimOptions so;
+            so.seed = static_cast<std::uint64_t>(s);
+            cell.runs[static_cast<std::size_t>(s)] = simulate(sc, *world, backend.get(), method, so);
+          }
+        } else {
+          // Seeds split over threads, each with its own backend (a Planner serves one thread).
+          std::vector<std::thread> pool;
+          std::vector<std::exception_ptr> errors(static_cast<std::size_t>(opt.jobs));
+          for (int j = 0; j < opt.jobs; ++j) {
+            pool.emplace_back([&, j] {
+              try {
+                auto own = factory(sc, world);
+                for (int s = j; s < seeds; s += opt.jobs) {
+                  SimOptions so;
+                  so.seed = static_cast<std::uint64_t>(s);
+                  cell.runs[static_cast<std::size_t>(s)] = simulate(sc, *world, own.get(), method, so);
+                }
+              } catch (...) {
+                errors[static_cast<std::size_t>(j)] = std::current_exception();
+              }
+            });
+          }
+          for (auto& t : pool) t.join();
+          for (auto& err : errors)
+            if (err) std::rethrow_exception(err);
         }
+        for (const RunResult& r : cell.runs) runs_csv << metricsCsvRow(r) << "\n";
         std::cerr << "  " << sc.name << " / " << mname << ": " << seeds << " run(s), reward "
                   << fmt("%.2f", cell.mean(&RunMetrics::reward_sum)) << "\n";
       }
@@ -325,6 +350,8 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
     }
     // Figures of this group.
     std::vector<std::string> drawn;
+    for (const RunEntry& e : g.runs)
+      if (!e.pair.empty()) drawn.push_back(e.pair);  // drawn beside the entry that names it
     for (const RunEntry& e : g.runs) {
       if (std::find(drawn.begin(), drawn.end(), e.scenario_file) != drawn.end()) continue;
       std::vector<cv::Mat> panels;
@@ -335,7 +362,6 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
           panels.push_back(figureOf(e.pair, mname));
           panels.push_back(figureOf(e.scenario_file, mname));
         }
-        drawn.push_back(e.pair);
       } else {
         for (const std::string& mname : g.figure_methods) panels.push_back(figureOf(e.scenario_file, mname));
       }

@@ -6,6 +6,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "followahead/occupancy_grid.hpp"
 #include "followahead/sim/simulator.hpp"
 #include "followahead/world.hpp"
 
@@ -27,6 +28,9 @@ cv::Scalar rainbow(double f);
 /// a rainbow line, the robot's positions as rainbow points, green arrows at `arrows_at`, a time colour bar, a
 /// metre scale and the title. `world` may be free space (a white field with a 1 m grid).
 cv::Mat drawRun(const RunResult& run, const World& world, const FigureOptions& options);
+
+/// The whole grid with a 1 m grid (5 m lines labelled in metres): for choosing scenario waypoints.
+cv::Mat drawMap(const OccupancyGrid& grid, double pixels_per_metre = 20.0);
 
 /// Puts images side by side (same height, padded white).
 cv::Mat sideBySide(const std::vector<cv::Mat>& images);

@@ -25,6 +25,7 @@ struct ReportOptions {
   std::filesystem::path out_dir;         ///< examples/results
   std::filesystem::path weights_file;    ///< for the report's header (SHA-256, metadata)
   int seeds = 20;                        ///< seeds of the random methods (the paper's 20)
+  int jobs = 2;                          ///< threads for the seeds of random methods
   std::string weights_note;              ///< added to the report's header (e.g. "weights not final")
 };
 

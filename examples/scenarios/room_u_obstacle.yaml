@@ -1,0 +1,14 @@
+# Fig. 6 (right): U walk, 0.3 m/s: 3 m, 180 deg left at 0.3 rad/s (radius 1 m), 3 m; a box inside the U.
+description: "U walk at 0.3 m/s around a box inside the U"
+map: maps/room_u_obstacle.yaml
+person:
+  start: {x: -2.0, y: -1.0, theta_deg: 0}
+  speed: 0.3
+  turn_rate: 0.3
+  path:
+    - {straight: 3.0}
+    - {turn_deg: 180}
+    - {straight: 3.0}
+robot:
+  start_relative: {ahead: 1.5}
+figure: {arrows_at: [12]}

@@ -1,0 +1,260 @@
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "followahead/io/weights_io.hpp"
+#include "followahead/sim/figure.hpp"
+#include "followahead/sim/scenario.hpp"
+#include "followahead/sim/simulator.hpp"
+#include "followahead/sim/synthetic_maps.hpp"
+
+namespace fs = std::filesystem;
+using namespace followahead;
+using namespace followahead::sim;
+
+namespace {
+
+const fs::path kScenarios = fs::path(FA_SOURCE_DIR) / "examples/scenarios";
+
+Scenario parse(const std::string& text) { return parseScenario(text, kScenarios / "inline_test.yaml"); }
+
+// Expects parsing to fail with a message that names `field` and contains `words`.
+void expectError(const std::string& text, const std::string& field, const std::string& words) {
+  try {
+    parse(text);
+    ADD_FAILURE() << "no error for field " << field;
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("inline_test.yaml"), std::string::npos) << e.what();
+  }
+}
+
+const char* kStraight = R"(
+map: free
+person:
+  start: {x: 0, y: 0, theta_deg: 0}
+  speed: 0.4
+  path: [{straight: 4.0}]
+robot:
+  start: {x: 3.05, y: 0.0, theta_deg: 180}
+duration: 11
+)";
+
+// Eq. 1 written out again here, independently of the library's reward.cpp.
+double eq1(double d, double alpha_deg) {
+  double rd = -1.0;
+  if (d > 0.5 && d < 1.0) rd = -(1.0 - d);
+  else if (d >= 1.0 && d <= 2.0) rd = 0.0;
+  else if (d > 2.0 && d < 5.0) rd = -0.25 * (d - 1.0);
+  return std::max(rd + (45.0 - alpha_deg) / 45.0, -1.0);
+}
+
+}  // namespace
+
+TEST(SimScoring, RobotStandingStillScoresEq1) {
+  const Scenario sc = parse(kStraight);
+  FreeSpace world;
+  MethodSpec stand;
+  ASSERT_TRUE(findMethod("stand", stand));
+  const RunResult run = simulate(sc, world, nullptr, stand, SimOptions{});
+  ASSERT_EQ(run.steps.size(), 23u);  // t = 0 .. 11 s every 0.5 s
+  double expected = 0.0;
+  for (int k = 1; k <= 22; ++k) {
+    const double xp = std::min(0.2 * k, 4.0);  // 0.4 m/s for 10 s, then standing at x = 4
+    const double d = std::abs(3.05 - xp);
+    const double alpha = xp < 3.05 ? 0.0 : 180.0;  // the person walks towards +x; the robot is at x = 3.05
+    expected += eq1(d, alpha);
+    EXPECT_NEAR(run.steps[k].robot.x, 3.05, 1e-12);
+    EXPECT_NEAR(run.steps[k].distance, d, 1e-9) << "step " << k;
+  }
+  EXPECT_NEAR(run.metrics.reward_sum, expected, 1e-9);
+  EXPECT_EQ(run.metrics.steps, 22);
+  EXPECT_EQ(run.metrics.collisions, 0);
+  // 10 of the 22 scored distances lie in [1, 2] m: 1.85, 1.65, 1.45, 1.25, 1.05 while approaching...
+  int in_band = 0;
+  for (int k = 1; k <= 22; ++k) in_band += std::abs(3.05 - std::min(0.2 * k, 4.0)) >= 1.0 && std::abs(3.05 - std::min(0.2 * k, 4.0)) <= 2.0;
+  EXPECT_NEAR(run.metrics.share_in_band, in_band / 22.0, 1e-12);
+}
+
+TEST(SimUnicycle, CommandsStayWithinThePaperLimits) {
+  UnicycleLimits lim;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), a(-M_PI, M_PI);
+  for (int i = 0; i < 5000; ++i) {
+    const Pose2D robot{u(rng), u(rng), a(rng)};
+    std::vector<Pose2D> path{robot};
+    for (int k = 0; k < 1 + i % 6; ++k) path.push_back({u(rng), u(rng), 0.0});
+    const UnicycleCommand c = trackPath(robot, path, lim);
+    EXPECT_LE(std::abs(c.omega), lim.omega_max + 1e-12);
+    EXPECT_TRUE(c.v == 0.0 || (c.v >= lim.v_min - 1e-12 && c.v <= lim.v_max + 1e-12)) << c.v;
+    if (std::hypot(path.back().x - robot.x, path.back().y - robot.y) >= lim.goal_tolerance) {
+      EXPECT_GE(c.v, lim.v_min - 1e-12);
+    }
+  }
+}
+
+TEST(SimUnicycle, ClosedLoopTraceRespectsSpeedAndTurnRate) {
+  const Scenario sc = parse(R"(
+map: free
+person:
+  start: {x: 0, y: 0, theta_deg: 0}
+  speed: 0.3
+  turn_rate: 0.3
+  path: [{straight: 1.0}, {turn_deg: 90}]
+robot:
+  start_relative: {ahead: -1.0, left: 1.0, theta_deg: 90}
+expansions: 60
+)");
+  FreeSpace world;
+  MethodSpec mcts;
+  ASSERT_TRUE(findMethod("mcts", mcts));
+  LocalBackend backend(nullptr, std::make_shared<FreeSpace>());
+  const RunResult run = simulate(sc, world, &backend, mcts, SimOptions{});
+  const UnicycleLimits lim;
+  const double h = 1.0 / lim.rate;
+  int moving = 0;
+  for (std::size_t i = 1; i < run.robot_trace.size(); ++i) {
+    const TimedPose& p = run.robot_trace[i - 1];
+    const TimedPose& q = run.robot_trace[i];
+    const double step = std::hypot(q.x - p.x, q.y - p.y);
+    EXPECT_LE(step, lim.v_max * h + 1e-9);
+    EXPECT_LE(std::abs(wrapAngle(q.theta - p.theta)), lim.omega_max * h + 1e-9);
+    EXPECT_TRUE(step < 1e-12 || step >= 0.99 * lim.v_min * h * std::sin(lim.omega_max * h / 2) / (lim.omega_max * h / 2))
+        << "chord " << step << " at tick " << i;
+    moving += step > 1e-12;
+  }
+  EXPECT_GT(moving, 50);  // it really drove
+}
+
+TEST(SimScenario, ErrorsNameTheField) {
+  expectError(R"(
+map: maps/no_such_map.yaml
+person: {start: {x: 0, y: 0}, path: [{straight: 1}]}
+robot: {start: {x: 1, y: 0}}
+)",
+              "map", "not found");
+  expectError(R"(
+person: {start: {x: 0, y: 0}, path: []}
+robot: {start: {x: 1, y: 0}}
+)",
+              "person.path", "empty");
+  expectError(R"(
+person: {start: {x: 0, y: 0}, speed: -0.3, path: [{straight: 1}]}
+robot: {start: {x: 1, y: 0}}
+)",
+              "person.speed", "must be > 0");
+  expectError(R"(
+person: {start: {x: 0, y: 0}, path: [{straight: 1}, {turn_deg: 90, speed: -1}]}
+robot: {start: {x: 1, y: 0}}
+)",
+              "person.path[1].speed", "must be > 0");
+  expectError(R"(
+person: {path: {waypoints: [[0, 0], [1, 0], [1, 1]], speeds: [0.5, -0.2]}}
+robot: {start: {x: 1, y: 0}}
+)",
+              "person.path.speeds[1]", "must be > 0");
+  expectError(R"(
+person: {start: {x: 0, y: 0}, path: [{straight: 1}]}
+robto: {start: {x: 1, y: 0}}
+)",
+              "robot", "is required");
+  expectError(R"(
+person: {start: {x: 0, y: 0}, path: [{straight: 1}]}
+robot: {start: {x: 1, y: 0}, radius: 0.3, raduis: 0.2}
+)",
+              "robot.raduis", "unknown field");
+  expectError(R"(
+person: {start: {x: 0, y: zero}, path: [{straight: 1}]}
+robot: {start: {x: 1, y: 0}}
+)",
+              "person.start.y", "must be a number");
+  expectError("person: [unclosed", "line 1", "not valid YAML");
+}
+
+TEST(SimScenario, PersonPathThroughAnObstacleIsRejected) {
+  const Scenario sc = parseScenario(R"(
+map: maps/room_straight_obstacle.yaml
+person: {start: {x: -2, y: -0.75, theta_deg: 0}, path: [{straight: 6}]}
+robot: {start: {x: -4, y: 2}}
+)",
+                                    kScenarios / "inline_test.yaml");
+  auto world = loadWorld(sc);
+  try {
+    checkAgainstWorld(sc, *world);
+    ADD_FAILURE() << "the walk crosses the box";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.field(), "person.path") << e.what();
+  }
+}
+
+TEST(SimScenario, SegmentPathsHaveThePaperGeometry) {
+  // A 360 deg turn at 0.3 m/s and 0.3 rad/s is a closed circle of radius 1 m taking 2 pi / 0.3 s.
+  const PersonTrajectory c = trajectoryFromSegments({0, 0, 0}, {{PathSegment::Kind::Turn, 2 * M_PI, 0.3, 0.3}});
+  EXPECT_NEAR(c.duration(), 2 * M_PI / 0.3, 1e-9);
+  EXPECT_NEAR(c.length(), 2 * M_PI, 1e-3);
+  const TimedPose half = c.poseAt(M_PI / 0.3);
+  EXPECT_NEAR(half.x, 0.0, 1e-9);
+  EXPECT_NEAR(half.y, 2.0, 1e-9);
+  EXPECT_NEAR(std::abs(half.theta), M_PI, 1e-9);
+  const TimedPose end = c.poseAt(c.duration());
+  EXPECT_NEAR(end.x, 0.0, 1e-9);
+  EXPECT_NEAR(end.y, 0.0, 1e-9);
+  // Before t = 0 the person walked in along its initial heading.
+  const TimedPose before = c.poseAt(-1.0);
+  EXPECT_NEAR(before.x, -0.3, 0.01);  // the initial velocity is the chord of the first 0.5 s of arc
+}
+
+TEST(SimScenario, ReplayedTrackIsRigidlyPlaced) {
+  const fs::path csv = fs::path(FA_SHARED_DATA_DIR) / "trajectories/students001.csv";
+  if (!fs::exists(csv)) GTEST_SKIP() << "shared data not present: " << csv;
+  const auto tracks = listTracks(csv);
+  ASSERT_FALSE(tracks.empty());
+  const TrackInfo& t = tracks.front();
+  const Pose2D place{5.0, -2.0, 1.0};
+  const PersonTrajectory a = trajectoryFromTrack(csv, t.id, 0, -1, place);
+  const PersonTrajectory b = trajectoryFromTrack(csv, t.id, 0, -1, Pose2D{0, 0, 0});
+  EXPECT_NEAR(a.samples().front().x, 5.0, 1e-9);
+  EXPECT_NEAR(a.samples().front().y, -2.0, 1e-9);
+  EXPECT_NEAR(a.length(), t.length, 1e-6);  // a rigid motion keeps lengths
+  ASSERT_EQ(a.samples().size(), b.samples().size());
+  for (std::size_t i = 1; i < a.samples().size(); ++i) {
+    const double da = std::hypot(a.samples()[i].x - a.samples()[0].x, a.samples()[i].y - a.samples()[0].y);
+    const double db = std::hypot(b.samples()[i].x, b.samples()[i].y);
+    EXPECT_NEAR(da, db, 1e-9);
+  }
+}
+
+TEST(SimFigure, RainbowRunsFromPurpleToRed) {
+  const cv::Scalar p = rainbow(0.0), r = rainbow(1.0);
+  EXPECT_GT(p[0], 200);  // blue high and red present: purple
+  EXPECT_GT(p[2], 100);
+  EXPECT_LT(p[1], 1);
+  EXPECT_EQ(r, cv::Scalar(0, 0, 255));
+  const Scenario sc = parse(kStraight);
+  MethodSpec stand;
+  ASSERT_TRUE(findMethod("stand", stand));
+  FreeSpace world;
+  const cv::Mat img = drawRun(simulate(sc, world, nullptr, stand, SimOptions{}), world, FigureOptions{});
+  EXPECT_GT(img.cols, 100);
+  EXPECT_GT(img.rows, 100);
+}
+
+TEST(SimClosedLoop, MctsDrlKeepsOffTheWallsAndTheBox) {
+  const fs::path weights = fs::path(FA_SOURCE_DIR) / "models/qnet-default.json";
+  if (!fs::exists(weights)) GTEST_SKIP() << "no bundled weights yet: " << weights;
+  auto qnet = std::make_shared<const QNet>(io::readWeightsFile(weights));
+  Scenario sc = loadScenario(kScenarios / "room_straight_obstacle.yaml");
+  sc.duration = 12.0;
+  auto world = loadWorld(sc);
+  MethodSpec m;
+  ASSERT_TRUE(findMethod("mcts_drl", m));
+  LocalBackend backend(qnet, world);
+  const RunResult run = simulate(sc, *world, &backend, m, SimOptions{});
+  EXPECT_EQ(run.metrics.collisions, 0);
+  EXPECT_EQ(run.metrics.no_goal, 0);
+  EXPECT_EQ(run.metrics.steps, 24);
+  for (const TimedPose& p : run.robot_trace) EXPECT_GE(world->clearance(p.x, p.y), sc.robot.radius);
+}
