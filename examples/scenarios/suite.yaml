@@ -3,6 +3,7 @@
 #   rewards   Table I style: sum of rewards beside the paper's value (paper: method -> text as printed)
 #   distance  Table II style: distance and alpha per run
 #   runs      every metric per (scenario, method)
+# `seeds: N` caps the seeds of random methods in a group (Table I keeps the paper's 20).
 # A run with `pair: other.yaml` is drawn beside that one (the paper's without / with obstacle figures).
 groups:
   - id: table1
@@ -23,6 +24,7 @@ groups:
         paper: {drl: "-21.84", mcts: "-3.83 ± 4.33", mcts_drl: "**-1.61**"}
 
   - id: table2
+    seeds: 5
     title: "Table II: follow-ahead in obstacle-free space (straight, S, U; three robot starts each)"
     table: distance
     paper_figure: >-
@@ -52,6 +54,7 @@ groups:
       - {scenario: free_u_behind.yaml, label: "U, start 1 m behind 0.5 m right"}
 
   - id: obstacles
+    seeds: 5
     title: "Figs. 5-7: straight, U and S walks without and with an obstacle (walled 14 m room)"
     table: runs
     paper_figure: >-
@@ -70,6 +73,7 @@ groups:
       - {scenario: room_s_obstacle.yaml, label: "S, box outside the second bend", pair: room_s.yaml}
 
   - id: corridor
+    seeds: 5
     title: "Fig. 8: the L-shaped corridor"
     table: runs
     paper_figure: >-
@@ -82,6 +86,7 @@ groups:
       - {scenario: l_corridor.yaml, label: "L corridor, 2.4 m wide"}
 
   - id: realmaps
+    seeds: 5
     title: "Beyond the paper: walks on real maps"
     table: runs
     text: >-
@@ -95,6 +100,7 @@ groups:
       - {scenario: warehouse_track_hotel_106.yaml, label: "AWS warehouse aisle, replayed hotel #106"}
 
   - id: tracks
+    seeds: 5
     title: "Beyond the paper: real pedestrian tracks (ETH/UCY) in free space"
     table: runs
     text: >-

@@ -195,10 +195,11 @@ TEST(SimScenario, SegmentPathsHaveThePaperGeometry) {
   const PersonTrajectory c = trajectoryFromSegments({0, 0, 0}, {{PathSegment::Kind::Turn, 2 * M_PI, 0.3, 0.3}});
   EXPECT_NEAR(c.duration(), 2 * M_PI / 0.3, 1e-9);
   EXPECT_NEAR(c.length(), 2 * M_PI, 1e-3);
+  // Between the 20 Hz samples the pose is interpolated on the chord: off the arc by < 1e-4 m.
   const TimedPose half = c.poseAt(M_PI / 0.3);
-  EXPECT_NEAR(half.x, 0.0, 1e-9);
-  EXPECT_NEAR(half.y, 2.0, 1e-9);
-  EXPECT_NEAR(std::abs(half.theta), M_PI, 1e-9);
+  EXPECT_NEAR(half.x, 0.0, 1e-4);
+  EXPECT_NEAR(half.y, 2.0, 1e-4);
+  EXPECT_NEAR(std::abs(half.theta), M_PI, 1e-4);
   const TimedPose end = c.poseAt(c.duration());
   EXPECT_NEAR(end.x, 0.0, 1e-9);
   EXPECT_NEAR(end.y, 0.0, 1e-9);

@@ -79,6 +79,7 @@ struct RunEntry {
 
 struct Group {
   std::string id, title, table, text, paper_figure;
+  int seeds = 0;  ///< seeds of random methods in this group; 0: ReportOptions::seeds
   std::vector<std::string> methods;
   std::vector<std::string> figure_methods;
   std::vector<RunEntry> runs;
@@ -136,6 +137,7 @@ std::vector<Group> readSuite(const fs::path& file) {
     gr.table = g["table"].as<std::string>("runs");
     gr.text = g["text"].as<std::string>("");
     gr.paper_figure = g["paper_figure"].as<std::string>("");
+    gr.seeds = g["seeds"].as<int>(0);
     gr.methods = strings(g["methods"]);
     gr.figure_methods = strings(g["figure_methods"]);
     if (gr.figure_methods.empty()) gr.figure_methods = gr.methods;
@@ -195,7 +197,7 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
         if (!findMethod(mname, method)) throw std::runtime_error("suite.yaml: unknown method " + mname);
         if (!backend && !method.stand) backend = factory(sc, world);
         Cell& cell = cells[e.scenario_file][mname];
-        const int seeds = method.random ? opt.seeds : 1;
+        const int seeds = method.random ? (g.seeds > 0 ? std::min(g.seeds, opt.seeds) : opt.seeds) : 1;
         cell.runs.resize(static_cast<std::size_t>(seeds));
         if (seeds == 1 || opt.jobs <= 1) {
           for (int s = 0; s < seeds; ++s) {
@@ -262,8 +264,8 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
         "pursues the returned path at 20 Hz with v in [0.5, 0.65] m/s (or standing within 0.15 m of the goal), "
         "|omega| <= 2 rad/s; a move into an obstacle (clearance < robot radius 0.3 m) is blocked and counted as a "
         "contact. Scores use the true poses at each 0.5 s step (eq. 1).\n"
-     << "- Random methods (`mcts`) run over " << opt.seeds << " seeds (mean ± std over seeds); `drl` and `mcts_drl` "
-        "are deterministic. `mcts_drl_ctrv` is our variant (the CTRV predictor in place of the paper's line fit); it "
+     << "- Random methods (`mcts`) run over " << opt.seeds << " seeds in Table I, as the paper does, and over the "
+        "seeds a group's `seeds:` names elsewhere (mean ± std over seeds); `drl` and `mcts_drl` are deterministic. `mcts_drl_ctrv` is our variant (the CTRV predictor in place of the paper's line fit); it "
         "never replaces `mcts_drl`.\n"
      << "- Every number below is also in `runs.csv` (one row per run); the figures' runs are in `steps/`.\n\n";
 
