@@ -87,7 +87,7 @@ TEST(SimUnicycle, CommandsStayWithinThePaperLimits) {
     const Pose2D robot{u(rng), u(rng), a(rng)};
     std::vector<Pose2D> path{robot};
     for (int k = 0; k < 1 + i % 6; ++k) path.push_back({u(rng), u(rng), 0.0});
-    const UnicycleCommand c = trackPath(robot, path, lim);
+    const UnicycleCommand c = trackPath(robot, path, 0.05 * (i % 10), 0.5, lim);
     EXPECT_LE(std::abs(c.omega), lim.omega_max + 1e-12);
     EXPECT_TRUE(c.v == 0.0 || (c.v >= lim.v_min - 1e-12 && c.v <= lim.v_max + 1e-12)) << c.v;
     if (std::hypot(path.back().x - robot.x, path.back().y - robot.y) >= lim.goal_tolerance) {

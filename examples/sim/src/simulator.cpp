@@ -195,7 +195,8 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
     }
     bool hit = false;
     for (int i = 0; i < ticks; ++i) {
-      const UnicycleCommand cmd = method.stand ? UnicycleCommand{} : trackPath(robot, path, opt.limits);
+      const UnicycleCommand cmd =
+          method.stand ? UnicycleCommand{} : trackPath(robot, path, i * h, config.time_step, opt.limits);
       const Pose2D next = integrateUnicycle(robot, cmd, h);
       const bool blocked = world.clearance(next.x, next.y) < sc.robot.radius;
       if (blocked) {

@@ -15,52 +15,30 @@ void UnicycleLimits::validate() const {
   need(omega_max > 0, "omega_max");
   need(rate >= 1, "rate");
   need(goal_tolerance >= 0, "goal_tolerance");
-  need(lookahead > 0, "lookahead");
+  need(lookahead_time > 0, "lookahead_time");
   need(heading_gain > 0, "heading_gain");
 }
 
-UnicycleCommand trackPath(const Pose2D& robot, std::span<const Pose2D> path, const UnicycleLimits& lim) {
+UnicycleCommand trackPath(const Pose2D& robot, std::span<const Pose2D> path, double elapsed, double step_time,
+                          const UnicycleLimits& lim) {
   if (path.empty()) return {};
   const Pose2D& goal = path.back();
   if (std::hypot(goal.x - robot.x, goal.y - robot.y) < lim.goal_tolerance) return {};
-
-  // Projection of the robot on the polyline (closest point), then the carrot `lookahead` metres further on.
-  std::size_t best_seg = 0;
-  double best_f = 0.0, best_d = 1e18;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    const double ax = path[i].x, ay = path[i].y, bx = path[i + 1].x, by = path[i + 1].y;
-    const double vx = bx - ax, vy = by - ay, len2 = vx * vx + vy * vy;
-    double f = len2 > 0 ? ((robot.x - ax) * vx + (robot.y - ay) * vy) / len2 : 0.0;
-    f = std::clamp(f, 0.0, 1.0);
-    const double d = std::hypot(ax + f * vx - robot.x, ay + f * vy - robot.y);
-    if (d < best_d) best_d = d, best_seg = i, best_f = f;
+  // Reference: the path at time elapsed + lookahead_time (path[k] at k * step_time), clamped to the goal.
+  const double k = std::max(0.0, (elapsed + lim.lookahead_time) / step_time);
+  double rx = goal.x, ry = goal.y;
+  if (k < static_cast<double>(path.size() - 1)) {
+    const auto i = static_cast<std::size_t>(std::floor(k));
+    const double f = k - static_cast<double>(i);
+    rx = path[i].x + f * (path[i + 1].x - path[i].x);
+    ry = path[i].y + f * (path[i + 1].y - path[i].y);
   }
-  double cx = goal.x, cy = goal.y;
-  if (path.size() >= 2) {
-    double remaining = lim.lookahead;
-    std::size_t i = best_seg;
-    double f = best_f;
-    while (i + 1 < path.size()) {
-      const double vx = path[i + 1].x - path[i].x, vy = path[i + 1].y - path[i].y;
-      const double len = std::hypot(vx, vy);
-      const double left = (1.0 - f) * len;
-      if (left >= remaining && len > 0) {
-        const double g = f + remaining / len;
-        cx = path[i].x + g * vx;
-        cy = path[i].y + g * vy;
-        break;
-      }
-      remaining -= left;
-      ++i;
-      f = 0.0;
-    }
-  }
-  const double err = wrapAngle(std::atan2(cy - robot.y, cx - robot.x) - robot.theta);
+  const double err = wrapAngle(std::atan2(ry - robot.y, rx - robot.x) - robot.theta);
   UnicycleCommand cmd;
   cmd.omega = std::clamp(lim.heading_gain * err, -lim.omega_max, lim.omega_max);
-  // Full speed when facing the carrot, v_min when it is beside or behind (turn on the spot is not allowed).
+  const double wanted = std::hypot(rx - robot.x, ry - robot.y) / lim.lookahead_time;
   const double facing = std::max(0.0, std::cos(err));
-  cmd.v = lim.v_min + (lim.v_max - lim.v_min) * facing * facing;
+  cmd.v = std::clamp(lim.v_min + (wanted - lim.v_min) * facing, lim.v_min, lim.v_max);
   return cmd;
 }
 

@@ -14,7 +14,7 @@ struct UnicycleLimits {
   double omega_max = 2.0;         ///< rad/s
   double rate = 20.0;             ///< Hz of the control loop and of the integration
   double goal_tolerance = 0.15;   ///< m; closer than this to the path's end the robot stands
-  double lookahead = 0.45;        ///< m; pure-pursuit carrot distance along the path
+  double lookahead_time = 0.75;   ///< s; the reference point is this far ahead in the path's time
   double heading_gain = 3.0;      ///< omega = gain * heading error (then clamped)
   void validate() const;          ///< throws std::invalid_argument naming the field
 };
@@ -24,10 +24,14 @@ struct UnicycleCommand {
   double omega = 0.0;  ///< rad/s in [-omega_max, omega_max]
 };
 
-/// Pure pursuit along `path` (robot poses, the first near the robot, the last the goal): steer towards the point
-/// `lookahead` metres further along the path than the robot's projection on it; slow towards v_min when the carrot
-/// is off to the side; stand once within goal_tolerance of the last pose. Stateless.
-UnicycleCommand trackPath(const Pose2D& robot, std::span<const Pose2D> path, const UnicycleLimits& limits);
+/// Tracks a timed path: `path[k]` is where the plan puts the robot k * step_time seconds after the plan (path[0]
+/// is the robot at plan time), `elapsed` seconds have passed since. The reference is the path point
+/// `lookahead_time` seconds ahead of now (interpolated, clamped to the goal); the robot steers towards it
+/// (omega = heading_gain * heading error, clamped) at the speed that reaches it in lookahead_time, clamped to
+/// [v_min, v_max] and lowered towards v_min when it points away. It stands once within goal_tolerance of the last
+/// pose. Stateless.
+UnicycleCommand trackPath(const Pose2D& robot, std::span<const Pose2D> path, double elapsed, double step_time,
+                          const UnicycleLimits& limits);
 
 /// Exact unicycle motion for `dt` seconds at a constant command (arc when omega != 0).
 Pose2D integrateUnicycle(const Pose2D& pose, const UnicycleCommand& cmd, double dt);
