@@ -45,13 +45,13 @@ groups:
     runs:
       - {scenario: free_straight_ahead.yaml, label: "Straight, start 1.5 m ahead"}
       - {scenario: free_straight_side.yaml, label: "Straight, start 0.5 m ahead 1 m left"}
-      - {scenario: free_straight_behind.yaml, label: "Straight, start 1 m behind 0.5 m right"}
+      - {scenario: free_straight_right.yaml, label: "Straight, start 1 m ahead 1 m right"}
       - {scenario: free_s_ahead.yaml, label: "S, start 1.5 m ahead"}
       - {scenario: free_s_side.yaml, label: "S, start 0.5 m ahead 1 m left"}
-      - {scenario: free_s_behind.yaml, label: "S, start 1 m behind 0.5 m right"}
+      - {scenario: free_s_right.yaml, label: "S, start 1 m ahead 1 m right"}
       - {scenario: free_u_ahead.yaml, label: "U, start 1.5 m ahead"}
       - {scenario: free_u_side.yaml, label: "U, start 0.5 m ahead 1 m left"}
-      - {scenario: free_u_behind.yaml, label: "U, start 1 m behind 0.5 m right"}
+      - {scenario: free_u_right.yaml, label: "U, start 1 m ahead 1 m right"}
 
   - id: obstacles
     seeds: 5

@@ -1,0 +1,14 @@
+# Table II: S walk in free space (0.3 m/s, 0.3 rad/s), robot starting right of the person.
+description: "free space, S walk at 0.3 m/s, 0.3 rad/s, robot starts right (ahead 1.0 m, left -1.0 m)"
+map: free
+person:
+  start: {x: -3.0, y: 0.0, theta_deg: 0}
+  speed: 0.3
+  turn_rate: 0.3
+  path:
+    - {straight: 1.5}
+    - {turn_deg: 180}
+    - {turn_deg: -180}
+    - {straight: 1.5}
+robot:
+  start_relative: {ahead: 1.0, left: -1.0}

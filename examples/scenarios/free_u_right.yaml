@@ -1,0 +1,13 @@
+# Table II: U walk in free space (0.3 m/s, a 180 deg turn at 0.3 rad/s), robot starting right of the person.
+description: "free space, U walk at 0.3 m/s: 3 m, 180 deg left (radius 1 m), 3 m; robot starts right"
+map: free
+person:
+  start: {x: -2.0, y: -1.0, theta_deg: 0}
+  speed: 0.3
+  turn_rate: 0.3
+  path:
+    - {straight: 3.0}
+    - {turn_deg: 180}
+    - {straight: 3.0}
+robot:
+  start_relative: {ahead: 1.0, left: -1.0}
