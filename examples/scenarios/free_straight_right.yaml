@@ -1,5 +1,5 @@
-# Table II: straight walk in free space, 0.6 m/s, robot starting right of the person.
-description: "free space, straight 10 m at 0.6 m/s, robot starts right (ahead 1.0 m, left -1.0 m)"
+# Table II: straight walk in free space, 0.6 m/s, robot starting 2 m ahead and 1 m right of the person.
+description: "free space, straight 10 m at 0.6 m/s, robot starts right (ahead 2.0 m, left -1.0 m)"
 map: free
 person:
   start: {x: 0.0, y: 0.0, theta_deg: 0}
@@ -7,4 +7,4 @@ person:
   path:
     - {straight: 10.0}
 robot:
-  start_relative: {ahead: 1.0, left: -1.0}
+  start_relative: {ahead: 2.0, left: -1.0}

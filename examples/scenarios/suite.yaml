@@ -45,7 +45,7 @@ groups:
     runs:
       - {scenario: free_straight_ahead.yaml, label: "Straight, start 1.5 m ahead"}
       - {scenario: free_straight_side.yaml, label: "Straight, start 0.5 m ahead 1 m left"}
-      - {scenario: free_straight_right.yaml, label: "Straight, start 1 m ahead 1 m right"}
+      - {scenario: free_straight_right.yaml, label: "Straight, start 2 m ahead 1 m right"}
       - {scenario: free_s_ahead.yaml, label: "S, start 1.5 m ahead"}
       - {scenario: free_s_side.yaml, label: "S, start 0.5 m ahead 1 m left"}
       - {scenario: free_s_right.yaml, label: "S, start 1 m ahead 1 m right"}
@@ -113,3 +113,17 @@ groups:
       - {scenario: track_students001_81.yaml, label: "students001 #81 (0.48 m/s)"}
       - {scenario: track_students001_29.yaml, label: "students001 #29 (0.22 m/s, stops)"}
       - {scenario: track_hotel_106.yaml, label: "hotel #106 (0.56 m/s)"}
+
+  - id: hardstarts
+    title: "Starts the paper's robot cannot recover from (free space, straight walk at 0.6 m/s)"
+    table: runs
+    seeds: 5
+    text: >-
+      The robot is at most 0.65 m/s fast, the person walks 0.6 m/s: a robot that starts level with or behind the
+      person, or so close that merging in front costs it the gap, can gain only 0.05 m/s. Shown so that no bad case
+      is hidden; these starts are not in the Table II group above.
+    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv]
+    figure_methods: [mcts_drl]
+    runs:
+      - {scenario: free_straight_right_close.yaml, label: "Straight, start 1 m ahead 1 m right"}
+      - {scenario: free_straight_behind.yaml, label: "Straight, start 1 m behind 0.5 m right"}

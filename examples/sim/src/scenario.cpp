@@ -469,6 +469,7 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
   if (!top.has("robot")) top.fail("robot", "is required");
   Fields robot(top.get("robot"), "robot", fname);
   sc.robot.radius = robot.positive("radius", 0.3);
+  sc.robot.plan_margin = robot.nonNegative("plan_margin", 0.1);
   const bool abs = robot.has("start"), rel = robot.has("start_relative");
   if (abs == rel) robot.fail("start", "give exactly one of start {x, y, theta_deg} or start_relative {ahead, left, theta_deg}");
   if (abs) {

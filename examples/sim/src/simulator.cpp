@@ -143,7 +143,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   SearchConfig config = SearchConfig::paper();
   config.method = method.search;
   config.predictor = method.predictor;
-  config.robot_radius = sc.robot.radius;
+  config.robot_radius = sc.robot.radius + sc.robot.plan_margin;  // the contact check below uses radius alone
 
   Pose2D robot = sc.robot.start;
   std::vector<Pose2D> path;

@@ -86,7 +86,10 @@ struct MapSpec {
 
 struct RobotSpec {
   Pose2D start;
-  double radius = 0.3;  ///< m; the body radius used for collisions in the simulator and by the planner
+  double radius = 0.3;  ///< m; the body radius: the simulator counts a contact closer than this to an obstacle
+  /// m added to `radius` for the planner (as a costmap's inflation does): the tracker cuts the plan's 45 degree
+  /// corners by a few centimetres, so a plan that grazes a wall at exactly `radius` would touch it.
+  double plan_margin = 0.1;
 };
 
 struct ObservationSpec {
