@@ -3,7 +3,7 @@
 #   rewards   Table I style: sum of rewards beside the paper's value (paper: method -> text as printed)
 #   distance  Table II style: distance and alpha per run
 #   runs      every metric per (scenario, method)
-# `seeds: N` caps the seeds of random methods in a group (Table I keeps the paper's 20).
+# `seeds: N` caps the seeds of random methods in a group (default: --seeds, the paper's 20).
 # A run with `pair: other.yaml` is drawn beside that one (the paper's without / with obstacle figures).
 groups:
   - id: table1
@@ -24,7 +24,6 @@ groups:
         paper: {drl: "-21.84", mcts: "-3.83 ± 4.33", mcts_drl: "**-1.61**"}
 
   - id: table2
-    seeds: 5
     title: "Table II: follow-ahead in obstacle-free space (straight, S, U; three robot starts each)"
     table: distance
     paper_figure: >-
@@ -54,7 +53,6 @@ groups:
       - {scenario: free_u_right.yaml, label: "U, start 1 m ahead 1 m right"}
 
   - id: obstacles
-    seeds: 5
     title: "Figs. 5-7: straight, U and S walks without and with an obstacle (walled 14 m room)"
     table: runs
     paper_figure: >-
@@ -73,7 +71,6 @@ groups:
       - {scenario: room_s_obstacle.yaml, label: "S, box outside the second bend", pair: room_s.yaml}
 
   - id: corridor
-    seeds: 5
     title: "Fig. 8: the L-shaped corridor"
     table: runs
     paper_figure: >-
@@ -86,7 +83,6 @@ groups:
       - {scenario: l_corridor.yaml, label: "L corridor, 2.4 m wide"}
 
   - id: realmaps
-    seeds: 5
     title: "Beyond the paper: walks on real maps"
     table: runs
     text: >-
@@ -100,7 +96,6 @@ groups:
       - {scenario: warehouse_track_hotel_106.yaml, label: "AWS warehouse aisle, replayed hotel #106"}
 
   - id: tracks
-    seeds: 5
     title: "Beyond the paper: real pedestrian tracks (ETH/UCY) in free space"
     table: runs
     text: >-
@@ -117,7 +112,6 @@ groups:
   - id: hardstarts
     title: "Starts the paper's robot cannot recover from (free space, straight walk at 0.6 m/s)"
     table: runs
-    seeds: 5
     text: >-
       The robot is at most 0.65 m/s fast, the person walks 0.6 m/s: a robot that starts level with or behind the
       person, or so close that merging in front costs it the gap, can gain only 0.05 m/s. Shown so that no bad case

@@ -261,11 +261,12 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
   }
   if (!opt.weights_note.empty()) md << "- **Note on the weights:** " << opt.weights_note << "\n";
   md << "- Simulator: plan every 0.5 s from the true robot pose and 3 s of observed person poses (10 Hz); the robot "
-        "pursues the returned path at 20 Hz with v in [0.5, 0.65] m/s (or standing within 0.15 m of the goal), "
-        "|omega| <= 2 rad/s; a move into an obstacle (clearance < robot radius 0.3 m) is blocked and counted as a "
+        "drives at 20 Hz straight at the returned goal on the plan's clock (the tree's path where that line is blocked) "
+        "with v in [0.5, 0.65] m/s (or standing within 0.15 m of the goal), |omega| <= 2 rad/s; the planner plans with "
+        "the radius plus a 0.1 m margin; a move into an obstacle (clearance < robot radius 0.3 m) is blocked and counted as a "
         "contact. Scores use the true poses at each 0.5 s step (eq. 1).\n"
-     << "- Random methods (`mcts`) run over " << opt.seeds << " seeds in Table I, as the paper does, and over the "
-        "seeds a group's `seeds:` names elsewhere (mean ± std over seeds); `drl` and `mcts_drl` are deterministic. `mcts_drl_ctrv` is our variant (the CTRV predictor in place of the paper's line fit); it "
+     << "- Random methods (`mcts`) run over " << opt.seeds << " seeds, as the paper does (mean ± std over seeds); "
+        "`drl` and `mcts_drl` are deterministic. `mcts_drl_ctrv` is our variant (the CTRV predictor in place of the paper's line fit); it "
         "never replaces `mcts_drl`.\n"
      << "- Every number below is also in `runs.csv` (one row per run); the figures' runs are in `steps/`.\n\n";
 

@@ -147,6 +147,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
 
   Pose2D robot = sc.robot.start;
   std::vector<Pose2D> path;
+  double path_step = config.time_step;  // seconds between consecutive poses of `path`
   PlanRequest request;
   PlanResult result;
   int collisions = 0;
@@ -186,9 +187,19 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
       if (result.status == PlanStatus::Ok) {
         step.has_goal = true;
         step.goal = result.goal;
-        path = result.path;
-        if (path.empty()) path = {robot, result.goal};
-        path.front() = robot;
+        // As the paper's robot does (a navigation stack driving to the goal 3 s ahead), drive straight at the
+        // goal on the plan's clock; where that line is blocked, follow the tree's collision-free path instead.
+        const bool direct = opt.track == TrackMode::Goal &&
+                            world.segmentClear({robot.x, robot.y}, {result.goal.x, result.goal.y},
+                                               config.robot_radius);
+        if (direct || result.path.size() < 2) {
+          path = {robot, result.goal};
+          path_step = config.time_step * std::max<std::size_t>(1, result.path.size() > 1 ? result.path.size() - 1 : config.max_depth);
+        } else {
+          path = result.path;
+          path.front() = robot;
+          path_step = config.time_step;
+        }
       } else {
         path.clear();  // no goal: stand
       }
@@ -196,7 +207,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
     bool hit = false;
     for (int i = 0; i < ticks; ++i) {
       const UnicycleCommand cmd =
-          method.stand ? UnicycleCommand{} : trackPath(robot, path, i * h, config.time_step, opt.limits);
+          method.stand ? UnicycleCommand{} : trackPath(robot, path, i * h, path_step, opt.limits);
       const Pose2D next = integrateUnicycle(robot, cmd, h);
       const bool blocked = world.clearance(next.x, next.y) < sc.robot.radius;
       if (blocked) {

@@ -109,8 +109,15 @@ struct RunResult {
   RunMetrics metrics;
 };
 
+/// What the robot drives along between plans.
+enum class TrackMode {
+  Goal,  ///< straight at the goal (the paper: a navigation stack drives to the goal), the tree path where blocked
+  Path,  ///< the tree's path from the root to the goal, step by step
+};
+
 struct SimOptions {
   UnicycleLimits limits;
+  TrackMode track = TrackMode::Goal;
   std::uint64_t seed = 0;  ///< seeds the observation noise and the MCTS rollouts
 };
 
