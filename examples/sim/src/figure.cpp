@@ -136,7 +136,8 @@ cv::Mat drawRun(const RunResult& run, const World& world, const FigureOptions& o
   // Canvas: title above, colour bar right.
   const int title_h = 44, bar_w = 80, pad = 10;
   const int ch = std::max(h, 200) + title_h + pad;
-  cv::Mat canvas(ch, w + bar_w + 2 * pad, CV_8UC3, cv::Scalar(255, 255, 255));
+  // At least wide enough for the title and the metrics line.
+  cv::Mat canvas(ch, std::max(w + bar_w + 2 * pad, 470), CV_8UC3, cv::Scalar(255, 255, 255));
   plot.copyTo(canvas(cv::Rect(pad, title_h, w, h)));
   cv::putText(canvas, opt.title, cv::Point(pad, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   const RunMetrics& m = run.metrics;
