@@ -1,0 +1,35 @@
+# The C++ client library of fa-server (followahead_client) and the robot bridge fa-bridge with its adapters.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(CLI11 REQUIRED)
+
+add_library(followahead_client cpp/src/client.cpp cpp/src/json.cpp)
+target_include_directories(followahead_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
+target_link_libraries(followahead_client PUBLIC nlohmann_json::nlohmann_json PRIVATE PkgConfig::HTTPLIB Threads::Threads)
+
+# The bridge's logic and its NDJSON/UDP adapters, free of ROS so the unit tests need none.
+add_library(followahead_bridge bridge/src/bridge_core.cpp bridge/src/messages.cpp bridge/src/stream_adapters.cpp)
+target_include_directories(followahead_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bridge/include)
+target_link_libraries(followahead_bridge PUBLIC followahead_client)
+
+add_executable(fa-bridge bridge/src/main.cpp)
+target_link_libraries(fa-bridge PRIVATE followahead_bridge CLI11::CLI11)
+
+set(FA_BRIDGE_ROS OFF PARENT_SCOPE)
+if(NOT FA_ROS STREQUAL "OFF")
+  if(FA_ROS STREQUAL "ON")
+    pkg_check_modules(ROS REQUIRED IMPORTED_TARGET roscpp std_msgs geometry_msgs nav_msgs visualization_msgs)
+  else()
+    pkg_check_modules(ROS IMPORTED_TARGET roscpp std_msgs geometry_msgs nav_msgs visualization_msgs)
+  endif()
+  if(ROS_FOUND)
+    add_library(followahead_bridge_ros bridge/src/ros_adapter.cpp)
+    target_link_libraries(followahead_bridge_ros PUBLIC followahead_bridge PkgConfig::ROS)
+    target_link_libraries(fa-bridge PRIVATE followahead_bridge_ros)
+    target_compile_definitions(fa-bridge PRIVATE FA_BRIDGE_HAVE_ROS=1)
+    set(FA_BRIDGE_ROS ON PARENT_SCOPE)
+    message(STATUS "fa-bridge: ROS 1 adapter enabled (roscpp ${ROS_roscpp_VERSION})")
+  else()
+    message(STATUS "fa-bridge: roscpp not found, building without the ROS 1 adapter")
+  endif()
+endif()
