@@ -1,0 +1,16 @@
+# Client library, fa-bridge core and adapters: unit tests (clients_tests), and integration tests against the real
+# fa-server, fa-bridge and (when built with ROS) a real rosmaster (clients_e2e_tests, clients_ros_tests).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+
+fa_test_folder(clients_tests . followahead_bridge followahead_io PkgConfig::HTTPLIB)
+fa_test_folder(clients_e2e_tests e2e followahead_bridge followahead_io)
+if(TARGET clients_e2e_tests)
+  add_dependencies(clients_e2e_tests fa-bridge fa-server)
+endif()
+if(TARGET followahead_bridge_ros)
+  fa_test_folder(clients_ros_tests ros followahead_bridge followahead_io PkgConfig::ROS)
+  if(TARGET clients_ros_tests)
+    add_dependencies(clients_ros_tests fa-bridge fa-server)
+  endif()
+endif()

@@ -1,0 +1,394 @@
+// The bridge's state machine and safety rules, driven by an injected clock (the `now` arguments). The service
+// is replaced by answers built here from the request (canned data, not a model of the planner): the end-to-end
+// tests run the real fa-server.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "followahead/bridge/bridge_core.hpp"
+
+namespace {
+
+using namespace followahead;
+using bridge::BridgeConfig;
+using bridge::BridgeCore;
+using bridge::InputStatus;
+using bridge::Mode;
+
+// An answer whose goal is `ahead` metres in front of the newest person sample, along +x, and whose prediction
+// walks on at 0.5 m/s along +x from the newest sample (absolute times, 0.5 s apart).
+client::PlanAnswer answerFor(const client::PlanRequest& r, double ahead = 1.5) {
+  client::PlanAnswer a;
+  a.ok = true;
+  const double px = r.prediction.empty() ? r.history.back().x : r.prediction.front().x;
+  const double py = r.prediction.empty() ? r.history.back().y : r.prediction.front().y;
+  const double pt = r.prediction.empty() ? r.history.back().t : r.prediction.front().t;
+  a.goal = client::Pose{px + ahead, py, 0.0};
+  for (int k = 0; k <= 6; ++k) a.human_prediction.push_back({pt + 0.5 * k, px + 0.25 * k, py, 0.0});
+  a.path = {r.robot, *a.goal};
+  return a;
+}
+
+client::Error error(client::ErrorKind kind) {
+  client::Error e;
+  e.kind = kind;
+  return e;
+}
+
+struct Harness {
+  BridgeCore core;
+  int calls = 0;
+  std::optional<client::PlanRequest> last_request;
+  explicit Harness(BridgeConfig c = {}) : core(std::move(c)) {}
+
+  void odom(double t, double x = 0, double y = 0, double th = 0) {
+    ASSERT_EQ(core.addOdom({t, {x, y, th}, ""}, t).status, InputStatus::Accepted);
+  }
+  void person(double t, double x, double y = 0, std::string id = "") {
+    auto r = core.addPerson({t, x, y, 0.0, std::move(id), ""}, t);
+    ASSERT_NE(r.status, InputStatus::Refused) << r.why;
+  }
+  bridge::TickOutput tick(double now, double ahead = 1.5) {
+    return core.tick(now, [&](const client::PlanRequest& r) -> client::Result<client::PlanAnswer> {
+      ++calls;
+      last_request = r;
+      return answerFor(r, ahead);
+    });
+  }
+  bridge::TickOutput tickWith(double now, client::Result<client::PlanAnswer> answer) {
+    return core.tick(now, [&](const client::PlanRequest& r) {
+      ++calls;
+      last_request = r;
+      return answer;
+    });
+  }
+  // Robot at the origin, the person walking +x at 0.5 m/s behind it, sampled at 10 Hz over [t0, t1].
+  void walk(double t0, double t1, double x0 = -1.0) {
+    for (double t = t0; t <= t1 + 1e-9; t += 0.1) {
+      odom(t);
+      person(t, x0 + 0.5 * t);
+    }
+  }
+};
+
+TEST(BridgeCore, WaitsUntilThePersonIsCloseEnough) {
+  Harness h;
+  h.odom(0.0);
+  h.person(0.0, -3.0);
+  h.odom(0.1);
+  h.person(0.1, -2.9);
+  auto out = h.tick(0.1);
+  EXPECT_EQ(h.calls, 0);
+  EXPECT_FALSE(out.goal);
+  ASSERT_TRUE(out.state);
+  EXPECT_EQ(out.state->text(), "waiting: person too far");
+
+  h.odom(0.2);
+  h.person(0.2, -2.1);  // 2.1 m < 2.2 m
+  out = h.tick(0.2);
+  EXPECT_EQ(h.calls, 1);
+  ASSERT_TRUE(out.goal);
+  EXPECT_EQ(out.goal->seq, 1u);
+  EXPECT_DOUBLE_EQ(out.goal->stamp, 0.2);
+  EXPECT_EQ(out.goal->frame, "map");
+  EXPECT_EQ(h.core.state().text(), "following");
+  ASSERT_TRUE(h.last_request);
+  EXPECT_EQ(h.last_request->history.size(), 3u);
+  EXPECT_TRUE(h.last_request->prediction.empty());
+}
+
+TEST(BridgeCore, WaitsWithoutOdometryOrPerson) {
+  Harness h;
+  EXPECT_EQ(h.tick(0.0).state->text(), "waiting: no odometry");
+  h.odom(0.1);
+  EXPECT_EQ(h.tick(0.1).state->text(), "waiting: no person in view");
+  EXPECT_EQ(h.calls, 0);
+}
+
+TEST(BridgeCore, StaleOdometryHoldsOnceThenResumesWithAFreshGoal) {
+  Harness h;
+  h.walk(0.0, 1.0);
+  ASSERT_TRUE(h.tick(1.0).goal);
+  // Person keeps coming, odometry stops at 1.0.
+  for (double t = 1.1; t <= 1.6 + 1e-9; t += 0.1) h.person(t, -1.0 + 0.5 * t);
+  auto out = h.tick(1.6);
+  EXPECT_EQ(h.calls, 1) << "no plan on stale odometry";
+  ASSERT_TRUE(out.hold);
+  EXPECT_EQ(*out.hold, "odometry stale");
+  EXPECT_EQ(h.core.state().text(), "holding: odometry stale");
+  EXPECT_FALSE(out.goal);
+  h.person(2.1, 0.05);
+  out = h.tick(2.1);
+  EXPECT_FALSE(out.hold) << "the same hold is not repeated every tick";
+  EXPECT_FALSE(out.state);
+
+  h.odom(2.2);
+  h.person(2.2, 0.1);
+  out = h.tick(2.2);
+  ASSERT_TRUE(out.goal) << "after a hold the next fresh goal is sent even if close to the last one";
+  EXPECT_EQ(out.goal->seq, 2u);
+  EXPECT_DOUBLE_EQ(out.goal->stamp, 2.2);
+  EXPECT_EQ(h.core.state().mode, Mode::Following);
+}
+
+TEST(BridgeCore, RefusesStaleOutOfOrderForeignAndNonFiniteInputs) {
+  Harness h;
+  EXPECT_EQ(h.core.addOdom({9.4, {0, 0, 0}, ""}, 10.0).status, InputStatus::Refused);  // 0.6 s > 0.5 s
+  EXPECT_EQ(h.core.addOdom({9.6, {0, 0, 0}, ""}, 10.0).status, InputStatus::Accepted);
+  EXPECT_EQ(h.core.addOdom({9.5, {0, 0, 0}, ""}, 10.0).status, InputStatus::Refused);  // older than previous
+  EXPECT_EQ(h.core.addOdom({9.7, {0, 0, 0}, "odom"}, 10.0).status, InputStatus::Refused);
+  EXPECT_EQ(h.core.addOdom({9.7, {NAN, 0, 0}, ""}, 10.0).status, InputStatus::Refused);
+  EXPECT_EQ(h.core.addPerson({8.9, 1, 0, {}, "", ""}, 10.0).status, InputStatus::Refused);  // 1.1 s > 1 s
+  EXPECT_EQ(h.core.addPerson({9.2, 1, 0, {}, "", ""}, 10.0).status, InputStatus::Accepted);
+  EXPECT_EQ(h.core.addPerson({9.2, 1, 0, {}, "", ""}, 10.0).status, InputStatus::Refused);  // same stamp
+  EXPECT_EQ(h.core.addPerson({9.3, 1, 0, {}, "", "camera"}, 10.0).status, InputStatus::Refused);
+  EXPECT_EQ(h.core.addPerson({9.3, 1, 0, INFINITY, "", ""}, 10.0).status, InputStatus::Refused);
+  auto r = h.core.addOdom({9.0, {0, 0, 0}, ""}, 10.0);
+  EXPECT_NE(r.why.find("old"), std::string::npos) << r.why;
+}
+
+TEST(BridgeCore, PersonFrameIsMappedWithTheStaticTransform) {
+  BridgeConfig c;
+  c.person_frame = "tracker";
+  c.person_tf = {1.0, 2.0, std::numbers::pi / 2};
+  Harness h(c);
+  h.odom(0.0, 1.0, 2.5);
+  ASSERT_EQ(h.core.addPerson({0.0, 0.5, 0.0, 0.0, "", "tracker"}, 0.0).status, InputStatus::Accepted);
+  ASSERT_EQ(h.core.addPerson({0.1, 1.0, 0.0, 0.0, "", "tracker"}, 0.1).status, InputStatus::Accepted);
+  h.odom(0.1, 1.0, 2.5);
+  h.tick(0.1);
+  ASSERT_TRUE(h.last_request);
+  const auto& s = h.last_request->history.back();
+  EXPECT_NEAR(s.x, 1.0, 1e-12);
+  EXPECT_NEAR(s.y, 3.0, 1e-12);
+  ASSERT_TRUE(s.theta);
+  EXPECT_NEAR(*s.theta, std::numbers::pi / 2, 1e-12);
+  EXPECT_EQ(h.core.addPerson({0.2, 1.0, 0.0, 0.0, "", "other"}, 0.2).status, InputStatus::Refused);
+}
+
+TEST(BridgeCore, KeepsThreeSecondsOfHistory) {
+  Harness h;
+  h.walk(0.0, 5.0, -3.0);
+  h.tick(5.0);
+  ASSERT_TRUE(h.last_request);
+  const auto& hist = h.last_request->history;
+  EXPECT_GE(hist.front().t, 5.0 - 3.0 - 1e-9);
+  EXPECT_LE(hist.front().t, 5.0 - 3.0 + 0.1 + 1e-9);
+  EXPECT_DOUBLE_EQ(hist.back().t, 5.0);
+}
+
+TEST(BridgeCore, ShortOcclusionPlansOnTheShiftedPredictionThenHolds) {
+  Harness h;
+  h.walk(0.0, 1.0);
+  ASSERT_TRUE(h.tick(1.0).goal);  // prediction: x = -0.5 + 0.25 k at t = 1.0 + 0.5 k
+  // Person unseen from here on; odometry keeps coming.
+  for (double t = 1.1; t <= 2.0 + 1e-9; t += 0.1) h.odom(t);
+  h.tick(1.5);  // 0.5 s: not yet occluded, plans on the history
+  EXPECT_TRUE(h.last_request->prediction.empty());
+  auto out = h.tick(2.0);  // 1.0 s unseen: the prediction shifted to now
+  EXPECT_EQ(h.calls, 3);
+  EXPECT_EQ(h.core.state().mode, Mode::Following);
+  const auto& p = h.last_request->prediction;
+  ASSERT_EQ(p.size(), 7u);
+  for (int k = 0; k < 7; ++k) {
+    EXPECT_NEAR(p[k].t, 2.0 + 0.5 * k, 1e-9);
+    EXPECT_NEAR(p[k].x, -0.5 + 0.5 * (1.0 + 0.5 * k), 1e-9) << "k=" << k;  // interpolated, then extrapolated
+  }
+  for (double t = 2.1; t <= 2.6 + 1e-9; t += 0.1) h.odom(t);
+  h.tick(2.5);  // 1.5 s: still within the tolerance
+  EXPECT_EQ(h.calls, 4);
+  h.odom(2.7);
+  out = h.tick(2.7);  // 1.7 s > 1.5 s
+  EXPECT_EQ(h.calls, 4);
+  ASSERT_TRUE(out.hold);
+  EXPECT_EQ(*out.hold, "person lost");
+}
+
+TEST(BridgeCore, WithoutAPredictionAPersonUnseenForOneSecondHolds) {
+  Harness h;
+  h.walk(0.0, 1.0);
+  // The answer carries no prediction: nothing to ride on.
+  auto no_prediction = [&](double now) {
+    return h.core.tick(now, [&](const client::PlanRequest& r) -> client::Result<client::PlanAnswer> {
+      ++h.calls;
+      auto a = answerFor(r);
+      a.human_prediction.clear();
+      return a;
+    });
+  };
+  ASSERT_TRUE(no_prediction(1.0).goal);
+  for (double t = 1.1; t <= 2.1 + 1e-9; t += 0.1) h.odom(t);
+  EXPECT_FALSE(no_prediction(1.9).hold);  // 0.9 s
+  auto out = no_prediction(2.1);           // 1.1 s
+  ASSERT_TRUE(out.hold);
+  EXPECT_EQ(*out.hold, "person lost");
+}
+
+TEST(BridgeCore, ServiceFailuresHoldAndRecoverByThemselves) {
+  Harness h;
+  h.walk(0.0, 1.0);
+  ASSERT_TRUE(h.tick(1.0).goal);
+  h.walk(1.1, 1.5);
+  auto out = h.tickWith(1.5, error(client::ErrorKind::Connection));
+  ASSERT_TRUE(out.hold);
+  EXPECT_EQ(*out.hold, "service unreachable");
+  EXPECT_FALSE(out.goal);
+  h.walk(1.6, 2.0);
+  out = h.tickWith(2.0, error(client::ErrorKind::Timeout));
+  ASSERT_TRUE(out.hold);
+  EXPECT_EQ(*out.hold, "service too slow");
+  h.walk(2.1, 2.5);
+  out = h.tickWith(2.5, error(client::ErrorKind::Overloaded));
+  EXPECT_EQ(h.core.state().text(), "holding: service overloaded");
+  h.walk(2.6, 3.0);
+  out = h.tick(3.0);
+  ASSERT_TRUE(out.goal);
+  EXPECT_EQ(out.goal->seq, 2u);
+  EXPECT_DOUBLE_EQ(out.goal->stamp, 3.0);
+  EXPECT_EQ(h.core.state().text(), "following");
+}
+
+TEST(BridgeCore, ALateAnswerIsDroppedAsTooSlow) {
+  Harness h;
+  h.walk(0.0, 1.0);
+  auto b = h.core.beginTick(1.0);
+  ASSERT_TRUE(b.request);
+  auto out = h.core.finishTick(answerFor(*b.request), 1.0 + 0.41);  // deadline 0.4 s
+  EXPECT_FALSE(out.goal);
+  ASSERT_TRUE(out.hold);
+  EXPECT_EQ(*out.hold, "service too slow");
+}
+
+TEST(BridgeCore, NoGoalHolds) {
+  Harness h;
+  h.walk(0.0, 1.0);
+  client::PlanAnswer a;
+  a.ok = false;
+  a.reason = "every move collides";
+  auto out = h.tickWith(1.0, a);
+  ASSERT_TRUE(out.hold);
+  EXPECT_EQ(*out.hold, "no goal");
+  EXPECT_EQ(out.detail, "every move collides");
+}
+
+TEST(BridgeCore, ResendsOnlyGoalsThatMovedOrTurnedEnough) {
+  BridgeConfig c;
+  c.goal_min_move = 0.15;
+  c.goal_min_turn = 0.2;
+  Harness h(c);
+  h.walk(0.0, 1.0);
+  auto fixed = [&](double now, client::Pose g) {
+    return h.core.tick(now, [&](const client::PlanRequest& r) -> client::Result<client::PlanAnswer> {
+      auto a = answerFor(r);
+      a.goal = g;
+      return a;
+    });
+  };
+  ASSERT_TRUE(fixed(1.0, {1.0, 0.0, 0.0}).goal);
+  h.walk(1.1, 1.5);
+  EXPECT_FALSE(fixed(1.5, {1.1, 0.0, 0.1}).goal);  // 0.1 m, 0.1 rad
+  h.walk(1.6, 2.0);
+  EXPECT_FALSE(fixed(2.0, {1.14, 0.0, 0.19}).goal);  // still measured from the last SENT goal
+  h.walk(2.1, 2.5);
+  auto out = fixed(2.5, {1.2, 0.0, 0.0});  // 0.2 m
+  ASSERT_TRUE(out.goal);
+  EXPECT_EQ(out.goal->seq, 2u);
+  h.walk(2.6, 3.0);
+  out = fixed(3.0, {1.2, 0.0, -0.3});  // turned 0.3 rad
+  ASSERT_TRUE(out.goal);
+  EXPECT_EQ(out.goal->seq, 3u);
+  h.walk(3.1, 3.5);
+  out = fixed(3.5, {1.2, 0.0, -0.3 + 2 * std::numbers::pi});  // the same heading, wrapped
+  EXPECT_FALSE(out.goal);
+}
+
+TEST(BridgeCore, NeverHandsOutAnAnswerTwiceOrWithoutATick) {
+  Harness h;
+  h.walk(0.0, 1.0);
+  client::PlanRequest stray;
+  stray.history = {{0.9, 0, 0, {}}, {1.0, 0.1, 0, {}}};
+  EXPECT_FALSE(h.core.finishTick(answerFor(stray), 1.0).goal) << "no tick pending";
+  auto b = h.core.beginTick(1.0);
+  ASSERT_TRUE(b.request);
+  const auto a = answerFor(*b.request);
+  EXPECT_TRUE(h.core.finishTick(a, 1.0).goal);
+  EXPECT_FALSE(h.core.finishTick(a, 1.0).goal) << "the same answer again";
+}
+
+TEST(BridgeCore, LocksOnTheNearestPersonAndKeepsThem) {
+  Harness h;
+  for (int i = 0; i <= 5; ++i) {
+    const double t = 0.1 * i;
+    h.odom(t);
+    h.person(t, -1.5, 0.0, "far");
+    h.person(t, -1.0, 0.5, "near");
+  }
+  h.tick(0.5);
+  ASSERT_EQ(h.core.lockedTrack(), std::optional<std::string>("near"));
+  EXPECT_DOUBLE_EQ(h.last_request->history.back().y, 0.5);
+  // "far" walks right up to the robot; the bridge keeps following "near".
+  for (int i = 6; i <= 10; ++i) {
+    const double t = 0.1 * i;
+    h.odom(t);
+    EXPECT_EQ(h.core.addPerson({t, -0.3, 0.0, 0.0, "far", ""}, t).status, InputStatus::Ignored);
+    h.person(t, -1.0 + 0.05 * (i - 5), 0.5, "near");
+  }
+  h.tick(1.0);
+  EXPECT_EQ(h.core.lockedTrack(), std::optional<std::string>("near"));
+  EXPECT_DOUBLE_EQ(h.last_request->history.back().y, 0.5);
+}
+
+TEST(BridgeCore, FollowsOnlyTheConfiguredTrack) {
+  BridgeConfig c;
+  c.track_id = "7";
+  Harness h(c);
+  for (int i = 0; i <= 5; ++i) {
+    const double t = 0.1 * i;
+    h.odom(t);
+    EXPECT_EQ(h.core.addPerson({t, -0.5, 0.0, 0.0, "3", ""}, t).status, InputStatus::Ignored);
+  }
+  EXPECT_EQ(h.tick(0.5).state->text(), "waiting: no person in view");
+  for (int i = 6; i <= 8; ++i) {
+    const double t = 0.1 * i;
+    h.odom(t);
+    h.person(t, -1.2, 0.0, "7");
+  }
+  EXPECT_TRUE(h.tick(0.8).goal);
+  EXPECT_EQ(h.core.lockedTrack(), std::optional<std::string>("7"));
+}
+
+TEST(BridgeCore, ReleasesTheLockAfterThePersonIsLostLong) {
+  Harness h;
+  h.walk(0.0, 1.0);
+  ASSERT_TRUE(h.tick(1.0).goal);
+  double t = 1.1;
+  for (; t <= 9.0; t += 0.1) {
+    h.odom(t);
+    h.tick(t);
+  }
+  EXPECT_EQ(h.core.state().text(), "waiting: no person in view");
+  EXPECT_FALSE(h.core.lockedTrack());
+  // Someone else appears close: a new lock.
+  for (int i = 0; i < 3; ++i, t += 0.1) {
+    h.odom(t);
+    h.person(t, -1.0, 1.0, "b");
+  }
+  h.tick(t - 0.1);
+  EXPECT_EQ(h.core.lockedTrack(), std::optional<std::string>("b"));
+}
+
+TEST(BridgeCore, ConfigValidation) {
+  BridgeConfig c;
+  c.period = 0;
+  EXPECT_THROW(BridgeCore{c}, std::invalid_argument);
+  c = {};
+  c.map_frame = "";
+  EXPECT_THROW(BridgeCore{c}, std::invalid_argument);
+  c = {};
+  c.goal_min_move = -1;
+  EXPECT_THROW(BridgeCore{c}, std::invalid_argument);
+  EXPECT_NO_THROW(BridgeCore{BridgeConfig{}});
+}
+
+}  // namespace

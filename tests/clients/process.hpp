@@ -1,0 +1,230 @@
+#pragma once
+
+// Child processes for the clients' integration tests: real binaries on loopback, each killed by its saved PID
+// (never by name) and reaped with a timeout.
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "followahead/client/client.hpp"
+#include "followahead/io/weights_io.hpp"
+
+namespace fa_test {
+
+/// A port that was free a moment ago on 127.0.0.1 (the kernel's choice of an ephemeral port).
+inline int freePort(int type = SOCK_STREAM) {
+  const int fd = ::socket(AF_INET, type, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t len = sizeof a;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+inline std::filesystem::path tempDir(const std::string& tag) {
+  std::string tmpl = (std::filesystem::temp_directory_path() / ("fa-" + tag + "-XXXXXX")).string();
+  if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
+  return tmpl;
+}
+
+/// fork + exec with optional pipes to the child's stdin/stdout; stderr goes to a file.
+class Child {
+ public:
+  Child() = default;
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  ~Child() { stop(SIGKILL, std::chrono::milliseconds(2000)); }
+
+  void start(const std::vector<std::string>& argv, const std::filesystem::path& stderr_file, bool pipes = false,
+             const std::vector<std::pair<std::string, std::string>>& env = {}) {
+    int in[2] = {-1, -1}, out[2] = {-1, -1};
+    if (pipes && (::pipe2(in, O_CLOEXEC) != 0 || ::pipe2(out, O_CLOEXEC) != 0)) throw std::runtime_error("pipe");
+    pid_ = ::fork();
+    if (pid_ < 0) throw std::runtime_error("fork");
+    if (pid_ == 0) {
+      if (pipes) {
+        ::dup2(in[0], 0);
+        ::dup2(out[1], 1);
+      } else {
+        const int devnull = ::open("/dev/null", O_RDWR);
+        ::dup2(devnull, 0);
+        ::dup2(devnull, 1);
+      }
+      const int err = ::open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+      ::dup2(err, 2);
+      for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
+      std::vector<char*> args;
+      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+      args.push_back(nullptr);
+      ::execv(args[0], args.data());
+      ::_exit(127);
+    }
+    if (pipes) {
+      ::close(in[0]);
+      ::close(out[1]);
+      to_child_ = in[1];
+      from_child_ = out[0];
+    }
+  }
+
+  pid_t pid() const { return pid_; }
+  bool running() {
+    if (pid_ <= 0) return false;
+    int status = 0;
+    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) {
+      exit_status_ = status;
+      pid_ = -1;
+      return false;
+    }
+    return true;
+  }
+
+  /// Sends `sig` to the saved PID and reaps it; escalates to SIGKILL after `grace`. Returns the wait status.
+  std::optional<int> stop(int sig = SIGTERM, std::chrono::milliseconds grace = std::chrono::milliseconds(5000)) {
+    closePipes();
+    if (pid_ <= 0) return exit_status_;
+    ::kill(pid_, sig);
+    const auto until = std::chrono::steady_clock::now() + grace;
+    while (std::chrono::steady_clock::now() < until) {
+      if (!running()) return exit_status_;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ::kill(pid_, SIGKILL);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    pid_ = -1;
+    exit_status_ = status;
+    return exit_status_;
+  }
+
+  void writeLine(const std::string& line) {
+    std::string s = line + "\n";
+    const char* p = s.data();
+    std::size_t left = s.size();
+    while (left > 0) {
+      const ssize_t n = ::write(to_child_, p, left);
+      if (n <= 0) throw std::runtime_error("write to child failed");
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+  }
+
+  /// Reads one line from the child's stdout; nullopt at EOF or after `timeout`.
+  std::optional<std::string> readLine(std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      if (auto nl = buf_.find('\n'); nl != std::string::npos) {
+        std::string line = buf_.substr(0, nl);
+        buf_.erase(0, nl + 1);
+        return line;
+      }
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+      if (left.count() <= 0) return std::nullopt;
+      pollfd p{from_child_, POLLIN, 0};
+      if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;
+      char tmp[4096];
+      const ssize_t n = ::read(from_child_, tmp, sizeof tmp);
+      if (n <= 0) return std::nullopt;
+      buf_.append(tmp, static_cast<std::size_t>(n));
+    }
+  }
+
+  void closeStdin() {
+    if (to_child_ >= 0) ::close(to_child_);
+    to_child_ = -1;
+  }
+
+ private:
+  void closePipes() {
+    closeStdin();
+    if (from_child_ >= 0) ::close(from_child_);
+    from_child_ = -1;
+  }
+
+  pid_t pid_ = -1;
+  std::optional<int> exit_status_;
+  int to_child_ = -1;
+  int from_child_ = -1;
+  std::string buf_;
+};
+
+inline std::string readFile(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+/// The Q-net weights for the test server: the bundled file when the tree has one, else a small network
+/// written here (its values are not what is tested; the bridge's behaviour around the service is).
+inline std::filesystem::path testWeights(const std::filesystem::path& dir) {
+  const std::filesystem::path bundled = std::filesystem::path(FA_SOURCE_DIR) / "models" / "qnet-default.json";
+  if (std::filesystem::exists(bundled)) return bundled;
+  followahead::QNetWeights w;
+  w.observation = followahead::ObservationKind::RobotFramePoseSinCos;
+  w.input_mean = Eigen::VectorXf::Zero(4);
+  w.input_scale = Eigen::VectorXf::Ones(4);
+  w.action_turns = {-0.7853981633974483, 0.0, 0.7853981633974483};
+  followahead::DenseLayer hidden{Eigen::MatrixXf::Zero(8, 4), Eigen::VectorXf::Zero(8),
+                                 followahead::Activation::Tanh};
+  followahead::DenseLayer out{Eigen::MatrixXf::Zero(3, 8), Eigen::VectorXf::Zero(3),
+                              followahead::Activation::Identity};
+  w.layers = {hidden, out};
+  const auto path = dir / "qnet-test.json";
+  followahead::io::writeWeightsFile(w, path);
+  return path;
+}
+
+/// The real fa-server on a free loopback port; start() waits for /readyz.
+class Server {
+ public:
+  explicit Server(std::filesystem::path dir) : dir_(std::move(dir)), weights_(testWeights(dir_)) {}
+
+  void start(int port = 0) {
+    port_ = port ? port : freePort();
+    const std::string bin = std::string(FA_BINARY_DIR) + "/server/fa-server";
+    child_.start({bin, "--host", "127.0.0.1", "--port", std::to_string(port_), "--weights", weights_.string(),
+                  "--maps", std::string(FA_SOURCE_DIR) + "/examples/maps", "--threads", "1", "--log-level", "warn"},
+                 dir_ / "server.err");
+    followahead::client::ClientConfig c;
+    c.base_url = url();
+    c.max_attempts = 1;
+    followahead::client::Client probe(c);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (std::chrono::steady_clock::now() < until) {
+      if (probe.ready()) return;
+      if (!child_.running()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    throw std::runtime_error("fa-server did not become ready: " + readFile(dir_ / "server.err"));
+  }
+  void kill() { child_.stop(SIGKILL); }
+  std::optional<int> stop() { return child_.stop(SIGTERM); }
+  int port() const { return port_; }
+  std::string url() const { return "http://127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  std::filesystem::path dir_;
+  std::filesystem::path weights_;
+  Child child_;
+  int port_ = 0;
+};
+
+}  // namespace fa_test
