@@ -25,6 +25,9 @@ if(NOT FA_ROS STREQUAL "OFF")
   if(ROS_FOUND)
     add_library(followahead_bridge_ros bridge/src/ros_adapter.cpp)
     target_link_libraries(followahead_bridge_ros PUBLIC followahead_bridge PkgConfig::ROS)
+    # ROS 1's message headers do not compile as C++20 (std::allocator<void>::rebind is gone), so this one
+    # translation unit is C++17; the bridge and client headers it includes are kept C++17-clean for it.
+    set_target_properties(followahead_bridge_ros PROPERTIES CXX_STANDARD 17)
     target_link_libraries(fa-bridge PRIVATE followahead_bridge_ros)
     target_compile_definitions(fa-bridge PRIVATE FA_BRIDGE_HAVE_ROS=1)
     set(FA_BRIDGE_ROS ON PARENT_SCOPE)

@@ -3,14 +3,20 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
-fa_test_folder(clients_tests . followahead_bridge followahead_io PkgConfig::HTTPLIB)
+fa_test_folder(clients_tests . followahead_bridge PkgConfig::HTTPLIB)
+
 fa_test_folder(clients_e2e_tests e2e followahead_bridge followahead_io)
 if(TARGET clients_e2e_tests)
+  target_sources(clients_e2e_tests PRIVATE test_weights.cpp)
   add_dependencies(clients_e2e_tests fa-bridge fa-server)
 endif()
+
 if(TARGET followahead_bridge_ros)
   fa_test_folder(clients_ros_tests ros followahead_bridge followahead_io PkgConfig::ROS)
   if(TARGET clients_ros_tests)
+    target_sources(clients_ros_tests PRIVATE test_weights.cpp ros/map_spot.cpp)
+    # ROS 1's message headers do not compile as C++20 (std::allocator<void>::rebind); the driver is C++17.
+    set_source_files_properties(ros/bridge_ros_test.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17")
     add_dependencies(clients_ros_tests fa-bridge fa-server)
   endif()
 endif()

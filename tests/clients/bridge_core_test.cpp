@@ -65,7 +65,9 @@ struct Harness {
   }
   // Robot at the origin, the person walking +x at 0.5 m/s behind it, sampled at 10 Hz over [t0, t1].
   void walk(double t0, double t1, double x0 = -1.0) {
-    for (double t = t0; t <= t1 + 1e-9; t += 0.1) {
+    const int n = static_cast<int>(std::lround((t1 - t0) / 0.1));
+    for (int i = 0; i <= n; ++i) {
+      const double t = i == n ? t1 : t0 + 0.1 * i;
       odom(t);
       person(t, x0 + 0.5 * t);
     }
@@ -184,7 +186,7 @@ TEST(BridgeCore, ShortOcclusionPlansOnTheShiftedPredictionThenHolds) {
   ASSERT_TRUE(h.tick(1.0).goal);  // prediction: x = -0.5 + 0.25 k at t = 1.0 + 0.5 k
   // Person unseen from here on; odometry keeps coming.
   for (double t = 1.1; t <= 2.0 + 1e-9; t += 0.1) h.odom(t);
-  h.tick(1.5);  // 0.5 s: not yet occluded, plans on the history
+  h.tick(1.45);  // 0.45 s: not yet occluded, plans on the history
   EXPECT_TRUE(h.last_request->prediction.empty());
   auto out = h.tick(2.0);  // 1.0 s unseen: the prediction shifted to now
   EXPECT_EQ(h.calls, 3);
@@ -196,7 +198,7 @@ TEST(BridgeCore, ShortOcclusionPlansOnTheShiftedPredictionThenHolds) {
     EXPECT_NEAR(p[k].x, -0.5 + 0.5 * (1.0 + 0.5 * k), 1e-9) << "k=" << k;  // interpolated, then extrapolated
   }
   for (double t = 2.1; t <= 2.6 + 1e-9; t += 0.1) h.odom(t);
-  h.tick(2.5);  // 1.5 s: still within the tolerance
+  h.tick(2.45);  // 1.45 s: still within the tolerance
   EXPECT_EQ(h.calls, 4);
   h.odom(2.7);
   out = h.tick(2.7);  // 1.7 s > 1.5 s

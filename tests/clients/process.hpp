@@ -21,7 +21,6 @@
 #include <vector>
 
 #include "followahead/client/client.hpp"
-#include "followahead/io/weights_io.hpp"
 
 namespace fa_test {
 
@@ -173,24 +172,9 @@ inline std::string readFile(const std::filesystem::path& p) {
 }
 
 /// The Q-net weights for the test server: the bundled file when the tree has one, else a small network
-/// written here (its values are not what is tested; the bridge's behaviour around the service is).
-inline std::filesystem::path testWeights(const std::filesystem::path& dir) {
-  const std::filesystem::path bundled = std::filesystem::path(FA_SOURCE_DIR) / "models" / "qnet-default.json";
-  if (std::filesystem::exists(bundled)) return bundled;
-  followahead::QNetWeights w;
-  w.observation = followahead::ObservationKind::RobotFramePoseSinCos;
-  w.input_mean = Eigen::VectorXf::Zero(4);
-  w.input_scale = Eigen::VectorXf::Ones(4);
-  w.action_turns = {-0.7853981633974483, 0.0, 0.7853981633974483};
-  followahead::DenseLayer hidden{Eigen::MatrixXf::Zero(8, 4), Eigen::VectorXf::Zero(8),
-                                 followahead::Activation::Tanh};
-  followahead::DenseLayer out{Eigen::MatrixXf::Zero(3, 8), Eigen::VectorXf::Zero(3),
-                              followahead::Activation::Identity};
-  w.layers = {hidden, out};
-  const auto path = dir / "qnet-test.json";
-  followahead::io::writeWeightsFile(w, path);
-  return path;
-}
+/// written into `dir` (its values are not what is tested; the bridge's behaviour around the service is).
+/// Defined in test_weights.cpp (C++20, the planner headers), so this header stays C++17 for the ROS test.
+std::filesystem::path testWeights(const std::filesystem::path& dir);
 
 /// The real fa-server on a free loopback port; start() waits for /readyz.
 class Server {

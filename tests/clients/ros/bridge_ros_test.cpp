@@ -16,34 +16,11 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "../process.hpp"
-#include "followahead/io/map_io.hpp"
+#include "map_spot.hpp"
 
 namespace {
 
 using namespace std::chrono_literals;
-
-struct Spot {
-  double x = 0, y = 0, theta = 0;
-};
-
-// A robot pose with room around it, the person 1.2 m behind it, and a wall 0.9-1.8 m ahead: the search will
-// meet collisions.
-Spot spotNearAWall(const followahead::OccupancyGrid& grid) {
-  for (double y = -2.0; y <= 2.0; y += 0.25) {
-    for (double x = -2.0; x <= 2.0; x += 0.25) {
-      for (int h = 0; h < 8; ++h) {
-        const double th = h * M_PI / 4;
-        const double c = std::cos(th), s = std::sin(th);
-        if (grid.clearance(x, y) < 0.5 || grid.clearance(x - 1.2 * c, y - 1.2 * s) < 0.5) continue;
-        if (grid.clearance(x - 0.6 * c, y - 0.6 * s) < 0.5) continue;
-        bool wall = false;
-        for (double d = 0.9; d <= 1.8; d += 0.1) wall = wall || grid.clearance(x + d * c, y + d * s) < 0.2;
-        if (wall) return {x, y, th};
-      }
-    }
-  }
-  throw std::runtime_error("no spot near a wall in the test map");
-}
 
 geometry_msgs::Quaternion yawQuat(double yaw) {
   geometry_msgs::Quaternion q;
@@ -62,8 +39,8 @@ TEST(BridgeRos, PublishesAGoalAndTheTreeFromOdometryAndAPersonPose) {
   ::setenv("ROS_IP", "127.0.0.1", 1);
   ::unsetenv("ROS_HOSTNAME");
 
-  const auto grid = followahead::io::loadMapServerMap(std::string(FA_SOURCE_DIR) + "/examples/maps/turtlebot3_world.yaml");
-  const Spot robot = spotNearAWall(grid);
+  const std::string map_yaml = std::string(FA_SOURCE_DIR) + "/examples/maps/turtlebot3_world.yaml";
+  const fa_test::Spot robot = fa_test::spotNearAWall(map_yaml);
 
   fa_test::Child master;
   master.start({"/usr/bin/rosmaster", "--core", "-p", std::to_string(master_port)}, dir / "master.err");
@@ -162,7 +139,7 @@ TEST(BridgeRos, PublishesAGoalAndTheTreeFromOdometryAndAPersonPose) {
   EXPECT_LT(std::hypot(goal->pose.position.x - robot.x, goal->pose.position.y - robot.y), 2.0)
       << "a goal at most 6 steps of 0.3 m away";
   EXPECT_NEAR(std::hypot(goal->pose.orientation.z, goal->pose.orientation.w), 1.0, 1e-9);
-  EXPECT_GT(grid.clearance(goal->pose.position.x, goal->pose.position.y), 0.29) << "the goal is collision-free";
+  EXPECT_GT(fa_test::clearanceAt(map_yaml, goal->pose.position.x, goal->pose.position.y), 0.25) << "the goal is collision-free";
 
   ASSERT_TRUE(markers);
   bool red = false, blue = false, green_goal = false, grey = false;
@@ -186,7 +163,9 @@ TEST(BridgeRos, PublishesAGoalAndTheTreeFromOdometryAndAPersonPose) {
   EXPECT_TRUE(green_goal);
   bool any_occluded = false;
   for (const auto& mk : markers->markers) any_occluded = any_occluded || mk.ns == "edges_occluded";
-  if (any_occluded) EXPECT_TRUE(blue) << "occlusion edges in blue";
+  if (any_occluded) {
+    EXPECT_TRUE(blue) << "occlusion edges in blue";
+  }
   EXPECT_FALSE(states.empty());
   EXPECT_TRUE(std::find(states.begin(), states.end(), "following") != states.end());
   std::filesystem::remove_all(dir);

@@ -78,7 +78,8 @@ struct State {
   Mode mode = Mode::Waiting;
   std::string reason;
   std::string text() const;
-  bool operator==(const State&) const = default;
+  bool operator==(const State& o) const { return mode == o.mode && reason == o.reason; }
+  bool operator!=(const State& o) const { return !(*this == o); }
 };
 
 const char* toString(Mode mode);
