@@ -30,9 +30,15 @@ const char* kOkAnswer = R"({"status":"ok","goal":{"x":1,"y":2,"theta":0.5},"valu
 
 class ScriptedServer {
  public:
-  ScriptedServer() {
+  explicit ScriptedServer(int port = 0) {
     server_.set_tcp_nodelay(true);
-    port_ = server_.bind_to_any_port("127.0.0.1");
+    server_.set_keep_alive_timeout(1);
+    if (port) {
+      if (!server_.bind_to_port("127.0.0.1", port)) throw std::runtime_error("cannot bind the test port");
+      port_ = port;
+    } else {
+      port_ = server_.bind_to_any_port("127.0.0.1");
+    }
     thread_ = std::thread([this] { server_.listen_after_bind(); });
     while (!server_.is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
@@ -230,33 +236,25 @@ TEST(ClientHttp, ConnectionRefusedIsRetriedWithBackoffThenReported) {
 }
 
 TEST(ClientHttp, RecoversWhenTheServerComesBackOnTheSamePort) {
-  int port = 0;
-  {
-    ScriptedServer s;
+  auto serve = [](ScriptedServer& s) {
     s.http().Post("/v1/plan", [](const httplib::Request&, httplib::Response& res) {
       res.set_content(kOkAnswer, "application/json");
     });
-    Client c(config(s.url()));
-    ASSERT_TRUE(c.plan(request()));
-    port = std::stoi(s.url().substr(s.url().rfind(':') + 1));
-    // The kept-alive connection dies with this server.
-    s.http().stop();
-    auto down = c.plan(request());
-    ASSERT_FALSE(down);
-    EXPECT_EQ(down.error().kind, ErrorKind::Connection);
-    httplib::Server back;
-    back.set_tcp_nodelay(true);
-    back.Post("/v1/plan", [](const httplib::Request&, httplib::Response& res) {
-      res.set_content(kOkAnswer, "application/json");
-    });
-    ASSERT_TRUE(back.bind_to_port("127.0.0.1", port));
-    std::thread t([&] { back.listen_after_bind(); });
-    while (!back.is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    auto up = c.plan(request());
-    back.stop();
-    t.join();
-    ASSERT_TRUE(up) << up.error().message();
-  }
+  };
+  auto first = std::make_unique<ScriptedServer>();
+  serve(*first);
+  const std::string url = first->url();
+  const int port = std::stoi(url.substr(url.rfind(':') + 1));
+  Client c(config(url));
+  ASSERT_TRUE(c.plan(request()));
+  first.reset();  // gone, and with it the kept-alive connection
+  auto down = c.plan(request());
+  ASSERT_FALSE(down);
+  EXPECT_EQ(down.error().kind, ErrorKind::Connection);
+  ScriptedServer second(port);
+  serve(second);
+  auto up = c.plan(request());
+  ASSERT_TRUE(up) << up.error().message();
 }
 
 TEST(ClientHttp, InvalidRequestsAreRefusedWithoutSending) {
