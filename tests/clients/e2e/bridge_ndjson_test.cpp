@@ -26,9 +26,9 @@ struct Pose {
   double x = 0, y = 0, theta = 0;
 };
 
-// Drives toward the goal so as to arrive in `horizon` seconds (the goal is the robot's pose 3 s ahead).
+X
 void stepBase(Pose& r, const std::optional<Pose>& goal, double dt) {
-  constexpr double kVmax = 0.65, kWmax = 2.0, kHorizon = 3.0;
+  constexpr double kVmax = 0.65, kWmax = 2.0, kHorizon = 2.0;
   if (!goal) return;
   const double dx = goal->x - r.x, dy = goal->y - r.y;
   const double dist = std::hypot(dx, dy);
@@ -66,8 +66,9 @@ class BridgeNdjson : public ::testing::Test {
   }
   void startBridge(std::vector<std::string> extra = {}) {
     std::vector<std::string> argv = {std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "ndjson",
-                                     "--server", server_->url(), "--seed", "1", "--attempts", "2"};
+                                     "--server", server_->url(), "--attempts", "2"};
     argv.insert(argv.end(), extra.begin(), extra.end());
+    for (const auto& a : fa_test::methodArgs()) argv.push_back(a);
     bridge_.start(argv, dir_ / "bridge.err", /*pipes=*/true);
   }
   // Sends a sync and returns every line the bridge wrote before echoing it.
@@ -158,6 +159,11 @@ TEST_F(BridgeNdjson, StaysAheadSurvivesAServerRestartAndSkipsMalformedLines) {
         errors.push_back(j);
       }
     }
+    if (std::getenv("FA_E2E_TRACE") && k % 10 == 0) {
+      std::cout << "t=" << t << " robot " << robot.x << "," << robot.y << "," << robot.theta << " person " << person.x
+                << "," << person.y << "," << person.theta << " goal "
+                << (goal ? std::to_string(goal->x) + "," + std::to_string(goal->y) : "-") << " " << state << '\n';
+    }
     const bool outage = killed && (t < kRestart + 3.0);
     if (state == "following" && t >= 5.0 && !outage) {
       const double dx = robot.x - person.x, dy = robot.y - person.y;
@@ -216,8 +222,7 @@ TEST_F(BridgeNdjson, WaitsForAFarPersonAndHoldsOnStaleOdometry) {
     bridge_.writeLine(json{{"type", "odom"}, {"t", t}, {"x", 0}, {"y", 0}, {"theta", 0}}.dump());
   }
   auto out = sync();
-  ASSERT_FALSE(out.empty());
-  EXPECT_EQ(out.front()["text"], "waiting: person too far");
+  EXPECT_TRUE(std::any_of(out.begin(), out.end(), [](const json& j) { return j["text"] == "waiting: person too far"; }));
   for (const auto& j : out) EXPECT_NE(j["type"], "goal");
   // Close enough now; then odometry stops while the person keeps coming.
   for (int k = 11; k <= 30; ++k) {

@@ -62,7 +62,7 @@ TEST(BridgeUdp, GoalsOverLoopbackAndHoldWhenTheBaseGoesQuiet) {
   fa_test::Child bridge;
   bridge.start({std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "udp", "--server", server.url(),
                 "--udp-listen", "127.0.0.1:" + std::to_string(bridge_port), "--udp-send",
-                "127.0.0.1:" + std::to_string(base.port()), "--seed", "1"},
+                "127.0.0.1:" + std::to_string(base.port())},
                dir / "bridge.err");
   std::this_thread::sleep_for(200ms);  // let it bind
 
