@@ -26,7 +26,8 @@ struct Pose {
   double x = 0, y = 0, theta = 0;
 };
 
-X
+// Drives toward the goal at distance / 2 s (capped at 0.65 m/s): the goal ends a 6 x 0.3 m path planned for
+// 3 s, whose straight-line distance is shorter than the 1.8 m path, so this is about the planned 0.6 m/s.
 void stepBase(Pose& r, const std::optional<Pose>& goal, double dt) {
   constexpr double kVmax = 0.65, kWmax = 2.0, kHorizon = 2.0;
   if (!goal) return;

@@ -15,8 +15,8 @@ Spot spotNearAWall(const std::string& map_yaml) {
       for (int h = 0; h < 8; ++h) {
         const double th = h * std::numbers::pi / 4;
         const double c = std::cos(th), s = std::sin(th);
-        if (grid.clearance(x, y) < 0.5 || grid.clearance(x - 1.2 * c, y - 1.2 * s) < 0.5) continue;
-        if (grid.clearance(x - 0.6 * c, y - 0.6 * s) < 0.5) continue;
+        if (grid.clearance(x, y) < 0.4 || grid.clearance(x - 1.2 * c, y - 1.2 * s) < 0.35) continue;
+        if (grid.clearance(x - 0.6 * c, y - 0.6 * s) < 0.35) continue;
         bool wall = false;
         for (double d = 0.9; d <= 1.8; d += 0.1) wall = wall || grid.clearance(x + d * c, y + d * s) < 0.2;
         if (wall) return {x, y, th};
