@@ -1,0 +1,63 @@
+# followahead fa-server image. Build from the repository root (docker/README.md):
+#   docker build -f docker/Dockerfile -t followahead/fa-server .
+#   podman build --format docker --pull=never -f docker/Dockerfile -t followahead/fa-server .
+#
+# Stage 1 (build) installs the -dev packages with the project's own scripts/install-deps.sh, compiles fa-server
+# and the planner unit tests, runs the tests, and stages the runtime: the binary, the bundled weights and example
+# maps, and every shared library the binary loads (its ldd closure, copied from the Debian packages).
+# Stage 2 (runtime) is FROM scratch plus that staged tree and a static busybox for the health check and a
+# debugging shell. Debian's libopencv-imgcodecs406 depends on GDAL, Mesa (via libglx0 -> LLVM) and their data
+# files: installing the runtime packages with apt gives a 280 MB image, while the ldd closure is what the binary
+# really maps. The packages and versions it came from are in /usr/share/doc/followahead/runtime-packages.txt,
+# their copyright files under /usr/share/doc/<package>/.
+ARG DEBIAN_IMAGE=docker.io/library/debian:bookworm-slim
+
+# The packages depend only on the package list, so source edits reuse this stage (docker/test-container.sh keeps
+# it tagged as a cache).
+FROM ${DEBIAN_IMAGE} AS deps
+ENV DEBIAN_FRONTEND=noninteractive
+WORKDIR /src
+COPY scripts/install-deps.sh scripts/install-deps.sh
+RUN scripts/install-deps.sh core \
+ && apt-get install -y --no-install-recommends -o DPkg::Lock::Timeout=300 busybox-static \
+ && rm -rf /var/lib/apt/lists/*
+
+FROM deps AS build
+ARG JOBS=2
+ARG WERROR=ON
+COPY . .
+# Only the binary and the unit tests are built (-j2 by default: CI machines have 2 cores). Release and -Werror
+# (--build-arg WERROR=OFF to relax), the same flags as the host CI. The host's shared data folder does not exist
+# here: the unit tests use examples/.
+RUN test -f models/qnet-default.json || { echo "models/qnet-default.json missing: the image bundles the default weights" >&2; exit 1; } \
+ && cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFA_WERROR=${WERROR} -DFA_BUILD_BENCH=OFF -DFA_ROS=OFF \
+          -DFA_SHARED_DATA_DIR=/nonexistent -DCMAKE_INSTALL_PREFIX=/usr/local \
+ && cmake --build /build -j "${JOBS}" --target fa-server planner_tests \
+ && /build/tests/planner_tests --gtest_brief=1
+COPY docker/stage-runtime.sh /usr/local/sbin/stage-runtime
+RUN stage-runtime /build/server/fa-server /stage
+
+FROM scratch AS runtime
+COPY --from=build /stage/ /
+COPY models/qnet-default.json /usr/local/share/followahead/models/qnet-default.json
+# The example maps seed the volume; uploads (PUT /v1/maps/{id}) are written here, so the user owns it.
+COPY --chown=10001:10001 examples/maps/ /maps/
+# Every fa-server flag is also an FA_* variable (fa-server --help lists them). Inside the container it listens on
+# all interfaces; the port is published (or not) by whoever runs it.
+ENV FA_HOST=0.0.0.0 \
+    FA_PORT=8080 \
+    FA_MAPS=/maps \
+    FA_WEIGHTS=/usr/local/share/followahead/models/qnet-default.json \
+    FA_LOG_LEVEL=info \
+    PATH=/usr/local/bin:/usr/bin
+USER 10001:10001
+WORKDIR /maps
+VOLUME ["/maps"]
+EXPOSE 8080
+# fa-server handles SIGTERM itself as PID 1: it stops accepting, finishes the plans in flight and exits 0.
+STOPSIGNAL SIGTERM
+HEALTHCHECK --interval=10s --timeout=3s --start-period=10s --retries=3 \
+  CMD ["/usr/bin/busybox", "sh", "-c", "exec wget -q -O /dev/null \"http://127.0.0.1:${FA_PORT}/livez\""]
+LABEL org.opencontainers.image.title="followahead fa-server" \
+      org.opencontainers.image.description="MCTS-DRL follow-ahead planning service (HTTP/JSON API v1)"
+ENTRYPOINT ["/usr/local/bin/fa-server"]

@@ -1,0 +1,458 @@
+// The container files checked against each other and against the real fa-server binary: Dockerfile, compose.yaml
+// and the Kubernetes manifests must name ports, paths and FA_* variables that the server really has.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <netinet/in.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <yaml-cpp/yaml.h>
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kSource = FA_SOURCE_DIR;
+const fs::path kDocker = kSource / "docker";
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<YAML::Node> k8sDocuments() {
+  std::vector<YAML::Node> docs;
+  for (const auto& entry : fs::directory_iterator(kDocker / "k8s")) {
+    if (entry.path().extension() != ".yaml" || entry.path().filename() == "kustomization.yaml") continue;
+    for (const YAML::Node& doc : YAML::LoadAllFromFile(entry.path().string())) docs.push_back(doc);
+  }
+  return docs;
+}
+
+YAML::Node ofKind(const std::string& kind) {
+  YAML::Node found;
+  int count = 0;
+  for (const YAML::Node& doc : k8sDocuments()) {
+    if (doc["kind"].as<std::string>("") == kind) {
+      found = doc;
+      ++count;
+    }
+  }
+  if (count != 1) throw std::runtime_error("expected one " + kind + " in docker/k8s, found " + std::to_string(count));
+  return found;
+}
+
+YAML::Node serverContainer(const YAML::Node& deployment) {
+  for (const YAML::Node& c : deployment["spec"]["template"]["spec"]["containers"]) {
+    if (c["name"].as<std::string>() == "fa-server") return c;
+  }
+  throw std::runtime_error("no container fa-server in the Deployment");
+}
+
+std::map<std::string, std::string> containerEnv(const YAML::Node& container) {
+  std::map<std::string, std::string> env;
+  for (const YAML::Node& e : container["env"]) env[e["name"].as<std::string>()] = e["value"].as<std::string>();
+  return env;
+}
+
+int namedPort(const YAML::Node& container, const YAML::Node& port) {
+  if (port.IsScalar() && std::regex_match(port.as<std::string>(), std::regex("[0-9]+"))) return port.as<int>();
+  for (const YAML::Node& p : container["ports"]) {
+    if (p["name"].as<std::string>("") == port.as<std::string>()) return p["containerPort"].as<int>();
+  }
+  throw std::runtime_error("no container port named " + port.as<std::string>());
+}
+
+// Kubernetes quantities: "500m" / "2" CPUs, "256Mi" / "1Gi" / bytes.
+double cpuOf(const std::string& q) { return q.back() == 'm' ? std::stod(q.substr(0, q.size() - 1)) / 1000.0 : std::stod(q); }
+double mebibytesOf(const std::string& q) {
+  if (q.ends_with("Mi")) return std::stod(q.substr(0, q.size() - 2));
+  if (q.ends_with("Gi")) return std::stod(q.substr(0, q.size() - 2)) * 1024.0;
+  return std::stod(q) / (1024.0 * 1024.0);
+}
+
+struct Instruction {
+  std::string keyword;  // upper case
+  std::string args;
+};
+
+// Dockerfile instructions with continuation lines joined and comments dropped.
+std::vector<Instruction> dockerfile() {
+  std::istringstream in(readFile(kDocker / "Dockerfile"));
+  std::vector<Instruction> out;
+  std::string line, joined;
+  while (std::getline(in, line)) {
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    if (!line.empty() && line.back() == '\\') {
+      joined += line.substr(0, line.size() - 1) + " ";
+      continue;
+    }
+    joined += line;
+    std::istringstream words(joined);
+    Instruction i;
+    words >> i.keyword;
+    std::getline(words >> std::ws, i.args);
+    out.push_back(i);
+    joined.clear();
+  }
+  return out;
+}
+
+// Instructions of the last stage (the image that is shipped).
+std::vector<Instruction> runtimeStage() {
+  std::vector<Instruction> all = dockerfile(), last;
+  for (const Instruction& i : all) {
+    if (i.keyword == "FROM") last.clear();
+    last.push_back(i);
+  }
+  return last;
+}
+
+std::map<std::string, std::string> dockerfileEnv() {
+  std::map<std::string, std::string> env;
+  const std::regex pair(R"(([A-Za-z_][A-Za-z0-9_]*)=(\S+))");
+  for (const Instruction& i : runtimeStage()) {
+    if (i.keyword != "ENV") continue;
+    for (std::sregex_iterator it(i.args.begin(), i.args.end(), pair), end; it != end; ++it) env[(*it)[1]] = (*it)[2];
+  }
+  return env;
+}
+
+// Probe URLs inside commands ("http://127.0.0.1:8080/livez" or ":${FA_PORT}/livez"): {port text, path}.
+std::vector<std::pair<std::string, std::string>> urlsIn(const std::string& text) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const std::regex url(R"(http://127\.0\.0\.1:(\$\{FA_PORT\}|[0-9]+)(/[A-Za-z0-9_/.-]*))");
+  for (std::sregex_iterator it(text.begin(), text.end(), url), end; it != end; ++it) out.emplace_back((*it)[1], (*it)[2]);
+  return out;
+}
+
+std::string runCapture(const std::string& command) {
+  std::string out;
+  FILE* p = popen(command.c_str(), "r");
+  if (!p) throw std::runtime_error("cannot run " + command);
+  char buf[4096];
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  pclose(p);
+  return out;
+}
+
+std::set<std::string> serverVariables() {
+  const std::string help = runCapture(std::string(FA_SERVER_BIN) + " --help 2>&1");
+  std::set<std::string> vars;
+  const std::regex var(R"(\bFA_[A-Z0-9_]+\b)");
+  for (std::sregex_iterator it(help.begin(), help.end(), var), end; it != end; ++it) vars.insert(it->str());
+  return vars;
+}
+
+int freePort() {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  socklen_t len = sizeof addr;
+  if (bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
+      getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0) {
+    close(fd);
+    throw std::runtime_error("no free port");
+  }
+  close(fd);
+  return ntohs(addr.sin_port);
+}
+
+// fa-server started with exactly the given environment (plus PATH), stopped with SIGTERM by stop().
+class ServerProcess {
+ public:
+  explicit ServerProcess(const std::map<std::string, std::string>& env) {
+    std::vector<std::string> strings{"PATH=/usr/bin:/bin"};
+    for (const auto& [k, v] : env) strings.push_back(k + "=" + v);
+    std::vector<char*> envp;
+    for (std::string& s : strings) envp.push_back(s.data());
+    envp.push_back(nullptr);
+    std::string bin = FA_SERVER_BIN;
+    char* argv[] = {bin.data(), nullptr};
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    log_ = (fs::temp_directory_path() / ("docker_tests_server." + std::to_string(getpid()) + ".log")).string();
+    posix_spawn_file_actions_addopen(&actions, 1, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    if (posix_spawn(&pid_, bin.c_str(), &actions, nullptr, argv, envp.data()) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~ServerProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    fs::remove(log_);
+  }
+  bool running() {
+    int status = 0;
+    if (pid_ <= 0) return false;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      pid_ = -1;
+      exit_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      return false;
+    }
+    return true;
+  }
+  // SIGTERM, then the exit code (or -1 when still running after `timeout`).
+  int stop(std::chrono::milliseconds timeout) {
+    if (pid_ > 0) kill(pid_, SIGTERM);
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (running() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return pid_ > 0 ? -1 : exit_;
+  }
+  std::string log() const { return fs::exists(log_) ? readFile(log_) : ""; }
+
+ private:
+  pid_t pid_ = -1;
+  int exit_ = -1;
+  std::string log_;
+};
+
+TEST(DockerManifests, KustomizationListsEveryManifest) {
+  const YAML::Node k = YAML::LoadFile((kDocker / "k8s" / "kustomization.yaml").string());
+  std::set<std::string> listed;
+  for (const YAML::Node& r : k["resources"]) listed.insert(r.as<std::string>());
+  std::set<std::string> present;
+  for (const auto& entry : fs::directory_iterator(kDocker / "k8s")) {
+    if (entry.path().extension() == ".yaml" && entry.path().filename() != "kustomization.yaml")
+      present.insert(entry.path().filename().string());
+  }
+  EXPECT_EQ(listed, present);
+  std::set<std::string> kinds;
+  for (const YAML::Node& doc : k8sDocuments()) {
+    ASSERT_TRUE(doc["apiVersion"] && doc["kind"] && doc["metadata"]["name"]);
+    kinds.insert(doc["kind"].as<std::string>());
+  }
+  for (const char* kind : {"Deployment", "Service", "HorizontalPodAutoscaler", "PodDisruptionBudget"})
+    EXPECT_TRUE(kinds.count(kind)) << kind;
+}
+
+TEST(DockerManifests, DeploymentPortsProbesAndEnvAgree) {
+  const YAML::Node d = ofKind("Deployment");
+  const YAML::Node c = serverContainer(d);
+  const auto env = containerEnv(c);
+  ASSERT_TRUE(env.count("FA_PORT"));
+  EXPECT_EQ(env.at("FA_HOST"), "0.0.0.0") << "a pod must listen on its pod IP, not loopback";
+  const int port = std::stoi(env.at("FA_PORT"));
+  EXPECT_EQ(namedPort(c, YAML::Node("http")), port);
+  EXPECT_EQ(c["readinessProbe"]["httpGet"]["path"].as<std::string>(), "/readyz");
+  EXPECT_EQ(c["livenessProbe"]["httpGet"]["path"].as<std::string>(), "/livez");
+  for (const char* probe : {"readinessProbe", "livenessProbe", "startupProbe"}) {
+    if (!c[probe]) continue;
+    EXPECT_EQ(namedPort(c, c[probe]["httpGet"]["port"]), port) << probe;
+  }
+  // The Dockerfile's defaults are the same port and a maps folder the Deployment mounts.
+  const auto image = dockerfileEnv();
+  EXPECT_EQ(image.at("FA_PORT"), env.at("FA_PORT"));
+  std::set<std::string> mounts;
+  for (const YAML::Node& m : c["volumeMounts"]) mounts.insert(m["mountPath"].as<std::string>());
+  const std::string maps = env.count("FA_MAPS") ? env.at("FA_MAPS") : image.at("FA_MAPS");
+  EXPECT_TRUE(mounts.count(maps)) << "maps folder " << maps << " is not mounted";
+}
+
+TEST(DockerManifests, ServiceAndHpaTargetTheDeployment) {
+  const YAML::Node d = ofKind("Deployment");
+  const YAML::Node labels = d["spec"]["template"]["metadata"]["labels"];
+  const YAML::Node svc = ofKind("Service");
+  for (const auto& kv : svc["spec"]["selector"])
+    EXPECT_EQ(labels[kv.first.as<std::string>()].as<std::string>(""), kv.second.as<std::string>()) << kv.first;
+  for (const auto& kv : d["spec"]["selector"]["matchLabels"])
+    EXPECT_EQ(labels[kv.first.as<std::string>()].as<std::string>(""), kv.second.as<std::string>()) << kv.first;
+  const YAML::Node c = serverContainer(d);
+  for (const YAML::Node& p : svc["spec"]["ports"]) EXPECT_EQ(namedPort(c, p["targetPort"]), 8080);
+
+  const YAML::Node hpa = ofKind("HorizontalPodAutoscaler");
+  EXPECT_EQ(hpa["apiVersion"].as<std::string>(), "autoscaling/v2");
+  EXPECT_EQ(hpa["spec"]["scaleTargetRef"]["kind"].as<std::string>(), "Deployment");
+  EXPECT_EQ(hpa["spec"]["scaleTargetRef"]["name"].as<std::string>(), d["metadata"]["name"].as<std::string>());
+  EXPECT_LE(hpa["spec"]["minReplicas"].as<int>(), hpa["spec"]["maxReplicas"].as<int>());
+  bool cpu = false;
+  for (const YAML::Node& m : hpa["spec"]["metrics"])
+    cpu = cpu || (m["type"].as<std::string>() == "Resource" && m["resource"]["name"].as<std::string>() == "cpu");
+  EXPECT_TRUE(cpu);
+  // Utilisation is relative to the request: without a CPU request the HPA cannot scale.
+  EXPECT_TRUE(c["resources"]["requests"]["cpu"]);
+
+  const YAML::Node pdb = ofKind("PodDisruptionBudget");
+  for (const auto& kv : pdb["spec"]["selector"]["matchLabels"])
+    EXPECT_EQ(labels[kv.first.as<std::string>()].as<std::string>(""), kv.second.as<std::string>()) << kv.first;
+  EXPECT_LT(pdb["spec"]["minAvailable"].as<int>(), hpa["spec"]["minReplicas"].as<int>())
+      << "a PDB as large as the minimum replica count blocks every drain";
+}
+
+TEST(DockerManifests, ResourcesGraceAndSecurity) {
+  const YAML::Node d = ofKind("Deployment");
+  const YAML::Node pod = d["spec"]["template"]["spec"];
+  const YAML::Node c = serverContainer(d);
+  const auto env = containerEnv(c);
+  const YAML::Node res = c["resources"];
+  EXPECT_LE(cpuOf(res["requests"]["cpu"].as<std::string>()), cpuOf(res["limits"]["cpu"].as<std::string>()));
+  EXPECT_LE(mebibytesOf(res["requests"]["memory"].as<std::string>()),
+            mebibytesOf(res["limits"]["memory"].as<std::string>()));
+  // One planner thread per CPU of the limit (hardware_concurrency() would see the node), and a map cache that
+  // leaves room under the memory limit.
+  ASSERT_TRUE(env.count("FA_THREADS"));
+  EXPECT_GE(std::stoi(env.at("FA_THREADS")), 1);
+  EXPECT_LE(std::stoi(env.at("FA_THREADS")), cpuOf(res["limits"]["cpu"].as<std::string>()));
+  EXPECT_LT(std::stod(env.at("FA_MAP_CACHE_MB")), 0.75 * mebibytesOf(res["limits"]["memory"].as<std::string>()));
+
+  // preStop sleeps while the endpoints drop the pod, then SIGTERM must have its 5 s to finish in-flight plans.
+  const YAML::Node pre = c["lifecycle"]["preStop"]["exec"]["command"];
+  ASSERT_TRUE(pre && pre.size() >= 2);
+  EXPECT_EQ(pre[pre.size() - 2].as<std::string>(), "sleep");
+  const int sleep_s = pre[pre.size() - 1].as<int>();
+  EXPECT_GE(sleep_s, 1);
+  EXPECT_GE(pod["terminationGracePeriodSeconds"].as<int>(), sleep_s + 5);
+  // The preStop command is a program the image has (busybox from the Dockerfile's build stage).
+  EXPECT_NE(readFile(kDocker / "stage-runtime.sh").find("/usr/bin/busybox"), std::string::npos);
+  EXPECT_EQ(pre[0].as<std::string>(), "/usr/bin/busybox");
+
+  EXPECT_TRUE(pod["securityContext"]["runAsNonRoot"].as<bool>());
+  std::string user;
+  for (const Instruction& i : runtimeStage())
+    if (i.keyword == "USER") user = i.args;
+  EXPECT_EQ(pod["securityContext"]["runAsUser"].as<std::string>(), user.substr(0, user.find(':')));
+  EXPECT_FALSE(c["securityContext"]["allowPrivilegeEscalation"].as<bool>());
+  EXPECT_TRUE(c["securityContext"]["readOnlyRootFilesystem"].as<bool>());
+  std::set<std::string> volumes, mounted;
+  for (const YAML::Node& v : pod["volumes"]) volumes.insert(v["name"].as<std::string>());
+  for (const YAML::Node& m : c["volumeMounts"]) {
+    mounted.insert(m["mountPath"].as<std::string>());
+    EXPECT_TRUE(volumes.count(m["name"].as<std::string>())) << m["name"];
+  }
+  EXPECT_TRUE(mounted.count("/tmp")) << "a read-only root needs a writable /tmp";
+}
+
+TEST(DockerManifests, ComposeMatchesImage) {
+  const YAML::Node compose = YAML::LoadFile((kDocker / "compose.yaml").string());
+  const YAML::Node s = compose["services"]["fa-server"];
+  ASSERT_TRUE(s);
+  const YAML::Node env = s["environment"];
+  const std::string port = env["FA_PORT"].as<std::string>(dockerfileEnv().at("FA_PORT"));
+  bool published = false;
+  for (const YAML::Node& p : s["ports"]) {
+    const std::string spec = p.as<std::string>();
+    EXPECT_TRUE(spec.starts_with("127.0.0.1:")) << "published on every interface: " << spec;
+    published = published || spec.ends_with(":" + port);
+  }
+  EXPECT_TRUE(published) << "no published port maps to container port " << port;
+  bool maps_volume = false;
+  const std::string maps = env["FA_MAPS"].as<std::string>(dockerfileEnv().at("FA_MAPS"));
+  for (const YAML::Node& v : s["volumes"]) maps_volume = maps_volume || v.as<std::string>().ends_with(":" + maps);
+  EXPECT_TRUE(maps_volume);
+  std::string test;
+  for (const YAML::Node& t : s["healthcheck"]["test"]) test += t.as<std::string>() + " ";
+  const auto urls = urlsIn(test);
+  ASSERT_EQ(urls.size(), 1u) << test;
+  EXPECT_EQ(urls[0].first, port);
+  EXPECT_TRUE(fs::exists(kDocker / compose["services"]["fa-server"]["build"]["context"].as<std::string>() /
+                         s["build"]["dockerfile"].as<std::string>()));
+}
+
+TEST(DockerManifests, DockerfileDeclaresPortUserVolumeHealthcheck) {
+  std::map<std::string, std::string> last;
+  for (const Instruction& i : runtimeStage()) last[i.keyword] = i.args;
+  const auto env = dockerfileEnv();
+  EXPECT_EQ(last["EXPOSE"], env.at("FA_PORT"));
+  EXPECT_EQ(env.at("FA_HOST"), "0.0.0.0");
+  ASSERT_TRUE(std::regex_match(last["USER"], std::regex("[0-9]+(:[0-9]+)?"))) << "USER must be numeric (runAsNonRoot)";
+  EXPECT_NE(std::stoi(last["USER"]), 0);
+  EXPECT_NE(last["VOLUME"].find("\"" + env.at("FA_MAPS") + "\""), std::string::npos);
+  EXPECT_NE(last["ENTRYPOINT"].find("fa-server"), std::string::npos);
+  const auto urls = urlsIn(last["HEALTHCHECK"]);
+  ASSERT_EQ(urls.size(), 1u) << last["HEALTHCHECK"];
+  EXPECT_EQ(urls[0].first, "${FA_PORT}");
+  EXPECT_EQ(urls[0].second, "/livez");
+  for (const auto& [keyword, args] : last) {
+    if (keyword == "FROM") EXPECT_EQ(args, "scratch AS runtime");
+  }
+}
+
+TEST(DockerManifests, EveryFaVariableIsAServerFlag) {
+  const std::set<std::string> known = serverVariables();
+  ASSERT_TRUE(known.count("FA_PORT")) << "fa-server --help lists no FA_PORT";
+  std::set<std::string> used;
+  for (const auto& [k, v] : dockerfileEnv())
+    if (k.starts_with("FA_")) used.insert(k);
+  for (const auto& [k, v] : containerEnv(serverContainer(ofKind("Deployment")))) used.insert(k);
+  for (const auto& kv : YAML::LoadFile((kDocker / "compose.yaml").string())["services"]["fa-server"]["environment"])
+    used.insert(kv.first.as<std::string>());
+  for (const std::string& v : used) EXPECT_TRUE(known.count(v)) << v << " is not read by fa-server";
+}
+
+TEST(DockerManifests, ProbePathsAnswerFromTheRealServer) {
+  // The Deployment's own environment, with the loopback address, a free port and the example maps standing in
+  // for the ConfigMap.
+  auto env = containerEnv(serverContainer(ofKind("Deployment")));
+  const int port = freePort();
+  env["FA_HOST"] = "127.0.0.1";
+  env["FA_PORT"] = std::to_string(port);
+  env["FA_MAPS"] = (kSource / "examples" / "maps").string();
+  ServerProcess server(env);
+  httplib::Client client("127.0.0.1", port);
+  client.set_connection_timeout(std::chrono::seconds(1));
+  bool ready = false;
+  for (int i = 0; i < 200 && !ready && server.running(); ++i) {
+    const auto r = client.Get("/readyz");
+    ready = r && r->status == 200;
+    if (!ready) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(ready) << server.log();
+
+  std::set<std::string> paths;
+  const YAML::Node c = serverContainer(ofKind("Deployment"));
+  for (const char* probe : {"readinessProbe", "livenessProbe", "startupProbe"})
+    if (c[probe]) paths.insert(c[probe]["httpGet"]["path"].as<std::string>());
+  std::string health;
+  for (const YAML::Node& t : YAML::LoadFile((kDocker / "compose.yaml").string())["services"]["fa-server"]["healthcheck"]["test"])
+    health += t.as<std::string>() + " ";
+  for (const Instruction& i : runtimeStage())
+    if (i.keyword == "HEALTHCHECK") health += i.args;
+  for (const auto& [p, path] : urlsIn(health)) paths.insert(path);
+  ASSERT_GE(paths.size(), 2u);
+  for (const std::string& path : paths) {
+    const auto r = client.Get(path);
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 200) << path;
+  }
+  const auto missing = client.Get("/no-such-probe");
+  ASSERT_TRUE(missing);
+  EXPECT_EQ(missing->status, 404) << "the server answers 200 to any path: the checks above prove nothing";
+
+  // What the preStop + grace period rely on: SIGTERM ends the server cleanly within 5 s.
+  EXPECT_EQ(server.stop(std::chrono::seconds(5)), 0) << server.log();
+}
+
+TEST(DockerManifests, ProbePathsAreInOpenApi) {
+  const fs::path openapi = kSource / "schemas" / "openapi.yaml";
+  if (!fs::exists(openapi)) GTEST_SKIP() << "schemas/openapi.yaml not written yet";
+  const YAML::Node paths = YAML::LoadFile(openapi.string())["paths"];
+  for (const char* path : {"/livez", "/readyz", "/metrics"})
+    EXPECT_TRUE(paths[path] && paths[path]["get"]) << path << " missing from openapi.yaml";
+}
+
+}  // namespace
