@@ -62,8 +62,10 @@ podman image inspect --format '{{json .Config.Volumes}}' "$image" | grep -q '"/m
 podman image inspect --format '{{json .Config.Healthcheck}}' "$image" | grep -q livez || fail "no HEALTHCHECK on /livez"
 
 port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+# --health-interval disable: podman schedules health checks with systemd timers, and CI machines have no systemd;
+# the check itself runs below with podman healthcheck run.
 podman run -d --name "$name" -p "127.0.0.1:$port:8080" --read-only --cap-drop ALL \
-  --security-opt no-new-privileges "$image" >/dev/null || fail "podman run"
+  --security-opt no-new-privileges --health-interval disable "$image" >/dev/null || fail "podman run"
 url=http://127.0.0.1:$port
 ready=0
 for _ in $(seq 1 100); do

@@ -1,5 +1,6 @@
 // The container files checked against each other and against the real fa-server binary: Dockerfile, compose.yaml
 // and the Kubernetes manifests must name ports, paths and FA_* variables that the server really has.
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/socket.h>
@@ -387,9 +388,7 @@ TEST(DockerManifests, DockerfileDeclaresPortUserVolumeHealthcheck) {
   ASSERT_EQ(urls.size(), 1u) << last["HEALTHCHECK"];
   EXPECT_EQ(urls[0].first, "${FA_PORT}");
   EXPECT_EQ(urls[0].second, "/livez");
-  for (const auto& [keyword, args] : last) {
-    if (keyword == "FROM") EXPECT_EQ(args, "scratch AS runtime");
-  }
+  EXPECT_EQ(last["FROM"], "scratch AS runtime");
 }
 
 TEST(DockerManifests, EveryFaVariableIsAServerFlag) {
