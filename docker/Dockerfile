@@ -2,14 +2,16 @@
 #   docker build -f docker/Dockerfile -t followahead/fa-server .
 #   podman build --format docker --pull=never -f docker/Dockerfile -t followahead/fa-server .
 #
-# Stage 1 (build) installs the -dev packages with the project's own scripts/install-deps.sh, compiles fa-server
-# and the planner unit tests, runs the tests, and stages the runtime: the binary, the bundled weights and example
-# maps, and every shared library the binary loads (its ldd closure, copied from the Debian packages).
-# Stage 2 (runtime) is FROM scratch plus that staged tree and a static busybox for the health check and a
-# debugging shell. Debian's libopencv-imgcodecs406 depends on GDAL, Mesa (via libglx0 -> LLVM) and their data
-# files: installing the runtime packages with apt gives a 280 MB image, while the ldd closure is what the binary
-# really maps. The packages and versions it came from are in /usr/share/doc/followahead/runtime-packages.txt,
-# their copyright files under /usr/share/doc/<package>/.
+# deps: the -dev packages, from the project's own scripts/install-deps.sh, plus a static busybox.
+# build: compiles fa-server and the planner unit tests, runs the tests, and stages the runtime root: the stripped
+#   binary and every shared library it loads (its ldd closure, copied from the Debian packages), busybox,
+#   passwd/group (docker/stage-runtime.sh).
+# runtime: FROM scratch plus that tree, the bundled weights and the example maps. Installing the runtime packages
+#   with apt on bookworm-slim instead measured 280 MB: libopencv-imgcodecs406 depends on GDAL and its data,
+#   libopencv-core406 on libglx0 (-> Mesa -> LLVM 15); the closure leaves out their data files and what is
+#   only ever dlopen()ed (Mesa drivers, LLVM), and the image stays under 200 MB.
+#   The packages and versions the files came from: /usr/share/doc/followahead/runtime-packages.txt; their
+#   copyright files: /usr/share/doc/<package>/copyright.
 ARG DEBIAN_IMAGE=docker.io/library/debian:bookworm-slim
 
 # The packages depend only on the package list, so source edits reuse this stage (docker/test-container.sh keeps
