@@ -324,9 +324,9 @@ std::vector<MapListing> MapCache::list() {
   return out;
 }
 
-MapListing MapCache::describe(const std::string& id) {
-  const auto lookup = get(id);
-  const LoadedMap& map = *lookup.map;
+MapListing MapCache::describe(const std::string& id) { return listingOf(*get(id).map); }
+
+MapListing listingOf(const LoadedMap& map) {
   MapListing m;
   m.id = map.id;
   m.kind = map.kind;

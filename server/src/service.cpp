@@ -132,21 +132,7 @@ nlohmann::ordered_json listingJson(const MapListing& m) {
   return j;
 }
 
-nlohmann::ordered_json loadedJson(const LoadedMap& map) {
-  MapListing m;
-  m.id = map.id;
-  m.kind = map.kind;
-  m.format = map.format;
-  m.resolution = map.resolution;
-  m.width = map.grid.width;
-  m.height = map.grid.height;
-  m.origin = map.grid.origin;
-  m.file_bytes = map.file_bytes;
-  m.memory_bytes = map.memory_bytes;
-  m.version = map.version;
-  m.loaded = true;
-  return listingJson(m);
-}
+nlohmann::ordered_json loadedJson(const LoadedMap& map) { return listingJson(listingOf(map)); }
 
 // A strictly parsed finite double from a query parameter.
 std::optional<double> numberParam(const httplib::Request& req, const char* name, std::optional<double> fallback,

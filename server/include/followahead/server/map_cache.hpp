@@ -60,6 +60,9 @@ struct MapListing {
   bool loaded = false;
 };
 
+/// The listing of a map that is loaded now.
+MapListing listingOf(const LoadedMap& map);
+
 struct MapCacheCounters {
   std::uint64_t hits = 0, misses = 0, evictions = 0, loads = 0, load_failures = 0, reloads = 0;
   std::size_t bytes = 0;  ///< memory_bytes of the maps cached now
