@@ -171,19 +171,9 @@ inline std::string readFile(const std::filesystem::path& p) {
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
-/// The Q-net weights for the test server: the bundled file when the tree has one, else a small network
-/// written into `dir` (its values are not what is tested; the bridge's behaviour around the service is).
-/// Defined in test_weights.cpp (C++20, the planner headers), so this header stays C++17 for the ROS test.
+/// The Q-net weights for the test server: the bundled models/qnet-default.json. Defined in test_weights.cpp
+/// so this header stays C++17 for the ROS test.
 std::filesystem::path testWeights(const std::filesystem::path& dir);
-
-/// True when the tree has the trained default weights. Without them the test network's Q-values are all 0,
-/// so "mcts_drl" has nothing to go on and the closed-loop tests plan with "mcts" (reward rollouts) instead.
-inline bool haveTrainedWeights() {
-  return std::filesystem::exists(std::filesystem::path(FA_SOURCE_DIR) / "models" / "qnet-default.json");
-}
-inline std::vector<std::string> methodArgs() {
-  return haveTrainedWeights() ? std::vector<std::string>{} : std::vector<std::string>{"--method", "mcts"};
-}
 
 /// The real fa-server on a free loopback port; start() waits for /readyz.
 class Server {

@@ -69,7 +69,6 @@ class BridgeNdjson : public ::testing::Test {
     std::vector<std::string> argv = {std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "ndjson",
                                      "--server", server_->url(), "--attempts", "2"};
     argv.insert(argv.end(), extra.begin(), extra.end());
-    for (const auto& a : fa_test::methodArgs()) argv.push_back(a);
     bridge_.start(argv, dir_ / "bridge.err", /*pipes=*/true);
   }
   // Sends a sync and returns every line the bridge wrote before echoing it.

@@ -49,7 +49,6 @@ TEST(BridgeRos, PublishesAGoalAndTheTreeFromOdometryAndAPersonPose) {
   fa_test::Child bridge;
   std::vector<std::string> bridge_argv = {std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "ros",
                                           "--server", server.url(), "--map", "turtlebot3_world", "--expansions", "300"};
-  for (const auto& a : fa_test::methodArgs()) bridge_argv.push_back(a);
   bridge.start(bridge_argv, dir / "bridge.err");
 
   int argc = 1;
