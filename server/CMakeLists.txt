@@ -24,7 +24,7 @@ file(CONFIGURE OUTPUT ${fa_schema_cpp} CONTENT "${fa_schema_text}" @ONLY)
 
 add_library(followahead_server
   src/server_config.cpp src/problem.cpp src/schema_validator.cpp src/plan_api.cpp src/map_cache.cpp
-  src/metrics.cpp src/service.cpp ${fa_schema_cpp})
+  src/metrics.cpp src/service.cpp src/deadline_server.cpp ${fa_schema_cpp})
 target_include_directories(followahead_server PUBLIC include)
 target_link_libraries(followahead_server PUBLIC followahead_planner followahead_io nlohmann_json::nlohmann_json
                                                 Threads::Threads
@@ -38,3 +38,8 @@ add_executable(fa-server main.cpp)
 target_link_libraries(fa-server PRIVATE followahead_server CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(fa-server PRIVATE FA_SOURCE_DIR="${FA_SOURCE_DIR}")
 install(TARGETS fa-server RUNTIME DESTINATION bin)
+# RapidJSON 1.1.0's internal Stack computes `nullptr + n` on its first push (stack.h:117), which clang's
+# UBSan (pointer-overflow) reports and, with -fno-sanitize-recover, aborts on. Harmless in practice and fixed
+# upstream after 1.1.0; only this file uses RapidJSON, so only it drops that one check (clang only).
+set_source_files_properties(src/plan_api.cpp PROPERTIES
+                            COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:Clang>:-fno-sanitize=pointer-overflow>")

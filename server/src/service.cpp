@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include "deadline_server.hpp"
 #include "followahead/io/weights_io.hpp"
 
 namespace fs = std::filesystem;
@@ -182,7 +183,8 @@ Service::Service(ServerConfig config)
       qnet_(loadWeights(config_.weights, weights_sha256_)),
       maps_(config_.maps, config_.map_cache_mb * 1024 * 1024),
       pool_(qnet_, config_.effectiveThreads(), config_.effectiveQueue()),
-      http_(std::make_unique<httplib::Server>()) {
+      // Slow-client guard: a request must arrive within 10 s plus 1 s per 16 KiB (deadline_server.hpp).
+      http_(std::make_unique<DeadlineServer>(std::chrono::seconds(10), 16 * 1024)) {
   std::error_code ec;
   if (!fs::is_directory(config_.maps, ec)) throw StartupError("maps folder " + config_.maps.string() + " does not exist");
   routes();
@@ -259,7 +261,7 @@ std::string Service::infoJson() const {
 void Service::routes() {
   httplib::Server& s = *http_;
   const int http_threads = config_.effectiveHttpThreads();
-  s.new_task_queue = [http_threads] { return new httplib::ThreadPool(static_cast<std::size_t>(http_threads)); };
+  static_cast<DeadlineServer&>(s).setConnectionThreads(static_cast<std::size_t>(http_threads));
   s.set_tcp_nodelay(true);  // else Nagle + delayed ACK hold every keep-alive answer ~40 ms (shared/notes/http.md)
   s.set_keep_alive_max_count(1000000);
   s.set_keep_alive_timeout(5);

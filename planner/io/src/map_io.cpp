@@ -246,6 +246,15 @@ OccupancyGrid gridFromImageBytes(const std::string& bytes, const MapYaml& params
   if (bytes.empty() || bytes.size() > static_cast<std::size_t>(INT_MAX)) {
     throw MapLoadError("map image: " + std::to_string(bytes.size()) + " bytes is not a valid image size");
   }
+  // cv::imdecode picks a decoder by content, not by the upload's type: without this check an upload body
+  // reaches every codec OpenCV links (OpenEXR, TIFF, JPEG 2000, ...). Fuzzing found a 60-byte OpenEXR header
+  // that makes OpenEXR allocate 1 GB. Only PNG and the netpbm formats (PGM P2/P5, PPM P3/P6) are map images.
+  const bool png = bytes.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0;
+  const bool pnm = bytes.size() >= 2 && bytes[0] == 'P' &&
+                   (bytes[1] == '2' || bytes[1] == '3' || bytes[1] == '5' || bytes[1] == '6');
+  if (!png && !pnm) {
+    throw MapLoadError("map image: not a PNG or PGM/PPM image");
+  }
   const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
   cv::Mat img;
   try {

@@ -32,7 +32,8 @@ MapYaml readMapYaml(const std::filesystem::path& yaml_path);
 /// Loads a map_server map (YAML + PGM/PNG/any OpenCV-readable image; colour images averaged as map_server does).
 OccupancyGrid loadMapServerMap(const std::filesystem::path& yaml_path, GridOptions options = {});
 
-/// Builds a grid from an image already in memory (PGM/PNG bytes) with map_server semantics.
+/// Builds a grid from an image already in memory (PNG, or PGM/PPM bytes; anything else is refused before
+/// decoding) with map_server semantics.
 OccupancyGrid gridFromImageBytes(const std::string& bytes, const MapYaml& params, GridOptions options = {});
 
 /// Writes `grid` as map_server YAML + PGM (trinary: 0 occupied, 254 free, 205 unknown) next to each other.

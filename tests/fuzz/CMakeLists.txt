@@ -1,0 +1,36 @@
+# libFuzzer harnesses. libFuzzer is clang-only, so with GCC this folder adds nothing; tests/fuzz/run.sh
+# configures a second build dir (build-fuzz) with clang++-14 and instruments the libraries too.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  return()
+endif()
+
+set(fa_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+set(fa_fuzzers)
+function(fa_fuzzer name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN})
+  target_compile_options(${name} PRIVATE ${fa_fuzz_flags})
+  target_link_options(${name} PRIVATE ${fa_fuzz_flags})
+  target_compile_definitions(${name} PRIVATE FA_SOURCE_DIR="${FA_SOURCE_DIR}")
+  # Replaying the seed corpus (and every past finding in regressions/) is a cheap test of its own: -runs=0
+  # executes each file once and fails on any crash, leak or UBSan report.
+  set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+  endif()
+  add_test(NAME ${name}_replay COMMAND ${name} -runs=0 ${inputs})
+  set(fa_fuzzers ${fa_fuzzers} ${name} PARENT_SCOPE)
+endfunction()
+
+fa_fuzzer(fuzz_weights followahead_io followahead_planner)
+fa_fuzzer(fuzz_map_image followahead_io followahead_planner)
+fa_fuzzer(fuzz_map_yaml followahead_io followahead_planner)
+fa_fuzzer(fuzz_octomap_bt followahead_io followahead_planner followahead_octomap)
+if(TARGET followahead_server)
+  fa_fuzzer(fuzz_plan_request followahead_server followahead_io followahead_planner)
+  find_package(spdlog REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+  fa_fuzzer(fuzz_map_upload followahead_server followahead_io followahead_planner PkgConfig::HTTPLIB spdlog::spdlog)
+endif()
+add_custom_target(fuzzers DEPENDS ${fa_fuzzers})

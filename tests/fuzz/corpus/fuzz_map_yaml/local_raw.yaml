@@ -1,0 +1,5 @@
+image: m.pgm
+resolution: 0.1
+origin: [0, 0, 0]
+mode: raw
+negate: true
