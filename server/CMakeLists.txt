@@ -38,8 +38,3 @@ add_executable(fa-server main.cpp)
 target_link_libraries(fa-server PRIVATE followahead_server CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(fa-server PRIVATE FA_SOURCE_DIR="${FA_SOURCE_DIR}")
 install(TARGETS fa-server RUNTIME DESTINATION bin)
-# RapidJSON 1.1.0's internal Stack computes `nullptr + n` on its first push (stack.h:117), which clang's
-# UBSan (pointer-overflow) reports and, with -fno-sanitize-recover, aborts on. Harmless in practice and fixed
-# upstream after 1.1.0; only this file uses RapidJSON, so only it drops that one check (clang only).
-set_source_files_properties(src/plan_api.cpp PROPERTIES
-                            COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:Clang>:-fno-sanitize=pointer-overflow>")

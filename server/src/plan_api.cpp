@@ -65,10 +65,23 @@ std::optional<Problem> parseJsonBody(const std::string& body, nlohmann::json& do
   return std::nullopt;
 }
 
+// Finite is not enough: a robot at x = 1e300 or two samples 5e-324 s apart make the planner's distances and
+// speeds overflow to infinity, and the 200 answer then carries null values that break the response schema
+// (found by fuzzing). Positions beyond 1000 km and samples closer than 1 ms apart answer 422 instead.
+constexpr double kMaxCoordinate = 1e6;  // metres
+constexpr double kMinSampleGap = 1e-3;  // seconds
+
+std::optional<Problem> farAway(double x, double y, const std::string& pointer) {
+  if (std::fabs(x) > kMaxCoordinate || std::fabs(y) > kMaxCoordinate)
+    return unprocessable(pointer, "positions must be within 1e6 m of the map origin");
+  return std::nullopt;
+}
+
 std::optional<Problem> planQueryFromJson(const nlohmann::json& doc, int max_expansions, PlanQuery& out) {
   if (auto p = firstNonFinite(doc, "")) return unprocessable(*p, "number is not finite");
   out = PlanQuery{};
   out.request.robot = poseFrom(doc.at("robot"));
+  if (auto p = farAway(out.request.robot.x, out.request.robot.y, "/robot")) return p;
 
   const auto& human = doc.at("human");
   const auto& history = human.at("history");
@@ -83,6 +96,9 @@ std::optional<Problem> planQueryFromJson(const nlohmann::json& doc, int max_expa
     if (i > 0 && !(sample.t > out.request.history.back().t))
       return unprocessable("/human/history/" + std::to_string(i) + "/t",
                            "history must be strictly increasing in t");
+    if (i > 0 && !(sample.t - out.request.history.back().t >= kMinSampleGap))
+      return unprocessable("/human/history/" + std::to_string(i) + "/t", "samples must be at least 1 ms apart");
+    if (auto p = farAway(sample.x, sample.y, "/human/history/" + std::to_string(i))) return p;
     out.request.history.push_back(sample);
   }
   if (auto pred = human.find("prediction"); pred != human.end()) {
@@ -94,6 +110,7 @@ std::optional<Problem> planQueryFromJson(const nlohmann::json& doc, int max_expa
       if (i > 0 && !(pose.t > out.request.prediction.back().t))
         return unprocessable("/human/prediction/" + std::to_string(i) + "/t",
                              "prediction must be strictly increasing in t");
+      if (auto p = farAway(pose.x, pose.y, "/human/prediction/" + std::to_string(i))) return p;
       out.request.prediction.push_back(pose);
     }
   } else if (out.request.history.size() < 2) {

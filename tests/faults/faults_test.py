@@ -269,6 +269,10 @@ class FaultTests(unittest.TestCase):
                     self.assertNo5xx(status, b)
                     if status != 200:
                         self.assertTrue(headers.get("content-type", "").startswith("application/problem+json"), name)
+                    else:  # an answer, then one the schema allows: no null where a number belongs
+                        doc = json.loads(b)
+                        for node in doc["tree"]["nodes"]:
+                            self.assertIsInstance(node["value"], (int, float), f"{name}: node {node['id']}")
                     self.assertTrue(srv.alive(), f"fa-server died on {name}")
 
 

@@ -47,13 +47,13 @@ for h in "${HARNESSES[@]}"; do
     "$work" "$seeds" "${extra[@]}" >"$log" 2>&1
   rc=$?
   set -e
-  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
-  speed=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
-  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo "?")
+  execs=$(grep -a -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  speed=$(grep -a -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  cov=$(grep -a -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo "?")
   if [ $rc -ne 0 ]; then
     failed=1
     summary+=("$h: FAILED (rc $rc) after $execs executions; see $log and $BUILD/fuzz-artifacts/")
-    grep -E 'ERROR|SUMMARY|runtime error|fuzz_[a-z_]*:' "$log" | head -5 || true
+    grep -a -E 'ERROR|SUMMARY|runtime error|fuzz_[a-z_]*:' "$log" | head -5 || true
   else
     summary+=("$h: ok, $execs executions ($speed/s), coverage $cov edges, corpus $(ls "$work" | wc -l) files")
   fi
