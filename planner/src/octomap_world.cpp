@@ -42,9 +42,10 @@ std::unique_ptr<OccupancyGrid> buildSlice(const octomap::OcTree& tree, const Oct
   info.width = static_cast<int>(std::lround((max_x - ox) / res));
   info.height = static_cast<int>(std::lround((max_y - oy) / res));
   info.origin = Pose2D{ox, oy, 0.0};
-  // 2^26 cells (8192 x 8192; 64 MB of cells + 256 MB of clearance). A leaf near the root of a crafted 90-byte
-  // .bt covers kilometres; at the former 2^30 such an upload cost 5 GB and a 12 s fill (found by fuzzing).
-  if (static_cast<long long>(info.width) * info.height > (1LL << 26)) {
+  // At most 2^24 cells (4096 x 4096: 16 MB of cells + 64 MB of clearance, 205 m square at 5 cm). A leaf near
+  // the root of a crafted 90-byte .bt covers kilometres: at the former 2^30 such an upload cost 5 GB, and at
+  // 2^26 still over 10 s of slice and distance transform (both found by fuzzing).
+  if (static_cast<long long>(info.width) * info.height > (1LL << 24)) {
     throw std::invalid_argument("OctoMapWorld: the tree's x-y extent is too large for a collision slice");
   }
 
