@@ -253,7 +253,7 @@ OccupancyGrid gridFromImageBytes(const std::string& bytes, const MapYaml& params
   const bool pnm = bytes.size() >= 2 && bytes[0] == 'P' &&
                    (bytes[1] == '2' || bytes[1] == '3' || bytes[1] == '5' || bytes[1] == '6');
   if (!png && !pnm) {
-    throw MapLoadError("map image: not a PNG or PGM/PPM image");
+    throw MapLoadError("map image: cannot decode: not a PNG or PGM/PPM image");
   }
   const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
   cv::Mat img;
