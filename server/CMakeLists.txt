@@ -24,7 +24,7 @@ file(CONFIGURE OUTPUT ${fa_schema_cpp} CONTENT "${fa_schema_text}" @ONLY)
 
 add_library(followahead_server
   src/server_config.cpp src/problem.cpp src/schema_validator.cpp src/plan_api.cpp src/map_cache.cpp
-  src/metrics.cpp src/service.cpp ${fa_schema_cpp})
+  src/metrics.cpp src/service.cpp src/deadline_server.cpp ${fa_schema_cpp})
 target_include_directories(followahead_server PUBLIC include)
 target_link_libraries(followahead_server PUBLIC followahead_planner followahead_io nlohmann_json::nlohmann_json
                                                 Threads::Threads
