@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
                  "connection threads (0 = threads + queue + 16; each keep-alive connection holds one)")
       ->envname("FA_HTTP_THREADS");
   app.add_option("--max-body-kb", config.max_body_kb, "largest request body, KiB (413 above)")->envname("FA_MAX_BODY_KB");
+  app.add_option("--max-map-pixels", config.max_map_pixels, "largest PNG/PGM map upload, pixels (422 above)")
+      ->envname("FA_MAX_MAP_PIXELS");
   app.add_option("--max-expansions", config.max_expansions, "largest options.expansions (422 above)")
       ->envname("FA_MAX_EXPANSIONS");
   app.add_option("--log-level", config.log_level, "trace|debug|info|warn|error|critical|off")->envname("FA_LOG_LEVEL");

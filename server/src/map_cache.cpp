@@ -109,7 +109,8 @@ double octreeResolution(const fs::path& path) {
 
 }  // namespace
 
-MapCache::MapCache(fs::path folder, std::size_t budget_bytes) : folder_(std::move(folder)), budget_(budget_bytes) {}
+MapCache::MapCache(fs::path folder, std::size_t budget_bytes, long long max_image_pixels)
+    : folder_(std::move(folder)), budget_(budget_bytes), max_image_pixels_(max_image_pixels) {}
 
 std::optional<std::pair<MapFormat, fs::path>> MapCache::locate(const std::string& id) const {
   if (!validMapId(id)) return std::nullopt;
@@ -425,7 +426,8 @@ std::shared_ptr<const LoadedMap> MapCache::putImage(const std::string& id, const
   params.occupied_thresh = occupied_thresh;
   params.free_thresh = free_thresh;
   try {
-    (void)io::gridFromImageBytes(image, params);  // validates the image before anything touches the folder
+    // Validates the image (size from its header first) before anything touches the folder.
+    (void)io::gridFromImageBytes(image, params, {}, max_image_pixels_);
   } catch (const std::exception& e) {
     throw MapUnreadable(std::string("the image is not a usable map: ") + e.what());
   }

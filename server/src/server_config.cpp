@@ -17,6 +17,7 @@ void ServerConfig::validate() const {
   if (queue < -1 || queue > 100000) fail("queue: must be -1..100000");
   if (http_threads < 0 || http_threads > 4096) fail("http-threads: must be 0..4096");
   if (max_body_kb < 1) fail("max-body-kb: must be at least 1");
+  if (max_map_pixels < 1 || max_map_pixels > (1LL << 30)) fail("max-map-pixels: must be in [1, 2^30]");
   // The planner refuses more than 100000 expansions a plan (its node pool is sized from the budget).
   if (max_expansions < 1 || max_expansions > 100000) fail("max-expansions: must be 1..100000");
   static const char* levels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};

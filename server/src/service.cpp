@@ -167,7 +167,7 @@ const char* activationName(Activation a) {
 Service::Service(ServerConfig config)
     : config_((config.validate(), std::move(config))),
       qnet_(loadWeights(config_.weights, weights_sha256_)),
-      maps_(config_.maps, config_.map_cache_mb * 1024 * 1024),
+      maps_(config_.maps, config_.map_cache_mb * 1024 * 1024, config_.max_map_pixels),
       pool_(qnet_, config_.effectiveThreads(), config_.effectiveQueue()),
       // Slow-client guard: a request must arrive within 10 s plus 1 s per 16 KiB (deadline_server.hpp).
       http_(std::make_unique<DeadlineServer>(std::chrono::seconds(10), 16 * 1024)) {
@@ -238,6 +238,7 @@ std::string Service::infoJson() const {
                      {"seed", d.seed}};
   info["limits"] = {{"max_expansions", config_.max_expansions},
                     {"max_body_kb", config_.max_body_kb},
+                    {"max_map_pixels", config_.max_map_pixels},
                     {"planner_threads", pool_.planners()},
                     {"queue", pool_.queueLimit()},
                     {"map_cache_mb", config_.map_cache_mb}};

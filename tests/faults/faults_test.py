@@ -15,7 +15,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from fa_harness import Server, plan_body, server_binary, small_weights  # noqa: E402
+from fa_harness import SOURCE_DIR, Server, plan_body, server_binary, small_weights  # noqa: E402
 
 READ_TIMEOUT_S = 10  # fa-server's read timeout (service.cpp set_read_timeout)
 
@@ -290,6 +290,13 @@ class FaultTests(unittest.TestCase):
                 "huge pgm": ("?resolution=0.05", "image/x-portable-graymap", b"P5\n32768 32768\n255\n" + b"\0" * 64),
                 "huge ppm as pgm": ("?resolution=0.05", "image/x-portable-graymap",
                                     b"P6\n30000 30000\n255\n" + b"\0" * 64),
+                # a PNG signature + IHDR claiming 60000 x 60000 (3.4 GB decoded) in 33 bytes
+                "huge png": ("?resolution=0.05", "image/png",
+                             b"\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\xea\x60\0\0\xea\x60\x08\0\0\0\0" + b"\0" * 4),
+                # "P5" without the space OpenCV's netpbm reader wants: reached GDCM, which allocated 4 GB
+                "pgm magic without space": ("?resolution=0.05", "image/x-portable-graymap",
+                                            (SOURCE_DIR / "tests/fuzz/regressions/fuzz_map_image/pnm-no-space-gdcm-4gb")
+                                            .read_bytes()),
                 "grid of 20000 x 20000": ("", "application/json",
                                           b'{"resolution":0.05,"width":20000,"height":20000,'
                                           b'"origin":{"x":0,"y":0,"theta":0},"data":[0]}'),

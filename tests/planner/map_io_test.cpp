@@ -184,6 +184,30 @@ TEST(MapIo, ImageBytesGiveTheSameGridAsTheFile) {
   EXPECT_THROW(gridFromImageBytes("", y), MapLoadError);
 }
 
+TEST(MapIo, ImageBytesAreSizedFromTheHeaderBeforeDecoding) {
+  MapYaml y;
+  // A 33-byte PNG signature + IHDR declaring 60000 x 60000: OpenCV would allocate 3.6 GB before reading.
+  std::string png("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\xea\x60\0\0\xea\x60\x08\0\0\0\0\0\0\0\0", 33);
+  EXPECT_THAT(messageOf([&] { gridFromImageBytes(png, y); }), HasSubstr("60000 x 60000 pixels"));
+  EXPECT_THAT(messageOf([&] { gridFromImageBytes("P5\n# comment\n70000 70000\n255\n", y); }),
+              HasSubstr("70000 x 70000 pixels"));
+  // A smaller limit is honoured: a real 4 x 2 PGM passes at 8 pixels and fails at 7.
+  const std::string pgm("P5 4 2 255\n\xfe\xfe\0\0\xfe\xfe\0\0", 19);
+  EXPECT_EQ(gridFromImageBytes(pgm, y, {}, 8).info().width, 4);
+  EXPECT_THAT(messageOf([&] { gridFromImageBytes(pgm, y, {}, 7); }), HasSubstr("at most 7 pixels"));
+  // Headers OpenCV's netpbm reader would decline fall through to other codecs: refused here instead.
+  EXPECT_THAT(messageOf([&] {
+                gridFromImageBytes(std::string("P5\x8a"
+                                               "16 16\n255\n",
+                                               13),
+                                   y);
+              }),
+              HasSubstr("not a PNG or PGM"));
+  EXPECT_THAT(messageOf([&] { gridFromImageBytes("P5 \n255\n", y); }), HasSubstr("no width and height"));
+  EXPECT_THAT(messageOf([&] { gridFromImageBytes(std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDX", 16), y); }),
+              HasSubstr("IHDR"));
+}
+
 TEST(MapIo, SaveThenLoadRoundTripsCellsAndRotatedOrigin) {
   TempDir dir;
   GridInfo info;

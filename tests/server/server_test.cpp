@@ -302,6 +302,23 @@ TEST_F(ServerTest, PlanInFreeSpaceMatchesTheSchemaForEveryTreeMode) {
   EXPECT_EQ(pred["human_prediction"][1]["x"], 1.3);
 }
 
+TEST_F(ServerTest, MapImagesLargerThanTheLimitAreRefusedFromTheirHeader) {
+  auto& s = start({"--max-map-pixels", "100000"});
+  auto c = s.client();
+  // aws_bookstore.pgm is 384 x 384 = 147456 pixels; a 300 x 300 one (90000) passes.
+  auto r = c.Put("/v1/maps/shop?resolution=0.05",
+                 readFile(fs::path(FA_SOURCE_DIR) / "examples/maps/aws_bookstore.pgm"),
+                 "image/x-portable-graymap");
+  const json p = expectProblem(r, 422);
+  EXPECT_THAT(p["detail"].get<std::string>(), ::testing::HasSubstr("384 x 384 pixels; at most 100000"));
+  EXPECT_FALSE(fs::exists(dir_ / "maps/shop.yaml"));
+  std::string small = "P5 300 300 255\n";
+  small.append(300 * 300, static_cast<char>(254));
+  r = c.Put("/v1/maps/shop?resolution=0.05", small, "image/x-portable-graymap");
+  ASSERT_EQ(r->status, 201) << r->body;
+  EXPECT_EQ(json::parse(c.Get("/v1/info")->body)["limits"]["max_map_pixels"], 100000);
+}
+
 TEST_F(ServerTest, EveryErrorClassIsProblemJson) {
   auto& s = start({"--max-body-kb", "64", "--max-expansions", "1000"});
   auto c = s.client();

@@ -2,11 +2,13 @@
 
 #include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -22,6 +24,59 @@ namespace {
 
 [[noreturn]] void failField(const std::filesystem::path& file, const std::string& field, const std::string& what) {
   throw MapLoadError(file.string() + ": field '" + field + "': " + what);
+}
+
+bool isPnmSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
+
+// Reads one decimal field of a netpbm header starting at `pos`, skipping whitespace and '#' comments.
+// Returns -1 when there is no number there.
+long long pnmHeaderNumber(const std::string& bytes, std::size_t& pos) {
+  while (pos < bytes.size()) {
+    if (isPnmSpace(bytes[pos])) {
+      ++pos;
+    } else if (bytes[pos] == '#') {
+      while (pos < bytes.size() && bytes[pos] != '\n' && bytes[pos] != '\r') ++pos;
+    } else {
+      break;
+    }
+  }
+  long long value = 0;
+  std::size_t digits = 0;
+  while (pos < bytes.size() && bytes[pos] >= '0' && bytes[pos] <= '9' && digits < 12) {
+    value = value * 10 + (bytes[pos] - '0');
+    ++pos;
+    ++digits;
+  }
+  return digits == 0 ? -1 : value;
+}
+
+std::uint32_t bigEndian32(const std::string& bytes, std::size_t at) {
+  std::uint32_t v = 0;
+  for (std::size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<std::uint8_t>(bytes[at + i]);
+  return v;
+}
+
+// Width and height from a PNG IHDR or a netpbm header, without decoding. Throws when the header is not one.
+std::pair<long long, long long> imageHeaderSize(const std::string& bytes) {
+  if (bytes.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0) {
+    // The IHDR chunk must come first: length (13), "IHDR", width, height (big-endian).
+    if (bytes.size() < 24 || bytes.compare(12, 4, "IHDR") != 0) {
+      throw MapLoadError("map image: cannot decode: the PNG has no IHDR header");
+    }
+    return {bigEndian32(bytes, 16), bigEndian32(bytes, 20)};
+  }
+  // OpenCV's netpbm reader wants whitespace right after the magic; anything else would fall through to the
+  // other codecs it links.
+  if (bytes.size() >= 3 && bytes[0] == 'P' &&
+      (bytes[1] == '2' || bytes[1] == '3' || bytes[1] == '5' || bytes[1] == '6') && isPnmSpace(bytes[2])) {
+    std::size_t pos = 2;
+    const long long w = pnmHeaderNumber(bytes, pos);
+    const long long h = pnmHeaderNumber(bytes, pos);
+    if (w < 0 || h < 0)
+      throw MapLoadError("map image: cannot decode: the PGM/PPM header has no width and height");
+    return {w, h};
+  }
+  throw MapLoadError("map image: cannot decode: not a PNG or PGM/PPM image");
 }
 
 double readNumber(const std::filesystem::path& file, const YAML::Node& node, const std::string& field) {
@@ -242,18 +297,21 @@ OccupancyGrid loadMapServerMap(const std::filesystem::path& yaml_path, GridOptio
   return gridFromImage(img, params, options, params.image.string());
 }
 
-OccupancyGrid gridFromImageBytes(const std::string& bytes, const MapYaml& params, GridOptions options) {
+OccupancyGrid gridFromImageBytes(const std::string& bytes, const MapYaml& params, GridOptions options,
+                                 long long max_pixels) {
   if (bytes.empty() || bytes.size() > static_cast<std::size_t>(INT_MAX)) {
     throw MapLoadError("map image: " + std::to_string(bytes.size()) + " bytes is not a valid image size");
   }
   // cv::imdecode picks a decoder by content, not by the upload's type: without this check an upload body
-  // reaches every codec OpenCV links (OpenEXR, TIFF, JPEG 2000, ...). Fuzzing found a 60-byte OpenEXR header
-  // that makes OpenEXR allocate 1 GB. Only PNG and the netpbm formats (PGM P2/P5, PPM P3/P6) are map images.
-  const bool png = bytes.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0;
-  const bool pnm = bytes.size() >= 2 && bytes[0] == 'P' &&
-                   (bytes[1] == '2' || bytes[1] == '3' || bytes[1] == '5' || bytes[1] == '6');
-  if (!png && !pnm) {
-    throw MapLoadError("map image: cannot decode: not a PNG or PGM/PPM image");
+  // reaches every codec OpenCV links (OpenEXR, TIFF, JPEG 2000, GDAL, GDCM, ...). Fuzzing found a 60-byte
+  // OpenEXR header that makes OpenEXR allocate 1 GB, and "P5" followed by a non-space byte (which OpenCV's
+  // netpbm reader declines) reaching GDCM, which allocated 4 GB. Only PNG and well-formed netpbm headers
+  // (PGM P2/P5, PPM P3/P6) are map images. OpenCV allocates the whole image from the header before it reads
+  // a pixel, so the declared size is checked here too.
+  const auto [width, height] = imageHeaderSize(bytes);
+  if (width < 1 || height < 1 || width > INT_MAX || height > INT_MAX || width * height > max_pixels) {
+    throw MapLoadError("map image: " + std::to_string(width) + " x " + std::to_string(height) +
+                       " pixels; at most " + std::to_string(max_pixels) + " pixels are accepted");
   }
   const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
   cv::Mat img;

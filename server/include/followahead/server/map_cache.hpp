@@ -88,7 +88,8 @@ class MapUnreadable : public std::runtime_error {
 /// keeps both the map and its version. All members are thread-safe.
 class MapCache {
  public:
-  MapCache(std::filesystem::path folder, std::size_t budget_bytes);
+  /// `max_image_pixels` bounds the images putImage accepts (checked from the header, before decoding).
+  MapCache(std::filesystem::path folder, std::size_t budget_bytes, long long max_image_pixels = 1LL << 24);
 
   struct Lookup {
     std::shared_ptr<const LoadedMap> map;
@@ -118,6 +119,7 @@ class MapCache {
   MapCacheCounters counters() const;
   const std::filesystem::path& folder() const { return folder_; }
   std::size_t budgetBytes() const { return budget_; }
+  long long maxImagePixels() const { return max_image_pixels_; }
 
  private:
   struct Slot {
@@ -139,6 +141,7 @@ class MapCache {
 
   std::filesystem::path folder_;
   std::size_t budget_;
+  long long max_image_pixels_;
   mutable std::mutex mutex_;
   std::condition_variable loaded_cv_;
   std::map<std::string, Slot> slots_;

@@ -17,6 +17,9 @@ struct ServerConfig {
   int queue = -1;                       ///< plans allowed to wait for a planner; -1 = 4 x threads
   int http_threads = 0;                 ///< connection threads; 0 = threads + queue + 16 (one per keep-alive connection)
   std::size_t max_body_kb = 4096;       ///< larger bodies answer 413
+  /// Largest PNG/PGM map upload, in pixels (= cells): 2^24 is 4096 x 4096, 205 m square at 5 cm, the same
+  /// bound as an OctoMap's 2D slice. A few KiB of PNG can declare gigapixels; this caps what one PUT costs.
+  long long max_map_pixels = 1LL << 24;
   int max_expansions = 20000;           ///< larger options.expansions answer 422
   std::string log_level = "info";       ///< trace | debug | info | warn | error | off
   bool access_log = true;

@@ -32,9 +32,14 @@ MapYaml readMapYaml(const std::filesystem::path& yaml_path);
 /// Loads a map_server map (YAML + PGM/PNG/any OpenCV-readable image; colour images averaged as map_server does).
 OccupancyGrid loadMapServerMap(const std::filesystem::path& yaml_path, GridOptions options = {});
 
+/// Largest map image gridFromImageBytes decodes by default: 2^26 pixels (8192 x 8192, 410 m square at 5 cm).
+inline constexpr long long kMaxMapImagePixels = 1LL << 26;
+
 /// Builds a grid from an image already in memory (PNG, or PGM/PPM bytes; anything else is refused before
-/// decoding) with map_server semantics.
-OccupancyGrid gridFromImageBytes(const std::string& bytes, const MapYaml& params, GridOptions options = {});
+/// decoding) with map_server semantics. The size in the image's header is checked against `max_pixels`
+/// before anything is decoded: a few kilobytes of PNG can declare gigapixels.
+OccupancyGrid gridFromImageBytes(const std::string& bytes, const MapYaml& params, GridOptions options = {},
+                                 long long max_pixels = kMaxMapImagePixels);
 
 /// Writes `grid` as map_server YAML + PGM (trinary: 0 occupied, 254 free, 205 unknown) next to each other.
 void saveMapServerMap(const OccupancyGrid& grid, const std::filesystem::path& yaml_path);
