@@ -180,6 +180,25 @@ TEST(BridgeCore, KeepsThreeSecondsOfHistory) {
   EXPECT_DOUBLE_EQ(hist.back().t, 5.0);
 }
 
+TEST(BridgeCore, PosesLessThanAMillisecondApartKeepOnlyTheNewest) {
+  // A tracker that sends two poses in one burst (seen with UDP in docker/test-container.sh): fa-server answers
+  // 422 for history samples closer than 1 ms, so the bridge must never ask with them.
+  Harness h;
+  h.walk(0.0, 1.0);
+  h.person(1.0004, -0.4);
+  h.person(1.0008, -0.39);
+  h.person(1.1, -0.45);
+  h.odom(1.1);
+  h.tick(1.1);
+  ASSERT_TRUE(h.last_request);
+  const auto& hist = h.last_request->history;
+  for (std::size_t i = 1; i < hist.size(); ++i) EXPECT_GE(hist[i].t - hist[i - 1].t, 1e-3) << i;
+  ASSERT_GE(hist.size(), 3u);
+  EXPECT_DOUBLE_EQ(hist[hist.size() - 2].t, 1.0008);
+  EXPECT_DOUBLE_EQ(hist[hist.size() - 2].x, -0.39);
+  EXPECT_DOUBLE_EQ(hist.back().t, 1.1);
+}
+
 TEST(BridgeCore, ShortOcclusionPlansOnTheShiftedPredictionThenHolds) {
   Harness h;
   h.walk(0.0, 1.0);

@@ -138,7 +138,14 @@ InputResult BridgeCore::addPerson(const PersonInput& person, double now) {
   if (!samples.empty() && person.stamp <= samples.back().t) {
     return refused("person stamp " + fmt(person.stamp) + " is not newer than the previous " + fmt(samples.back().t));
   }
-  samples.push_back(s);
+  // fa-server wants history samples at least 1 ms apart (422 otherwise); a tracker's burst of poses closer than
+  // that keeps only the newest, instead of a request the service refuses until the burst ages out.
+  constexpr double kMinSampleGap = 1e-3;
+  if (!samples.empty() && person.stamp - samples.back().t < kMinSampleGap) {
+    samples.back() = s;
+  } else {
+    samples.push_back(s);
+  }
   while (samples.front().t < person.stamp - config_.history_window) samples.pop_front();
   return {};
 }
