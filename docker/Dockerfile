@@ -3,8 +3,8 @@
 #   podman build --format docker --pull=never -f docker/Dockerfile -t followahead/fa-server .
 #
 # deps: the -dev packages, from the project's own scripts/install-deps.sh, plus a static busybox.
-# build: compiles fa-server and the planner unit tests, runs the tests, and stages the runtime root: the stripped
-#   binary and every shared library it loads (its ldd closure, copied from the Debian packages), busybox,
+# build: compiles fa-server, fa-bridge and the planner unit tests, runs the tests, and stages the runtime root: the
+#   stripped binaries and every shared library they load (its ldd closure, copied from the Debian packages), busybox,
 #   passwd/group (docker/stage-runtime.sh).
 # runtime: FROM scratch plus that tree, the bundled weights and the example maps. Installing the runtime packages
 #   with apt on bookworm-slim instead measured 280 MB: libopencv-imgcodecs406 depends on GDAL and its data,
@@ -28,16 +28,16 @@ FROM deps AS build
 ARG JOBS=2
 ARG WERROR=ON
 COPY . .
-# Only the binary and the unit tests are built (-j2 by default: CI machines have 2 cores). Release and -Werror
+# Only the two binaries and the unit tests are built (-j2 by default: CI machines have 2 cores). Release and -Werror
 # (--build-arg WERROR=OFF to relax), the same flags as the host CI. The host's shared data folder does not exist
 # here: the unit tests use examples/.
 RUN test -f models/qnet-default.json || { echo "models/qnet-default.json missing: the image bundles the default weights" >&2; exit 1; } \
  && cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFA_WERROR=${WERROR} -DFA_BUILD_BENCH=OFF -DFA_ROS=OFF \
           -DFA_SHARED_DATA_DIR=/nonexistent -DCMAKE_INSTALL_PREFIX=/usr/local \
- && cmake --build /build -j "${JOBS}" --target fa-server planner_tests \
+ && cmake --build /build -j "${JOBS}" --target fa-server fa-bridge planner_tests \
  && /build/tests/planner_tests --gtest_brief=1
 COPY docker/stage-runtime.sh /usr/local/sbin/stage-runtime
-RUN stage-runtime /build/server/fa-server /stage
+RUN stage-runtime /stage /build/server/fa-server /build/clients/fa-bridge
 
 FROM scratch AS runtime
 COPY --from=build /stage/ /
@@ -56,6 +56,8 @@ USER 10001:10001
 WORKDIR /maps
 VOLUME ["/maps"]
 EXPOSE 8080
+# The image also carries fa-bridge (UDP and NDJSON adapters; the ROS adapter needs ROS, see clients/README.md):
+# --entrypoint /usr/local/bin/fa-bridge, as docker/compose.yaml does.
 # fa-server handles SIGTERM itself as PID 1: it stops accepting, finishes the plans in flight and exits 0.
 STOPSIGNAL SIGTERM
 HEALTHCHECK --interval=10s --timeout=3s --start-period=10s --retries=3 \

@@ -1,6 +1,10 @@
 # docker compose -f docker/compose.yaml up -d --build     (or: podman-compose -f docker/compose.yaml up -d)
 # fa-server on http://127.0.0.1:8080 with its maps in the named volume "maps" (seeded from the image's example
 # maps on first start; PUT /v1/maps/{id} uploads land there and survive restarts).
+# fa-bridge (same image) on the host's network: it reads odometry and person poses as UDP datagrams on
+# FA_BRIDGE_UDP_LISTEN and sends goals to FA_BRIDGE_UDP_SEND, the robot base's controller on the LAN
+# (clients/README.md has the messages). Set them, and FA_BRIDGE_MAP, in the shell or an .env file:
+#   FA_BRIDGE_UDP_SEND=192.168.1.20:47801 FA_BRIDGE_MAP=aws_small_house docker compose -f docker/compose.yaml up -d
 name: followahead
 services:
   fa-server:
@@ -39,6 +43,31 @@ services:
     # fa-server finishes the plans in flight on SIGTERM and exits 0 within 5 s.
     stop_signal: SIGTERM
     stop_grace_period: 10s
+    restart: unless-stopped
+  fa-bridge:
+    image: followahead/fa-server:latest
+    entrypoint: ["/usr/local/bin/fa-bridge"]
+    # Host networking: the robot base talks UDP on the LAN, and the service is the published 127.0.0.1:8080.
+    network_mode: host
+    environment:
+      FA_SERVER: http://127.0.0.1:8080
+      FA_BRIDGE_ADAPTER: udp
+      FA_BRIDGE_UDP_LISTEN: ${FA_BRIDGE_UDP_LISTEN:-0.0.0.0:47800}
+      # empty: answer whoever sent the last datagram
+      FA_BRIDGE_UDP_SEND: ${FA_BRIDGE_UDP_SEND:-}
+      # empty: plan in free space
+      FA_BRIDGE_MAP: ${FA_BRIDGE_MAP:-}
+    depends_on:
+      fa-server:
+        condition: service_healthy
+    read_only: true
+    cap_drop:
+      - ALL
+    security_opt:
+      - no-new-privileges:true
+    # fa-bridge stops on SIGTERM; a robot base left without goals holds on its own timeout.
+    stop_signal: SIGTERM
+    stop_grace_period: 5s
     restart: unless-stopped
 volumes:
   maps: {}

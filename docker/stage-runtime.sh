@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
-# Runs in the Dockerfile's build stage (as root): stages into STAGE a root file system that runs BINARY on its
-# own, for a FROM scratch runtime image: the stripped binary in /usr/local/bin, every shared library it loads
-# (its ldd closure, copied from the installed Debian packages under their sonames), the dynamic loader, a static
+# Runs in the Dockerfile's build stage (as root): stages into STAGE a root file system that runs each BINARY on
+# its own, for a FROM scratch runtime image: the stripped binaries in /usr/local/bin, every shared library they
+# load (their ldd closure, copied from the installed Debian packages under their sonames), the dynamic loader, a static
 # busybox (shell, wget for the health check, sleep for preStop hooks), passwd/group with the unprivileged user
 # fa (10001), the copyright files of the packages the libraries came from and a list of those packages.
-# Then checks, inside a chroot, that the loader resolves every library and the binary starts (--help).
-# Usage: stage-runtime.sh BINARY STAGE
+# Then checks, inside a chroot, that the loader resolves every library and each binary starts (--help).
+# Usage: stage-runtime.sh STAGE BINARY [BINARY...]
 set -euo pipefail
-binary=$1
-stage=$2
+stage=$1
+shift
+binaries=("$@")
+[ ${#binaries[@]} -gt 0 ] || { echo "usage: stage-runtime.sh STAGE BINARY [BINARY...]" >&2; exit 2; }
 uid=10001
 multiarch=$(dpkg-architecture -qDEB_HOST_MULTIARCH 2>/dev/null || gcc -print-multiarch)
 
@@ -21,15 +23,14 @@ ln -sfn usr/bin "$stage/sbin"
 ln -sfn usr/lib "$stage/lib"
 ln -sfn usr/lib64 "$stage/lib64"
 
-install -m 755 -s "$binary" "$stage/usr/local/bin/"
+install -m 755 -s "${binaries[@]}" "$stage/usr/local/bin/"
 
 # Every "name => /path" of ldd, plus the loader line. Copied dereferenced under the name the loader asked for,
 # into the /usr directory it resolves to (/lib/x86_64-linux-gnu -> /usr/lib/x86_64-linux-gnu).
-libs=$(ldd "$binary" | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}' | sort -u)
-if ldd "$binary" | grep -q 'not found'; then
-  ldd "$binary" | grep 'not found' >&2
+if ldd "${binaries[@]}" | grep 'not found' >&2; then
   exit 1
 fi
+libs=$(for b in "${binaries[@]}"; do ldd "$b"; done | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}' | sort -u)
 : >"$stage/usr/share/doc/followahead/.files"
 for lib in $libs; do
   dir=$(readlink -f "$(dirname "$lib")")
@@ -37,7 +38,7 @@ for lib in $libs; do
   cp -L "$lib" "$stage$dir/$(basename "$lib")"
   readlink -f "$lib" >>"$stage/usr/share/doc/followahead/.files"
 done
-interp=$(readelf -l "$binary" | sed -n 's/.*Requesting program interpreter: \(.*\)]/\1/p')
+interp=$(readelf -l "${binaries[0]}" | sed -n 's/.*Requesting program interpreter: \(.*\)]/\1/p')
 [ -e "$stage$interp" ] || cp -L "$interp" "$stage/usr/lib64/$(basename "$interp")"
 
 # Which packages those files belong to (dpkg knows a file under the path its package ships it at: try both).
@@ -72,10 +73,12 @@ printf 'passwd: files\ngroup: files\nhosts: files dns\n' >"$stage/etc/nsswitch.c
 ldconfig -r "$stage"
 
 # The staged tree must run on its own: no library may resolve outside it.
-if LD_TRACE_LOADED_OBJECTS=1 chroot "$stage" "/usr/local/bin/$(basename "$binary")" | grep 'not found'; then
-  echo "stage-runtime: libraries missing from the stage" >&2
-  exit 1
-fi
-chroot "$stage" "/usr/local/bin/$(basename "$binary")" --help >/dev/null
+for b in "${binaries[@]}"; do
+  if LD_TRACE_LOADED_OBJECTS=1 chroot "$stage" "/usr/local/bin/$(basename "$b")" | grep 'not found'; then
+    echo "stage-runtime: libraries missing from the stage for $b" >&2
+    exit 1
+  fi
+  chroot "$stage" "/usr/local/bin/$(basename "$b")" --help >/dev/null
+done
 chroot "$stage" /usr/bin/wget --help >/dev/null 2>&1 || chroot "$stage" /usr/bin/busybox true
-echo "stage-runtime: $(echo "$libs" | wc -w) libraries from $(echo "$pkgs" | wc -w) packages, $(du -sh "$stage" | cut -f1) staged"
+echo "stage-runtime: ${#binaries[@]} binaries, $(echo "$libs" | wc -w) libraries from $(echo "$pkgs" | wc -w) packages, $(du -sh "$stage" | cut -f1) staged"

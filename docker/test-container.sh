@@ -3,7 +3,9 @@
 # runc, --pull=never, --format docker) and tests it for real: starts it with a port on 127.0.0.1 and the same
 # hardening as docker/k8s (read-only root, no capabilities), waits for /readyz and the image's HEALTHCHECK,
 # POSTs a real request from examples/requests/ and validates the answer against schemas/plan-response.schema.json,
-# checks that PID 1 is fa-server running as a non-root user, sends SIGTERM and wants exit code 0 within 5 s.
+# checks that PID 1 is fa-server running as a non-root user, runs the image's fa-bridge against it as
+# docker/compose.yaml does (host network, UDP in, goals out) and wants a goal ahead of a walking person, sends
+# SIGTERM to both and wants exit code 0 within 5 s.
 # Removes its container and the dangling build layers. Keeps, as caches for the next run, the base image, the
 # package stage (localhost/followahead/fa-build-deps:cache) and the image; --clean removes those too.
 # Usage: docker/test-container.sh [--clean]
@@ -32,7 +34,7 @@ done
 name=fa-test-$$
 work=$(mktemp -d /tmp/fa-test-container.XXXXXX)
 cleanup() {
-  podman rm -f -t 0 "$name" >/dev/null 2>&1 || true
+  podman rm -f -t 0 "$name" "$name-bridge" >/dev/null 2>&1 || true
   podman image prune -f >/dev/null 2>&1 || true
   if [ $clean = 1 ]; then
     podman rmi -f "$image" "$deps_cache" >/dev/null 2>&1 || true
@@ -100,6 +102,47 @@ assert answer["stats"]["nodes"] > 1, answer["stats"]
 print(f"test-container: plan ok: {answer['stats']['nodes']} nodes, {answer['stats']['plan_ms']:.1f} ms, "
       f"goal ({answer['goal']['x']:.2f}, {answer['goal']['y']:.2f})")
 PY
+
+# fa-bridge from the same image, configured by environment as in compose.yaml: a person walks along +x at
+# 0.5 m/s with the robot 1.2 m ahead; datagrams carry wall-clock stamps (the UDP adapter runs on a live clock).
+freeport() { /usr/bin/python3 -c "import socket; s = socket.socket(socket.AF_INET, socket.SOCK_$1); s.bind(('127.0.0.1', 0)); print(s.getsockname()[1])"; }
+bridge_in=$(freeport DGRAM)
+bridge_out=$(freeport DGRAM)
+podman run -d --name "$name-bridge" --network host --read-only --cap-drop ALL --security-opt no-new-privileges \
+  --entrypoint /usr/local/bin/fa-bridge -e FA_SERVER="$url" -e FA_BRIDGE_ADAPTER=udp \
+  -e FA_BRIDGE_UDP_LISTEN="127.0.0.1:$bridge_in" -e FA_BRIDGE_UDP_SEND="127.0.0.1:$bridge_out" -e FA_BRIDGE_MAP= \
+  "$image" >/dev/null || fail "podman run fa-bridge"
+/usr/bin/python3 - "$bridge_in" "$bridge_out" <<'PY' || { podman logs "$name-bridge" >&2; fail "fa-bridge sent no goal ahead of the person"; }
+import json, socket, sys, time
+bridge_in, bridge_out = int(sys.argv[1]), int(sys.argv[2])
+rx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+rx.bind(("127.0.0.1", bridge_out))
+rx.settimeout(0.05)
+tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+t0 = time.time()
+while time.time() - t0 < 15:
+    t = time.time()
+    px = 0.5 * (t - t0)
+    msgs = [{"type": "odom", "t": t, "x": px + 1.2, "y": 0.0, "theta": 0.0},
+            {"type": "person", "t": t, "x": px, "y": 0.0, "theta": 0.0, "id": "1"}]
+    tx.sendto("\n".join(json.dumps(m) for m in msgs).encode(), ("127.0.0.1", bridge_in))
+    try:
+        for line in rx.recv(65536).decode().splitlines():
+            m = json.loads(line)
+            if m.get("type") == "goal":
+                assert m["frame"] == "map", m
+                assert m["x"] > px, f"goal {m} not ahead of the person at x={px:.2f}"
+                print(f"test-container: fa-bridge goal ({m['x']:.2f}, {m['y']:.2f}) for the person at x={px:.2f}, "
+                      f"{time.time() - t0:.1f} s after the first datagram")
+                sys.exit(0)
+    except socket.timeout:
+        pass
+sys.exit(1)
+PY
+podman stop -t 10 "$name-bridge" >/dev/null
+[ "$(podman inspect --format '{{.State.ExitCode}}' "$name-bridge")" = 0 ] \
+  || { podman logs "$name-bridge" >&2; fail "fa-bridge exit code after SIGTERM"; }
+say "fa-bridge: SIGTERM: exit 0"
 
 # SIGTERM to PID 1: a clean exit (0) well inside podman's 10 s before SIGKILL.
 t_stop=$(date +%s%N)

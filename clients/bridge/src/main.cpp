@@ -64,12 +64,18 @@ int main(int argc, char** argv) {
   client::ClientConfig ccfg;
   goal_min_turn_deg = cfg.goal_min_turn * 180.0 / 3.14159265358979323846;
 
-  app.add_option("--adapter", adapter, "ndjson | udp | ros")->check(CLI::IsMember({"ndjson", "udp", "ros"}));
+  // The deployment settings also come from FA_BRIDGE_* variables (containers: docker/compose.yaml).
+  app.add_option("--adapter", adapter, "ndjson | udp | ros")
+      ->check(CLI::IsMember({"ndjson", "udp", "ros"}))
+      ->envname("FA_BRIDGE_ADAPTER");
   app.add_option("--server", server, "fa-server base URL")->envname("FA_SERVER")->capture_default_str();
   app.add_option("--clock", clock, "ndjson: stamps (message stamps drive the loop) | live")
       ->check(CLI::IsMember({"stamps", "live"}))->capture_default_str();
-  app.add_option("--udp-listen", udp_listen, "udp: host:port to receive on")->capture_default_str();
-  app.add_option("--udp-send", udp_send, "udp: host:port to send to (default: the last sender)");
+  app.add_option("--udp-listen", udp_listen, "udp: host:port to receive on")
+      ->envname("FA_BRIDGE_UDP_LISTEN")
+      ->capture_default_str();
+  app.add_option("--udp-send", udp_send, "udp: host:port to send to (default: the last sender)")
+      ->envname("FA_BRIDGE_UDP_SEND");
   app.add_option("--period", cfg.period, "s between plan requests")->capture_default_str();
   app.add_option("--history", cfg.history_window, "s of person poses kept")->capture_default_str();
   app.add_option("--person-timeout", cfg.person_timeout, "s; older person poses are refused")->capture_default_str();
@@ -86,13 +92,14 @@ int main(int argc, char** argv) {
   app.add_option("--goal-min-turn-deg", goal_min_turn_deg, "deg; smaller goal turns are not re-sent")
       ->capture_default_str();
   app.add_option("--call-deadline", cfg.call_deadline, "s per plan call, retries included")->capture_default_str();
-  app.add_option("--track-id", track_id, "follow this track id (default: lock on the nearest at start)");
+  app.add_option("--track-id", track_id, "follow this track id (default: lock on the nearest at start)")
+      ->envname("FA_BRIDGE_TRACK_ID");
   app.add_option("--map-frame", cfg.map_frame, "the map frame")->capture_default_str();
   app.add_option("--person-frame", cfg.person_frame, "frame of person poses mapped with --person-tf");
   app.add_option("--person-tf", person_tf, "x,y,yaw (m, m, rad): person frame -> map frame");
   bool no_heading = false;
   app.add_flag("--no-person-heading", no_heading, "ignore the person's heading (position only)");
-  app.add_option("--map", map_id, "the service's map id (default: free space)");
+  app.add_option("--map", map_id, "the service's map id (default: free space)")->envname("FA_BRIDGE_MAP");
   app.add_option("--method", method, "mcts_drl | mcts | drl");
   app.add_option("--expansions", expansions, "search expansions per plan");
   app.add_option("--tree", tree, "full | path | none (default: path, full for ros)");
