@@ -158,13 +158,15 @@ std::string runCapture(const std::string& command) {
   return out;
 }
 
-std::set<std::string> serverVariables() {
-  const std::string help = runCapture(std::string(FA_SERVER_BIN) + " --help 2>&1");
+std::set<std::string> variablesOf(const std::string& binary) {
+  const std::string help = runCapture(binary + " --help 2>&1");
   std::set<std::string> vars;
   const std::regex var(R"(\bFA_[A-Z0-9_]+\b)");
   for (std::sregex_iterator it(help.begin(), help.end(), var), end; it != end; ++it) vars.insert(it->str());
   return vars;
 }
+
+std::set<std::string> serverVariables() { return variablesOf(FA_SERVER_BIN); }
 
 int freePort() {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
@@ -372,6 +374,39 @@ TEST(DockerManifests, ComposeMatchesImage) {
   EXPECT_EQ(urls[0].first, port);
   EXPECT_TRUE(fs::exists(kDocker / compose["services"]["fa-server"]["build"]["context"].as<std::string>() /
                          s["build"]["dockerfile"].as<std::string>()));
+}
+
+TEST(DockerManifests, ComposeBridgeRunsTheImagesBridgeAgainstThePublishedServer) {
+  const YAML::Node compose = YAML::LoadFile((kDocker / "compose.yaml").string());
+  const YAML::Node s = compose["services"]["fa-server"];
+  const YAML::Node b = compose["services"]["fa-bridge"];
+  ASSERT_TRUE(b) << "compose.yaml has no fa-bridge service";
+  EXPECT_EQ(b["image"].as<std::string>(), s["image"].as<std::string>()) << "the bridge ships in the server's image";
+  ASSERT_TRUE(b["entrypoint"].IsSequence());
+  EXPECT_EQ(b["entrypoint"][0].as<std::string>(), "/usr/local/bin/fa-bridge");
+  // The Dockerfile builds and stages that binary.
+  bool staged = false;
+  for (const Instruction& i : dockerfile())
+    staged = staged || (i.keyword == "RUN" && i.args.find("stage-runtime") != std::string::npos &&
+                        i.args.find("/fa-bridge") != std::string::npos);
+  EXPECT_TRUE(staged) << "the Dockerfile does not stage fa-bridge";
+  EXPECT_EQ(b["depends_on"]["fa-server"]["condition"].as<std::string>(), "service_healthy");
+  // Host network: FA_SERVER must be the port fa-server publishes on the host.
+  EXPECT_EQ(b["network_mode"].as<std::string>(""), "host");
+  const std::string url = b["environment"]["FA_SERVER"].as<std::string>();
+  bool matches = false;
+  for (const YAML::Node& p : s["ports"]) {
+    const std::string spec = p.as<std::string>();  // 127.0.0.1:HOST:CONTAINER
+    const std::string host_part = spec.substr(0, spec.rfind(':'));
+    matches = matches || url == "http://" + host_part;
+  }
+  EXPECT_TRUE(matches) << url << " is not a port fa-server publishes";
+  // Every variable is one the real fa-bridge reads.
+  const std::set<std::string> known = variablesOf(FA_BRIDGE_BIN);
+  ASSERT_TRUE(known.count("FA_BRIDGE_ADAPTER")) << "fa-bridge --help lists no FA_BRIDGE_ADAPTER";
+  for (const auto& kv : b["environment"])
+    EXPECT_TRUE(known.count(kv.first.as<std::string>())) << kv.first << " is not read by fa-bridge";
+  EXPECT_EQ(b["environment"]["FA_BRIDGE_ADAPTER"].as<std::string>(), "udp");
 }
 
 TEST(DockerManifests, DockerfileDeclaresPortUserVolumeHealthcheck) {
