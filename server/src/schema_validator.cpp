@@ -84,7 +84,10 @@ SchemaValidator::~SchemaValidator() = default;
 std::vector<FieldError> SchemaValidator::validate(const std::string& name, const nlohmann::json& doc) const {
   const auto it = impl_->schemas.find(name);
   if (it == impl_->schemas.end()) throw std::out_of_range("no embedded schema " + name);
-  valijson::Validator validator(valijson::Validator::kStrongTypes);
+  // valijson compiles each "pattern" into a std::regex cached inside its Validator, which is not thread-safe:
+  // one per thread keeps the cache (a fresh Validator per call made the map-id regex 90% of the 43 us it
+  // took to validate a plan request).
+  thread_local valijson::Validator validator(valijson::Validator::kStrongTypes);
   valijson::adapters::NlohmannJsonAdapter adapter(doc);
   std::vector<FieldError> errors;
   // Fast path: without a results object valijson keeps no per-property context strings (several times
