@@ -1,10 +1,14 @@
 #include "followahead/server/plan_api.hpp"
 
+#include <algorithm>
+#include <bit>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <limits>
 
 #include <nlohmann/json.hpp>
-#include <cstdio>
 
 #include "followahead/server/schema_validator.hpp"
 
@@ -173,82 +177,101 @@ std::optional<Problem> decodePlanRequest(const std::string& body, const SchemaVa
 
 namespace {
 
-// The answer is written by hand into one pre-sized string: constant fragments are memcpy'd and numbers are
-// printed fixed-point. With RapidJSON's Writer, key escaping and shortest-form doubles cost about as much as
-// the plan itself for a full tree (1093 nodes, 180 KB).
+// The answer is written by hand into one pre-sized buffer: constant fragments are memcpy'd and numbers are
+// printed fixed-point with std::to_chars and a two-digit table. With RapidJSON's Writer, key escaping and
+// shortest-form doubles cost about as much as the plan itself for a full tree (1093 nodes, 180 KB); with
+// std::string::append per fragment, writing was still 40% of the plan (perf: append + Out::num).
 class Out {
  public:
-  explicit Out(std::size_t reserve) { s_.reserve(reserve); }
+  explicit Out(std::size_t reserve) {
+    s_.resize(reserve);
+    p_ = s_.data();
+    end_ = p_ + s_.size();
+  }
   template <std::size_t N>
-  void lit(const char (&text)[N]) { s_.append(text, N - 1); }
-  void raw(const char* text) { s_.append(text); }
+  void lit(const char (&text)[N]) {
+    ensure(N);
+    char* const p = p_;
+    std::memcpy(p, text, N - 1);
+    p_ = p + (N - 1);
+  }
+  void raw(const char* text) {
+    const std::size_t n = std::strlen(text);
+    ensure(n);
+    std::memcpy(p_, text, n);
+    p_ += n;
+  }
 
   /// Fixed-point, at most 6 decimals (micrometres, microradians), always with a decimal point; null when
   /// not finite.
   void num(double v) {
-    if (!std::isfinite(v)) return lit("null");
-    if (!(std::fabs(v) < 9e12)) {
-      char buf[32];
-      const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
-      s_.append(buf, static_cast<std::size_t>(n));
+    ensure(kMaxNumber);
+    // A local cursor: stores through char* may alias the member, which would be reloaded after every byte.
+    char* p = p_;
+    if (!std::isfinite(v)) {
+      std::memcpy(p, "null", 4);
+      p_ = p + 4;
       return;
     }
-    const long long n = std::llround(v * 1e6);
-    char buf[32];
-    char* const end = buf + sizeof buf;
-    char* p = end;
-    unsigned long long u = n < 0 ? static_cast<unsigned long long>(-n) : static_cast<unsigned long long>(n);
-    unsigned long long frac = u % 1000000ULL, whole = u / 1000000ULL;
-    if (frac == 0) {
-      *--p = '0';
-    } else {
-      int digits = 6;
-      while (frac % 10 == 0) {
-        frac /= 10;
-        --digits;
-      }
-      for (int i = 0; i < digits; ++i, frac /= 10) *--p = static_cast<char>('0' + frac % 10);
+    if (!(std::fabs(v) < 9e12)) {
+      p_ = p + std::snprintf(p, kMaxNumber, "%.17g", v);
+      return;
     }
-    *--p = '.';
-    do {
-      *--p = static_cast<char>('0' + whole % 10);
-      whole /= 10;
-    } while (whole != 0);
-    if (n < 0) *--p = '-';
-    s_.append(p, static_cast<std::size_t>(end - p));
+    const double scaled = v * 1e6;  // |scaled| < 9e18: fits in long long; rounded half away from zero
+    const long long n = static_cast<long long>(scaled < 0 ? scaled - 0.5 : scaled + 0.5);
+    const unsigned long long u =
+        n < 0 ? static_cast<unsigned long long>(-n) : static_cast<unsigned long long>(n);
+    if (n < 0) *p++ = '-';
+    const unsigned long long whole = u / 1000000ULL;
+    if (whole < 100) {
+      if (whole >= 10) {
+        pair(p, static_cast<unsigned>(whole));
+      } else {
+        *p++ = static_cast<char>('0' + whole);
+      }
+    } else {
+      p = std::to_chars(p, p + 24, whole).ptr;
+    }
+    *p++ = '.';
+    const auto frac = static_cast<unsigned>(u - whole * 1000000ULL);
+    if (frac == 0) {
+      *p++ = '0';
+    } else {
+      pair(p, frac / 10000);
+      pair(p, frac / 100 % 100);
+      pair(p, frac % 100);
+      while (p[-1] == '0') --p;  // frac != 0: a non-zero digit stops this before the point
+    }
+    p_ = p;
   }
   void integer(long long v) {
-    char buf[24];
-    const int n = std::snprintf(buf, sizeof buf, "%lld", v);
-    s_.append(buf, static_cast<std::size_t>(n));
+    ensure(24);
+    p_ = std::to_chars(p_, end_, v).ptr;
   }
   void uinteger(unsigned long long v) {
-    char buf[24];
-    char* const end = buf + sizeof buf;
-    char* p = end;
-    do {
-      *--p = static_cast<char>('0' + v % 10);
-      v /= 10;
-    } while (v != 0);
-    s_.append(p, static_cast<std::size_t>(end - p));
+    ensure(24);
+    p_ = std::to_chars(p_, end_, v).ptr;
   }
   /// A JSON string with the escapes RFC 8259 requires.
   void str(const std::string& text) {
-    s_.push_back('"');
+    ensure(6 * text.size() + 2);
+    *p_++ = '"';
     for (char c : text) {
       const auto u = static_cast<unsigned char>(c);
       if (c == '"' || c == '\\') {
-        s_.push_back('\\');
-        s_.push_back(c);
+        *p_++ = '\\';
+        *p_++ = c;
       } else if (u < 0x20) {
-        char buf[8];
-        std::snprintf(buf, sizeof buf, "\\u%04x", u);
-        s_.append(buf);
+        static constexpr char kHex[] = "0123456789abcdef";
+        std::memcpy(p_, "\\u00", 4);
+        p_[4] = kHex[u >> 4];
+        p_[5] = kHex[u & 15];
+        p_ += 6;
       } else {
-        s_.push_back(c);
+        *p_++ = c;
       }
     }
-    s_.push_back('"');
+    *p_++ = '"';
   }
   void pose(const Pose2D& p) {
     lit("{\"x\":"); num(p.x);
@@ -270,15 +293,78 @@ class Out {
     lit(",\"depth\":"); uinteger(n.depth);
     lit(",\"action\":"); if (n.action < 0) lit("null"); else uinteger(static_cast<unsigned long long>(n.action));
     lit(",\"robot\":"); pose(n.robot);
-    lit(",\"human\":"); pose(n.human);
+    lit(",\"human\":"); humanPose(n.depth, n.human);
     lit(",\"visits\":"); uinteger(n.visits);
     lit(",\"value\":"); num(n.visits > 0 ? n.value / n.visits : n.own_value);
     lit(",\"status\":\""); raw(toString(n.status)); lit("\"}");
   }
-  std::string take() { return std::move(s_); }
+  // Every node of one depth holds the same predicted person pose (the prediction at that step): it is
+  // formatted once per depth and copied after (checked bit for bit, so any pose is still written exactly).
+  void humanPose(std::size_t depth, const Pose2D& p) {
+    if (depth >= kCachedDepths) return pose(p);
+    PoseText& c = human_text_[depth];
+    if (!c.valid || !sameBits(c.pose, p)) {
+      char* const from = p_;
+      pose(p);
+      c.len = static_cast<std::size_t>(p_ - from);
+      if (c.len > sizeof c.text) {
+        c.valid = false;
+        return;
+      }
+      std::memcpy(c.text, from, c.len);
+      c.pose = p;
+      c.valid = true;
+      return;
+    }
+    ensure(c.len);
+    std::memcpy(p_, c.text, c.len);
+    p_ += c.len;
+  }
+  std::string take() {
+    s_.resize(static_cast<std::size_t>(p_ - s_.data()));
+    return std::move(s_);
+  }
 
  private:
+  static constexpr std::size_t kMaxNumber = 32;  // "%.17g" is at most 24 characters; fixed-point at most 21
+
+  // Room for n more bytes; the buffer doubles when short (pointers are re-derived after the resize).
+  void ensure(std::size_t n) {
+    if (static_cast<std::size_t>(end_ - p_) < n) [[unlikely]]
+      grow(n);
+  }
+  [[gnu::noinline]] void grow(std::size_t n) {
+    const std::size_t used = static_cast<std::size_t>(p_ - s_.data());
+    s_.resize(std::max(2 * s_.size(), used + n));
+    p_ = s_.data() + used;
+    end_ = s_.data() + s_.size();
+  }
+  static void pair(char*& p, unsigned two_digits) {
+    static constexpr char kPairs[] =
+        "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+        "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+        "8081828384858687888990919293949596979899";
+    std::memcpy(p, kPairs + 2 * two_digits, 2);
+    p += 2;
+  }
+
+  struct PoseText {
+    Pose2D pose;
+    std::size_t len = 0;
+    bool valid = false;
+    char text[3 * kMaxNumber + 24];
+  };
+  static constexpr std::size_t kCachedDepths = 32;
+  static bool sameBits(const Pose2D& a, const Pose2D& b) {
+    return std::bit_cast<std::uint64_t>(a.x) == std::bit_cast<std::uint64_t>(b.x) &&
+           std::bit_cast<std::uint64_t>(a.y) == std::bit_cast<std::uint64_t>(b.y) &&
+           std::bit_cast<std::uint64_t>(a.theta) == std::bit_cast<std::uint64_t>(b.theta);
+  }
+
   std::string s_;
+  char* p_ = nullptr;
+  char* end_ = nullptr;
+  PoseText human_text_[kCachedDepths];
 };
 
 }  // namespace
