@@ -2,8 +2,9 @@
 # End-to-end benchmark of fa-server over loopback with keep-alive (wrk):
 #   1. latency p50/p99 of POST /v1/plan at 364 expansions with tree=full, one connection (no queueing);
 #   2. plans/s at 100 expansions with tree=none, 8 connections on 2 wrk threads.
-# It also reads the server's plan-time histogram from /metrics before and after each run, so the server's own
-# overhead (HTTP + parse + validation + serialisation) = mean latency - mean plan time.
+# It also reads the server's plan-time histogram from /metrics and the server process's CPU time before and
+# after each run: the server's own overhead (HTTP + parse + validation + serialisation, kernel socket work
+# included) = its CPU time per request - the mean plan time. Server-Timing splits the handler's part of it.
 # Usage: tests/bench/server_bench.sh [build-dir] [seconds]   (needs wrk, curl, python3)
 set -euo pipefail
 src=$(cd "$(dirname "$0")/../.." && pwd)
@@ -46,15 +47,25 @@ plan_stats() {  # "<count> <sum seconds>" of followahead_plan_duration_seconds
   curl -fs "http://127.0.0.1:$port/metrics" |
     awk '/^followahead_plan_duration_seconds_count/ {c=$2} /^followahead_plan_duration_seconds_sum/ {s=$2} END {print c, s}'
 }
+cpu_ticks() { awk '{print $14 + $15}' "/proc/$pid/stat"; }  # the server's user + system CPU, clock ticks
 run() {  # name body wrk-args...
   local name=$1 body=$2; shift 2
   curl -fs -H 'Content-Type: application/json' --data @"$body" "http://127.0.0.1:$port/v1/plan" > "$tmp/$name.out"
   echo "== $name: answer $(wc -c < "$tmp/$name.out") bytes"
   read -r c0 s0 <<< "$(plan_stats)"
+  local t0
+  t0=$(cpu_ticks)
   FA_BODY=$body wrk --latency -d "${secs}s" "$@" -s "$src/tests/bench/server_plan.lua" "http://127.0.0.1:$port" |
     tee "$tmp/$name.wrk" | grep -E 'Latency|50%|99%|Requests/sec|Non-2xx|requests in'
+  local t1
+  t1=$(cpu_ticks)
   read -r c1 s1 <<< "$(plan_stats)"
-  python3 -c "import sys; c=$c1-$c0; print(f'   plans {c}, mean plan time {1e3*($s1-$s0)/max(c,1):.3f} ms')"
+  # The server's own overhead, HTTP included: its CPU time per request (kernel socket work too) minus the
+  # plan time; the wrk client's own work is not in it.
+  python3 -c "
+c = $c1 - $c0; plan = 1e3 * ($s1 - $s0) / max(c, 1); cpu = 1e3 * ($t1 - $t0) / $(getconf CLK_TCK) / max(c, 1)
+print(f'   plans {c}, mean plan time {plan:.3f} ms; server CPU {cpu:.3f} ms per request: '
+      f'overhead {cpu - plan:.3f} ms = {100 * (cpu - plan) / plan:.0f}% of the plan')"
 }
 timing() {  # name body: medians of the Server-Timing phases over 300 sequential keep-alive requests
   python3 - "$port" "$2" "$1" << 'PY'
