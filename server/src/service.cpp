@@ -74,10 +74,17 @@ std::shared_ptr<const QNet> loadWeights(const fs::path& path, std::string& sha25
 
 // The route pattern of a path, for metrics labels (bounded cardinality: map ids never become labels).
 std::string routeOf(const std::string& path) {
-  static const char* fixed[] = {"/livez", "/healthz", "/readyz", "/metrics", "/v1/info", "/v1/plan", "/v1/maps"};
+  static const char* fixed[] = {"/livez",   "/healthz", "/readyz",         "/metrics", "/v1/info",
+                                "/v1/plan", "/v1/maps", "/v1/plan/render", "/",        "/viewer"};
   for (const char* f : fixed)
     if (path == f) return f;
-  if (path.rfind("/v1/maps/", 0) == 0 && path.find('/', 9) == std::string::npos) return "/v1/maps/{id}";
+  if (path.rfind("/v1/maps/", 0) == 0) {
+    const std::size_t slash = path.find('/', 9);
+    if (slash == std::string::npos) return "/v1/maps/{id}";
+    if (path.compare(slash, std::string::npos, "/image") == 0) return "/v1/maps/{id}/image";
+  }
+  // The viewer's static files are a fixed set, but a label per file is noise: one label for all of them.
+  if (path.rfind("/viewer/", 0) == 0) return "/viewer/{file}";
   return "other";
 }
 

@@ -255,8 +255,20 @@ TEST_F(ServerTest, OperationsRoutesAndRequestIds) {
   EXPECT_EQ(j["weights"]["sha256"], followahead::io::sha256Hex(readFile(weights_)));
   EXPECT_EQ(j["limits"]["max_expansions"], 20000);
 
+  // The viewer's routes get labels of their own (bounded: no map id and no file name becomes a label).
+  EXPECT_EQ(c.Get("/viewer/viewer.js")->status, 200);
+  EXPECT_EQ(c.Get("/viewer/index.html")->status, 200);
+  EXPECT_EQ(c.Get("/v1/maps/aws_bookstore/image")->status, 200);
+  EXPECT_EQ(c.Get("/v1/maps/nosuchmap/image")->status, 404);
+
   auto metrics = c.Get("/metrics");
   ASSERT_EQ(metrics->status, 200);
+  EXPECT_THAT(metrics->body,
+              ::testing::HasSubstr(
+                  R"(followahead_http_requests_total{method="GET",route="/viewer/{file}",status="200"} 2)"));
+  EXPECT_THAT(metrics->body, ::testing::HasSubstr(R"(route="/v1/maps/{id}/image",status="200"} 1)"));
+  EXPECT_THAT(metrics->body, ::testing::HasSubstr(R"(route="/v1/maps/{id}/image",status="404"} 1)"));
+  EXPECT_THAT(metrics->body, ::testing::Not(::testing::HasSubstr("aws_bookstore")));
   EXPECT_THAT(metrics->get_header_value("Content-Type"), ::testing::StartsWith("text/plain"));
   EXPECT_THAT(metrics->body, ::testing::HasSubstr(
                                  R"(followahead_http_requests_total{method="GET",route="/livez",status="200"} 4)"));
