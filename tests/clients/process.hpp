@@ -20,23 +20,10 @@
 #include <thread>
 #include <vector>
 
+#include "../common/free_port.hpp"
 #include "followahead/client/client.hpp"
 
 namespace fa_test {
-
-/// A port that was free a moment ago on 127.0.0.1 (the kernel's choice of an ephemeral port).
-inline int freePort(int type = SOCK_STREAM) {
-  const int fd = ::socket(AF_INET, type, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = 0;
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
 
 inline std::filesystem::path tempDir(const std::string& tag) {
   std::string tmpl = (std::filesystem::temp_directory_path() / ("fa-" + tag + "-XXXXXX")).string();

@@ -3,9 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
-#include <netinet/in.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -23,6 +21,8 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <yaml-cpp/yaml.h>
+
+#include "../common/free_port.hpp"
 
 extern char** environ;
 
@@ -167,22 +167,6 @@ std::set<std::string> variablesOf(const std::string& binary) {
 }
 
 std::set<std::string> serverVariables() { return variablesOf(FA_SERVER_BIN); }
-
-int freePort() {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = 0;
-  socklen_t len = sizeof addr;
-  if (bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
-      getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0) {
-    close(fd);
-    throw std::runtime_error("no free port");
-  }
-  close(fd);
-  return ntohs(addr.sin_port);
-}
 
 // fa-server started with exactly the given environment (plus PATH), stopped with SIGTERM by stop().
 class ServerProcess {
@@ -442,7 +426,7 @@ TEST(DockerManifests, ProbePathsAnswerFromTheRealServer) {
   // The Deployment's own environment, with the loopback address, a free port and the example maps standing in
   // for the ConfigMap.
   auto env = containerEnv(serverContainer(ofKind("Deployment")));
-  const int port = freePort();
+  const int port = fa_test::freePort();
   env["FA_HOST"] = "127.0.0.1";
   env["FA_PORT"] = std::to_string(port);
   env["FA_MAPS"] = (kSource / "examples" / "maps").string();

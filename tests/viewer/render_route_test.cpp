@@ -1,9 +1,6 @@
 // The viewer's routes on the real fa-server binary over loopback HTTP: GET /v1/maps/{id}/image,
 // POST /v1/plan/render, and the page's own files.
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <signal.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +12,7 @@
 
 // Eigen (through the planner headers) before httplib.h: httplib pulls in <resolv.h>, whose `_res` macro breaks
 // Eigen's parameter names.
+#include "../common/free_port.hpp"
 #include "followahead/io/plan_render.hpp"
 #include "followahead/io/weights_io.hpp"
 #include "test_weights.hpp"
@@ -29,22 +27,6 @@ using nlohmann::json;
 
 namespace {
 
-int freePort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = 0;
-  socklen_t len = sizeof addr;
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
-
 // The real fa-server on a loopback port, stopped with SIGTERM.
 class ServerProcess {
  public:
@@ -53,7 +35,7 @@ class ServerProcess {
     fs::create_directories(dir);
     weights_ = dir / "render-route-qnet.json";
     followahead::io::writeWeightsFile(followahead::testing::randomTestWeights(), weights_);
-    port_ = freePort();
+    port_ = fa_test::freePort();
     const std::string exe = std::string(FA_BINARY_DIR) + "/server/fa-server";
     const std::string maps = std::string(FA_SOURCE_DIR) + "/examples/maps";
     const std::string port = std::to_string(port_);
