@@ -442,10 +442,19 @@ std::shared_ptr<const LoadedMap> MapCache::putImage(const std::string& id, const
 }
 
 std::shared_ptr<const LoadedMap> MapCache::putOctoMap(const std::string& id, const std::string& bt_bytes) {
+  std::shared_ptr<octomap::OcTree> tree;
   try {
-    (void)io::readOcTreeBinary(bt_bytes);
+    tree = io::readOcTreeBinary(bt_bytes);
   } catch (const std::exception& e) {
     throw MapUnreadable(std::string("the body is not an OctoMap .bt stream: ") + e.what());
+  }
+  // Build the world exactly as load() will, before anything touches the folder: a readable tree can still be
+  // unusable (fuzzing: a 200-byte tree whose extent is too large for the collision slice replaced the old map
+  // with a file that no longer loaded).
+  try {
+    (void)OctoMapWorld(std::move(tree));
+  } catch (const std::exception& e) {
+    throw MapUnreadable(std::string("the OctoMap is not a usable map: ") + e.what());
   }
   std::lock_guard write(write_mutex_);
   writeAtomically(folder_ / (id + ".bt"), bt_bytes);

@@ -331,6 +331,25 @@ TEST_F(ServerTest, MapImagesLargerThanTheLimitAreRefusedFromTheirHeader) {
   EXPECT_EQ(json::parse(c.Get("/v1/info")->body)["limits"]["max_map_pixels"], 100000);
 }
 
+TEST_F(ServerTest, AnOctoMapThatCannotBeSlicedLeavesTheOldMap) {
+  // Found by fuzz_map_upload: a readable 200-byte .bt whose x-y extent is too large for the collision slice
+  // replaced the stored grid, and GET /v1/maps/base then answered 422.
+  auto& s = start();
+  auto c = s.client();
+  auto r = c.Put("/v1/maps/base", request("map_grid.json").dump(), "application/json");
+  ASSERT_EQ(r->status, 201) << r->body;
+  const std::string input = readFile(
+      fs::path(FA_SOURCE_DIR) / "tests/fuzz/regressions/fuzz_map_upload/bt-extent-too-large-replaced-map");
+  const json p =
+      expectProblem(c.Put("/v1/maps/base?format=bt", input.substr(1), "application/octet-stream"), 422);
+  EXPECT_THAT(p["detail"].get<std::string>(), ::testing::HasSubstr("not a usable map"));
+  r = c.Get("/v1/maps/base");
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(json::parse(r->body)["version"], 1);
+  EXPECT_EQ(json::parse(r->body)["kind"], "grid");
+  EXPECT_FALSE(fs::exists(dir_ / "maps/base.bt"));
+}
+
 TEST_F(ServerTest, EveryErrorClassIsProblemJson) {
   auto& s = start({"--max-body-kb", "64", "--max-expansions", "1000"});
   auto c = s.client();
