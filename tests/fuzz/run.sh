@@ -5,7 +5,8 @@
 #   tests/fuzz/run.sh                    # all harnesses, 60 s each
 #   FUZZ_SECONDS=10 tests/fuzz/run.sh fuzz_weights fuzz_map_image
 # Env: FUZZ_SECONDS, FUZZ_BUILD_DIR (default <repo>/build-fuzz), FUZZ_JOBS (build parallelism, default 2),
-#      CXX_FUZZ (default clang++-14), FA_SHARED_DATA_DIR.
+#      CXX_FUZZ (default clang++-14), FA_SHARED_DATA_DIR, FUZZ_SEED (libFuzzer's -seed; default 0 = a new
+#      random seed each run; CI fixes it so that a run can be repeated on another machine).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 BUILD=${FUZZ_BUILD_DIR:-$ROOT/build-fuzz}
@@ -42,7 +43,7 @@ for h in "${HARNESSES[@]}"; do
   set +e
   # -timeout: one input running 10 s is a hang; -rss_limit_mb/-malloc_limit_mb: a small input that makes
   # the loader allocate gigabytes is a finding (a 4 MB upload must not take the server down).
-  "$BUILD/tests/fuzz/$h" -max_total_time="$SECS" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 \
+  "$BUILD/tests/fuzz/$h" -seed="${FUZZ_SEED:-0}" -max_total_time="$SECS" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 \
     -max_len=8192 -print_final_stats=1 -artifact_prefix="$BUILD/fuzz-artifacts/$h-" "${dict[@]}" \
     "$work" "$seeds" "${extra[@]}" >"$log" 2>&1
   rc=$?
