@@ -162,7 +162,7 @@ paths:
         '400': {$ref: '#/components/responses/Problem'}
         '413': {$ref: '#/components/responses/Problem'}
         '415': {$ref: '#/components/responses/Problem'}
-        '422': {$ref: '#/components/responses/Problem'}
+        '422': {$ref: '#/components/responses/Problem', description: 'not a usable map: undecodable, an image larger than the server''s --max-map-pixels (checked from its header), an OctoMap whose 2D slice would exceed 2^24 cells; the stored map is kept'}
     delete:
       summary: Remove the map's files (its version counter is kept)
       responses:
