@@ -261,7 +261,22 @@ TEST_F(ServerTest, OperationsRoutesAndRequestIds) {
   EXPECT_EQ(c.Get("/v1/maps/aws_bookstore/image")->status, 200);
   EXPECT_EQ(c.Get("/v1/maps/nosuchmap/image")->status, 404);
 
+  // Requests are counted by httplib's logger, which runs after the answer is written: on a fresh connection
+  // a scrape can come in before the count of the answer just read (CI saw it). Scrape until it shows, 2 s
+  // at most.
+  const std::vector<std::string> counts{R"(route="/viewer/{file}",status="200"} 2)",
+                                        R"(route="/v1/maps/{id}/image",status="200"} 1)",
+                                        R"(route="/v1/maps/{id}/image",status="404"} 1)"};
+  auto counted = [&](const std::string& body) {
+    for (const auto& line : counts)
+      if (body.find(line) == std::string::npos) return false;
+    return true;
+  };
   auto metrics = c.Get("/metrics");
+  for (int i = 0; i < 100 && metrics && !counted(metrics->body); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    metrics = c.Get("/metrics");
+  }
   ASSERT_EQ(metrics->status, 200);
   EXPECT_THAT(metrics->body,
               ::testing::HasSubstr(
