@@ -63,7 +63,9 @@ podman image inspect --format '{{json .Config.ExposedPorts}}' "$image" | grep -q
 podman image inspect --format '{{json .Config.Volumes}}' "$image" | grep -q '"/maps"' || fail "no /maps volume"
 podman image inspect --format '{{json .Config.Healthcheck}}' "$image" | grep -q livez || fail "no HEALTHCHECK on /livez"
 
-port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+# A loopback port the kernel just handed out; $1 is STREAM (TCP) or DGRAM (UDP).
+freeport() { /usr/bin/python3 -c "import socket; s = socket.socket(socket.AF_INET, socket.SOCK_$1); s.bind(('127.0.0.1', 0)); print(s.getsockname()[1])"; }
+port=$(freeport STREAM)
 # --health-interval disable: podman schedules health checks with systemd timers, and CI machines have no systemd;
 # the check itself runs below with podman healthcheck run.
 podman run -d --name "$name" -p "127.0.0.1:$port:8080" --read-only --cap-drop ALL \
@@ -105,7 +107,6 @@ PY
 
 # fa-bridge from the same image, configured by environment as in compose.yaml: a person walks along +x at
 # 0.5 m/s with the robot 1.2 m ahead; datagrams carry wall-clock stamps (the UDP adapter runs on a live clock).
-freeport() { /usr/bin/python3 -c "import socket; s = socket.socket(socket.AF_INET, socket.SOCK_$1); s.bind(('127.0.0.1', 0)); print(s.getsockname()[1])"; }
 bridge_in=$(freeport DGRAM)
 bridge_out=$(freeport DGRAM)
 podman run -d --name "$name-bridge" --network host --read-only --cap-drop ALL --security-opt no-new-privileges \
