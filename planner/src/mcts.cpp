@@ -81,6 +81,10 @@ class Search {
   }
 
  private:
+  bool moveClear(const Pose2D& from, const Pose2D& to) const {
+    return world_.moveClear({from.x, from.y}, {to.x, to.y}, radius_, config_.robot_radius);
+  }
+
   Pose2D humanAt(int depth) const {
     const auto& pred = out_.human_prediction;
     return toPose(pred[std::min(static_cast<std::size_t>(depth), pred.size() - 1)]);
@@ -109,7 +113,7 @@ class Search {
       discount *= config_.rollout_discount;
       const std::size_t a = static_cast<std::size_t>(rng_() % actions_);
       const Pose2D next = applyStep(robot, config_.action_turns[a], config_.step_length);
-      if (!world_.segmentClear({robot.x, robot.y}, {next.x, next.y}, radius_)) {
+      if (!moveClear(robot, next)) {
         sum -= discount;
         break;
       }
@@ -139,7 +143,7 @@ class Search {
       child.parent = parent;
       child.action = static_cast<std::int8_t>(a);
       child.depth = static_cast<std::uint8_t>(depth);
-      if (!world_.segmentClear({p.robot.x, p.robot.y}, {child.robot.x, child.robot.y}, radius_)) {
+      if (!moveClear(p.robot, child.robot)) {
         child.status = NodeStatus::Collision;
         ++out_.stats.collisions;
       } else {
@@ -456,7 +460,8 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
   root.depth = 0;
   out.tree.add(root);
 
-  if (!world.poseClear(root.robot.x, root.robot.y, config.robot_radius + config.safety_margin)) {
+  // Only contact makes the root a collision: inside the safety margin, moves that lead out are still planned.
+  if (!world.poseClear(root.robot.x, root.robot.y, config.robot_radius)) {
     out.status = PlanStatus::NoGoal;
     out.reason = "robot pose is in collision";
   } else {

@@ -151,6 +151,8 @@ double OccupancyGrid::clearance(double x, double y) const {
   return clearance_.at<float>(c.y(), c.x());
 }
 
+double OccupancyGrid::clearanceError() const { return 1.5 * std::sqrt(2.0) * info_.resolution; }
+
 bool OccupancyGrid::lineOfSight(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const {
   // Work in continuous cell coordinates of the grid frame (u along the grid's x, v along its y, 1 = one cell),
   // so rotated origins need nothing special.

@@ -100,6 +100,8 @@ double OctoMapWorld::clearance(double x, double y) const { return slice_->cleara
 
 double OctoMapWorld::checkStep() const { return slice_->checkStep(); }
 
+double OctoMapWorld::clearanceError() const { return slice_->clearanceError(); }
+
 bool OctoMapWorld::lineOfSight(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const {
   // A person off the mapped area is not visible, as in the 2D grid.
   const WorldBounds b = slice_->bounds();

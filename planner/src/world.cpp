@@ -1,5 +1,6 @@
 #include "followahead/world.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -24,6 +25,19 @@ bool World::segmentClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b, dou
     }
   }
   return true;
+}
+
+bool World::moveClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius,
+                      double min_radius) const {
+  if (segmentClear(a, b, radius)) {
+    return true;
+  }
+  const double start = clearance(a.x(), a.y());
+  const double error = clearanceError();
+  if (!(start < radius + error) || !(clearance(b.x(), b.y()) > start)) {
+    return false;
+  }
+  return segmentClear(a, b, std::max(min_radius, std::min(radius, start) - error));
 }
 
 double FreeSpace::clearance(double, double) const { return std::numeric_limits<double>::infinity(); }

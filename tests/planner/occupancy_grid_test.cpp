@@ -126,8 +126,8 @@ TEST(OccupancyGrid, ClearanceNeverExceedsTheTrueDistanceSoCloseRobotsCollide) {
     const double x = ux(rng), y = uy(rng), radius = ur(rng);
     const double truth = bruteForceDistance(g, x, y);
     ASSERT_LE(g.clearance(x, y), truth + 1e-6) << x << ", " << y;
-    // ... and it is not uselessly pessimistic: at most the sqrt(2)-cell margin plus one cell below the truth.
-    ASSERT_GE(g.clearance(x, y), truth - (kSqrt2 + 1.0) * 0.05 - 1e-6) << x << ", " << y;
+    // ... and it falls short by at most clearanceError(): 1.5 sqrt(2) cells.
+    ASSERT_GE(g.clearance(x, y), truth - g.clearanceError() - 1e-6) << x << ", " << y;
     if (truth < radius) {
       ++close;
       ASSERT_FALSE(g.poseClear(x, y, radius)) << x << ", " << y << " r " << radius;
@@ -331,11 +331,81 @@ TEST(OccupancyGrid, RejectsBadGeometry) {
   EXPECT_THROW(OccupancyGrid(info, bad), std::invalid_argument);
 }
 
+TEST(OccupancyGrid, ClearanceDipsAtMostItsErrorAlongAMoveThatKeepsItsDistance) {
+  EXPECT_NEAR(gridWhere(4, 4, 0.05, [](int, int) { return false; }).clearanceError(), 1.5 * kSqrt2 * 0.05,
+              1e-12);
+  std::mt19937 rng(7);
+  std::bernoulli_distribution occupied(0.03);
+  std::vector<bool> occ(30 * 20);
+  for (std::size_t i = 0; i < occ.size(); ++i) {
+    occ[i] = occupied(rng);
+  }
+  const auto g =
+      gridWhere(30, 20, 0.05, [&](int cx, int cy) { return occ[static_cast<std::size_t>(cy * 30 + cx)]; });
+  std::uniform_real_distribution<double> ux(0.0, 1.5), uy(0.0, 1.0), step(-0.1, 0.1);
+  int dipped = 0, pairs = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double ax = ux(rng), ay = uy(rng), bx = ax + step(rng), by = ay + step(rng);
+    if (bruteForceDistance(g, bx, by) < bruteForceDistance(g, ax, ay)) {
+      continue;
+    }
+    ++pairs;
+    dipped += g.clearance(bx, by) < g.clearance(ax, ay);
+    ASSERT_GE(g.clearance(bx, by), g.clearance(ax, ay) - g.clearanceError() - 1e-6) << ax << ", " << ay;
+  }
+  EXPECT_GT(pairs, 5000);
+  EXPECT_GT(dipped,
+            100);  // the per-cell bound really is not monotone, which is why moveClear needs the error
+}
+
+TEST(World, MoveClearLetsARobotOutOfItsMarginButNeverDeeperOrIntoContact) {
+  // Wall along cx = 10 (its face at x = 0.55); robot radius 0.3, margin radius 0.4.
+  const auto g = gridWhere(60, 60, 0.05, [](int cx, int) { return cx == 10; });
+  const double r = 0.3, margin = 0.4;
+  auto at = [](double x) { return Eigen::Vector2d(x, 1.5); };
+  // Where the clearance first reaches the margin radius: the edge of the margin.
+  double edge = 0.55;
+  while (g.clearance(edge, 1.5) < margin) {
+    edge += 0.001;
+  }
+  // At the edge, the move straight away and the one along the wall are clear, the one towards it not.
+  EXPECT_TRUE(g.moveClear(at(edge), at(edge + 0.3), margin, r));
+  EXPECT_TRUE(g.moveClear(at(edge), {edge, 1.8}, margin, r));
+  EXPECT_FALSE(g.moveClear(at(edge), at(edge - 0.1), margin, r));
+  // Inside the margin (and out of contact): out is clear, deeper or along it is not.
+  double inside = 0.55;
+  while (g.clearance(inside, 1.5) < r + 0.05) {
+    inside += 0.001;
+  }
+  ASSERT_LT(g.clearance(inside, 1.5), margin);
+  EXPECT_FALSE(g.segmentClear(at(inside), at(inside + 0.3), margin));
+  EXPECT_TRUE(g.moveClear(at(inside), at(inside + 0.3), margin, r));
+  EXPECT_TRUE(g.moveClear(at(inside), {inside + 0.21, 1.71}, margin, r));  // out at 45 degrees
+  EXPECT_FALSE(g.moveClear(at(inside), {inside, 1.8}, margin, r));
+  EXPECT_FALSE(g.moveClear(at(inside), at(inside - 0.05), margin, r));
+  // In contact: nothing is clear, not even out.
+  const double touching = edge - 0.15;
+  ASSERT_LT(g.clearance(touching, 1.5), r);
+  EXPECT_FALSE(g.moveClear(at(touching), at(touching + 0.3), margin, r));
+  // Well clear of the margin the rule is segmentClear's.
+  EXPECT_FALSE(g.moveClear({0.55 + 0.6, 1.5}, {0.55 + 0.35, 1.6}, margin, r));
+  // A move that ends farther out but passes a box's corner closer than the robot's radius is refused.
+  const auto box =
+      gridWhere(60, 60, 0.05, [](int cx, int cy) { return cx >= 20 && cx <= 22 && cy >= 20 && cy <= 22; });
+  ASSERT_LT(box.clearance(0.6, 1.3), margin + box.clearanceError());
+  ASSERT_GT(box.clearance(1.6, 1.4), box.clearance(0.6, 1.3));
+  EXPECT_FALSE(box.moveClear({0.6, 1.3}, {1.6, 1.4}, margin, r));
+  // Without a margin there is nothing to get out of.
+  EXPECT_FALSE(g.moveClear(at(touching), at(touching + 0.3), r, r));
+}
+
 TEST(FreeSpace, HasNoObstaclesAndNoEdges) {
   const FreeSpace w;
   EXPECT_TRUE(std::isinf(w.clearance(1e6, -1e6)));
   EXPECT_TRUE(w.poseClear(0.0, 0.0, 10.0));
   EXPECT_TRUE(w.segmentClear({0.0, 0.0}, {100.0, -3.0}, 0.5));
+  EXPECT_TRUE(w.moveClear({0.0, 0.0}, {100.0, -3.0}, 0.5, 0.3));
+  EXPECT_EQ(w.clearanceError(), 0.0);
   EXPECT_FALSE(w.segmentClear({0.0, 0.0}, {std::nan(""), 0.0}, 0.5));
   EXPECT_TRUE(w.lineOfSight({0, 0, 0}, {5, 5, 0}, SightConfig{}));
   const WorldBounds b = w.bounds();

@@ -123,7 +123,8 @@ void checkTree(const PlanResult& r, const SearchConfig& config, const World& wor
     const Pose2D step = applyStep(p.robot, config.action_turns[static_cast<std::size_t>(n.action)], config.step_length);
     EXPECT_EQ(step.x, n.robot.x);
     EXPECT_EQ(step.y, n.robot.y);
-    const bool clear = world.segmentClear({p.robot.x, p.robot.y}, {n.robot.x, n.robot.y}, radius);
+    const bool clear =
+        world.moveClear({p.robot.x, p.robot.y}, {n.robot.x, n.robot.y}, radius, config.robot_radius);
     switch (n.status) {
       case NodeStatus::Collision:
         EXPECT_FALSE(clear);
@@ -171,7 +172,7 @@ void checkTree(const PlanResult& r, const SearchConfig& config, const World& wor
   if (r.status == PlanStatus::Ok) {
     const Node& g = t[static_cast<std::size_t>(r.goal_node)];
     EXPECT_NE(g.status, NodeStatus::Collision);
-    EXPECT_TRUE(world.poseClear(g.robot.x, g.robot.y, radius));
+    EXPECT_TRUE(world.poseClear(g.robot.x, g.robot.y, config.robot_radius));
     EXPECT_EQ(r.goal.x, g.robot.x);
     EXPECT_EQ(r.goal.y, g.robot.y);
     EXPECT_DOUBLE_EQ(r.value, g.value / g.visits);
@@ -179,7 +180,8 @@ void checkTree(const PlanResult& r, const SearchConfig& config, const World& wor
     EXPECT_EQ(r.path.front().x, t[0].robot.x);
     EXPECT_EQ(r.path.back().x, g.robot.x);
     for (std::size_t k = 1; k < r.path.size(); ++k) {
-      EXPECT_TRUE(world.segmentClear({r.path[k - 1].x, r.path[k - 1].y}, {r.path[k].x, r.path[k].y}, radius));
+      EXPECT_TRUE(world.moveClear({r.path[k - 1].x, r.path[k - 1].y}, {r.path[k].x, r.path[k].y}, radius,
+                                  config.robot_radius));
     }
   }
 }
@@ -368,6 +370,48 @@ TEST(Planner, NoGoalWhenBoxedInOrInCollision) {
   EXPECT_EQ(wall.status, PlanStatus::NoGoal);
   EXPECT_EQ(wall.reason, "robot pose is in collision");
   EXPECT_EQ(wall.stats.nodes, 1);
+}
+
+TEST(Planner, ARobotAtTheEdgeOfItsMarginIsPlannedOutOfIt) {
+  // fa-sim's drl stood for 29 s here (Table I S walk): 0.401 m from a box, facing past its corner, with a
+  // 0.4 m margin radius. The grid's clearance dips below 0.4 m even on the move straight away from the box.
+  const OccupancyGrid map = GridBuilder(6, 6, -3, -3).box(0.45, 0.3, 0.95, 1.5).build();
+  const Pose2D robot{0.0939, 0.0871, -0.605};
+  SearchConfig config;
+  config.robot_radius = 0.3;
+  config.safety_margin = 0.1;
+  const double radius = config.robot_radius + config.safety_margin;
+  ASSERT_TRUE(map.poseClear(robot.x, robot.y, radius));
+  for (double turn : config.action_turns) {
+    const Pose2D next = applyStep(robot, turn, config.step_length);
+    EXPECT_FALSE(map.segmentClear({robot.x, robot.y}, {next.x, next.y}, radius)) << turn;  // the old rule
+  }
+  Planner planner(steeringNet());
+  for (SearchMethod method : {SearchMethod::MctsDrl, SearchMethod::Mcts, SearchMethod::Drl}) {
+    config.method = method;
+    const PlanResult r = planner.plan(walkRequest(robot, -1.5, 0.0, 0.0, 0.3), map, config, budget(100));
+    ASSERT_EQ(r.status, PlanStatus::Ok) << toString(method) << ": " << r.reason;
+    ASSERT_GE(r.path.size(), 2u);
+    // The first move leads away from the box (checkTree: every move keeps out of contact).
+    EXPECT_GT(map.clearance(r.path[1].x, r.path[1].y), map.clearance(robot.x, robot.y)) << toString(method);
+    checkTree(r, config, map);
+  }
+  // Inside the margin but out of contact (below the box, facing along it) the robot is still planned for, and
+  // moved out; in contact it is not.
+  config.method = SearchMethod::MctsDrl;
+  Pose2D inside{0.7, 0.3, -0.3};
+  while (map.clearance(inside.x, inside.y) < config.robot_radius + 0.03) {
+    inside.y -= 0.005;
+  }
+  ASSERT_FALSE(map.poseClear(inside.x, inside.y, radius));
+  const PlanResult out = planner.plan(walkRequest(inside, -1.5, 0.0, 0.0, 0.3), map, config, budget(100));
+  ASSERT_EQ(out.status, PlanStatus::Ok) << out.reason;
+  EXPECT_GT(map.clearance(out.path[1].x, out.path[1].y), map.clearance(inside.x, inside.y));
+  checkTree(out, config, map);
+  const PlanResult touching =
+      planner.plan(walkRequest({inside.x, inside.y + 0.1, -0.3}, -1.5, 0.0, 0.0, 0.3), map, config, {});
+  EXPECT_EQ(touching.status, PlanStatus::NoGoal);
+  EXPECT_EQ(touching.reason, "robot pose is in collision");
 }
 
 TEST(Planner, OccludedChildrenGetMinusOneAndAreNotExpanded) {

@@ -26,7 +26,9 @@ struct SearchConfig {
   double step_length = 0.3;     ///< metres per robot step (d = V * delta t, V = 0.6 m/s)
   std::vector<double> action_turns{-std::numbers::pi / 4, 0.0, std::numbers::pi / 4};  ///< psi, radians
   double robot_radius = 0.3;    ///< metres; the robot collides closer than this to an obstacle
-  double safety_margin = 0.0;   ///< metres added to robot_radius
+  /// Metres added to robot_radius for planned moves (a costmap's inflation). A robot already inside it is
+  /// planned out of it (World::moveClear); only closer than robot_radius is the root a collision.
+  double safety_margin = 0.0;
   double rollout_discount = 0.99;  ///< gamma of the random rollouts of `Mcts`
   std::uint64_t seed = 0;          ///< seeds the rollouts of `Mcts`; the other methods are deterministic
   PredictorKind predictor = PredictorKind::Linear;

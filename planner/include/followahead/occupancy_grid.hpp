@@ -52,6 +52,9 @@ class OccupancyGrid final : public World {
 
   double clearance(double x, double y) const override;
   double checkStep() const override { return 0.5 * info_.resolution; }
+  /// 1.5 sqrt(2) cells: a point lies within half a diagonal of its cell's centre, and the per-cell bound
+  /// subtracts a whole diagonal (see the constructor).
+  double clearanceError() const override;
   bool lineOfSight(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const override;
   WorldBounds bounds() const override;
 

@@ -29,6 +29,7 @@ class OctoMapWorld final : public World {
 
   double clearance(double x, double y) const override;
   double checkStep() const override;
+  double clearanceError() const override;
   bool lineOfSight(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const override;
   WorldBounds bounds() const override;
 

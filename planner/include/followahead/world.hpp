@@ -31,6 +31,10 @@ class World {
   /// Sampling step (metres) that `segmentClear` uses: half a cell, so no wall one cell thick is skipped.
   virtual double checkStep() const = 0;
 
+  /// `clearance` never exceeds the true distance to the nearest obstacle and falls short of it by at most
+  /// this many metres. So along a move that keeps its true distance, `clearance` may still dip by this much.
+  virtual double clearanceError() const = 0;
+
   /// True when the person at `person` is visible from the robot's sensor at `robot`.
   virtual bool lineOfSight(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const = 0;
 
@@ -38,6 +42,14 @@ class World {
 
   /// True when a disc of `radius` at every point of the segment a -> b keeps off obstacles (and in the map).
   bool segmentClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius) const;
+
+  /// The planner's check of one robot move. Clear when a disc of `radius` (the robot plus its safety margin)
+  /// keeps off obstacles along a -> b. Or, when a lies within clearanceError() of that margin or inside it:
+  /// when the move ends farther from obstacles than it starts and a disc of
+  /// max(min_radius, min(radius, clearance(a)) - clearanceError()) keeps off along it. That second case lets
+  /// a robot that has drifted into its margin (or onto its edge) move out again: measured on a grid, even a
+  /// move straight away from a wall can dip a few centimetres, and without it every move would be refused.
+  bool moveClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius, double min_radius) const;
 
   /// True when a disc of `radius` at (x, y) keeps off obstacles. Clearance 0 (on an obstacle, outside the
   /// map) is never clear, even for radius 0.
@@ -52,6 +64,7 @@ class FreeSpace final : public World {
  public:
   double clearance(double x, double y) const override;
   double checkStep() const override { return 1e9; }
+  double clearanceError() const override { return 0.0; }
   bool lineOfSight(const Pose2D&, const Pose2D&, const SightConfig&) const override { return true; }
   WorldBounds bounds() const override;
 };
