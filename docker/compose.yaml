@@ -57,6 +57,9 @@ services:
       FA_BRIDGE_UDP_SEND: ${FA_BRIDGE_UDP_SEND:-}
       # empty: plan in free space
       FA_BRIDGE_MAP: ${FA_BRIDGE_MAP:-}
+      # metres; empty: the service's defaults (radius 0.3, no margin)
+      FA_BRIDGE_ROBOT_RADIUS: ${FA_BRIDGE_ROBOT_RADIUS:-}
+      FA_BRIDGE_SAFETY_MARGIN: ${FA_BRIDGE_SAFETY_MARGIN:-}
     depends_on:
       fa-server:
         condition: service_healthy

@@ -143,6 +143,7 @@ std::optional<Problem> planQueryFromJson(const nlohmann::json& doc, int max_expa
     if (auto v = opt.find("time_step"); v != opt.end()) c.time_step = v->get<double>();
     if (auto v = opt.find("step_length"); v != opt.end()) c.step_length = v->get<double>();
     if (auto v = opt.find("robot_radius"); v != opt.end()) c.robot_radius = v->get<double>();
+    if (auto v = opt.find("safety_margin"); v != opt.end()) c.safety_margin = v->get<double>();
     if (auto v = opt.find("seed"); v != opt.end()) c.seed = v->get<std::uint64_t>();
     if (auto v = opt.find("tree"); v != opt.end()) {
       const auto t = v->get<std::string>();

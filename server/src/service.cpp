@@ -241,6 +241,7 @@ std::string Service::infoJson() const {
                      {"action_turns", d.action_turns},
                      {"predictor", toString(d.predictor)},
                      {"robot_radius", d.robot_radius},
+                     {"safety_margin", d.safety_margin},
                      {"tree", "full"},
                      {"seed", d.seed}};
   info["limits"] = {{"max_expansions", config_.max_expansions},

@@ -125,7 +125,7 @@ def main():
         robot={"x": -2.0, "y": -0.5, "theta": 0.0})))
     put("fuzz_plan_request", "options.json", json.dumps(dict(base, options={
         "method": "mcts", "expansions": 50, "deadline_ms": 50, "depth": 4, "exploration": 2.0,
-        "time_step": 0.4, "step_length": 0.25, "predictor": "ctrv", "robot_radius": 0.2, "tree": "path",
+        "time_step": 0.4, "step_length": 0.25, "predictor": "ctrv", "robot_radius": 0.2, "safety_margin": 0.1, "tree": "path",
         "seed": 42})))
     put("fuzz_plan_request", "drl_none.json", json.dumps(dict(base, options={"method": "drl", "tree": "none"})))
     put("fuzz_plan_request", "prediction.json", json.dumps({

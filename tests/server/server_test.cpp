@@ -650,6 +650,47 @@ TEST_F(ServerTest, NoGoalIsAnAnswerNotAnError) {
   EXPECT_EQ(j["map"]["id"], "tiny");
 }
 
+// options.safety_margin reaches the planner: a robot inside its margin (but out of contact) is planned out of
+// it.
+TEST_F(ServerTest, ARobotInsideItsSafetyMarginIsPlannedOutOfIt) {
+  auto& s = start();
+  auto c = s.client();
+  // 6 x 4 m at 5 cm, origin (-1, -2); a wall 0.5 m below the robot (y in [-0.6, -0.5]).
+  json grid = {{"resolution", 0.05},
+               {"width", 120},
+               {"height", 80},
+               {"origin", {{"x", -1.0}, {"y", -2.0}, {"theta", 0.0}}}};
+  std::vector<int> data(120 * 80, 0);
+  for (int cy = 28; cy < 30; ++cy)
+    for (int cx = 0; cx < 120; ++cx) data[static_cast<std::size_t>(cy * 120 + cx)] = 100;
+  grid["data"] = data;
+  ASSERT_EQ(c.Put("/v1/maps/wall", grid.dump(), "application/json")->status, 201);
+  json req = request("plan_free_space.json");
+  req["map"] = {{"id", "wall"}};
+  req["options"]["safety_margin"] = 0.3;  // margin radius 0.6 m: the robot is inside it
+  auto r = post(c, req);
+  ASSERT_EQ(r->status, 200) << r->body.substr(0, 400);
+  const json in = json::parse(r->body);
+  expectValid("plan-response.schema.json", in);
+  ASSERT_EQ(in["status"], "ok") << in["reason"];
+  EXPECT_GT(in["path"][1]["y"].get<double>(), 0.0);  // the first move leads away from the wall
+  const json free = json::parse(post(c, request("plan_free_space.json"))->body);
+  EXPECT_EQ(free["stats"]["collisions"], 0);
+  EXPECT_GT(in["stats"]["collisions"].get<int>(), 0);
+
+  req["options"]["robot_radius"] = 0.55;  // now in contact with the wall
+  const json touching = json::parse(post(c, req)->body);
+  EXPECT_EQ(touching["status"], "no_goal");
+  EXPECT_EQ(touching["reason"], "robot pose is in collision");
+
+  req["options"]["safety_margin"] = -0.1;
+  r = post(c, req);
+  EXPECT_EQ(r->status, 400);  // the schema's minimum
+  EXPECT_NE(r->body.find("/options/safety_margin"), std::string::npos) << r->body;
+  const json info = json::parse(c.Get("/v1/info")->body);
+  EXPECT_EQ(info["planner"]["safety_margin"], 0.0);
+}
+
 // Without --weights the server loads the bundled models/qnet-default.json (from branch train).
 TEST_F(ServerTest, DefaultWeightsAreTheBundledFile) {
   const fs::path bundled = fs::path(FA_SOURCE_DIR) / "models/qnet-default.json";

@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   std::string method, tree, predictor;
   int expansions = 0;
   long long seed = -1;
+  double robot_radius = -1, safety_margin = -1;
   double goal_min_turn_deg = 0;
   bridge::BridgeConfig cfg;
   client::ClientConfig ccfg;
@@ -105,6 +106,14 @@ int main(int argc, char** argv) {
   app.add_option("--tree", tree, "full | path | none (default: path, full for ros)");
   app.add_option("--predictor", predictor, "linear | ctrv");
   app.add_option("--seed", seed, "search seed");
+  app.add_option("--robot-radius", robot_radius,
+                 "m; the robot's footprint radius (default: the service's 0.3)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->envname("FA_BRIDGE_ROBOT_RADIUS");
+  app.add_option("--safety-margin", safety_margin,
+                 "m added to the radius for planned moves (default: the service's 0)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->envname("FA_BRIDGE_SAFETY_MARGIN");
   app.add_option("--connect-timeout", ccfg.connect_timeout, "s")->capture_default_str();
   app.add_option("--attempts", ccfg.max_attempts, "HTTP attempts per call")->capture_default_str();
 #ifdef FA_BRIDGE_HAVE_ROS
@@ -131,6 +140,8 @@ int main(int argc, char** argv) {
   if (!predictor.empty()) cfg.options.predictor = predictor;
   if (expansions > 0) cfg.options.expansions = expansions;
   if (seed >= 0) cfg.options.seed = static_cast<std::uint64_t>(seed);
+  if (robot_radius >= 0) cfg.options.robot_radius = robot_radius;
+  if (safety_margin >= 0) cfg.options.safety_margin = safety_margin;
   cfg.options.tree = tree.empty() ? (adapter == "ros" ? "full" : "path") : tree;
   if (!person_tf.empty()) {
     std::istringstream s(person_tf);

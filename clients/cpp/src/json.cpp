@@ -108,6 +108,7 @@ json toJson(const PlanRequest& r) {
   if (p.step_length) o["step_length"] = *p.step_length;
   if (p.predictor) o["predictor"] = *p.predictor;
   if (p.robot_radius) o["robot_radius"] = *p.robot_radius;
+  if (p.safety_margin) o["safety_margin"] = *p.safety_margin;
   if (p.tree) o["tree"] = *p.tree;
   if (p.seed) o["seed"] = *p.seed;
   if (!o.empty()) j["options"] = std::move(o);

@@ -42,6 +42,7 @@ struct PlanOptions {
   std::optional<double> step_length;     ///< m
   std::optional<std::string> predictor;  ///< "linear" | "ctrv"
   std::optional<double> robot_radius;    ///< m
+  std::optional<double> safety_margin;   ///< m added to robot_radius for planned moves
   std::optional<std::string> tree;       ///< "full" | "path" | "none"
   std::optional<std::uint64_t> seed;
 };
