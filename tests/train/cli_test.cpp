@@ -89,6 +89,7 @@ TEST_F(FaTrainCli, ImpossibleSizes) {
   expectFailure("--out " + out_ + kTiny + " --iterations 0", "--iterations");
   expectFailure("--out " + out_ + kTiny + " --threads 0", "--threads");
   expectFailure("--out " + out_ + kTiny + " --lr 0", "--lr");
+  expectFailure("--out " + out_ + kTiny + " --values median", "--values");
 }
 
 TEST_F(FaTrainCli, UnwritableOutput) {
@@ -124,7 +125,11 @@ TEST_F(FaTrainCli, NoCurveAndHelp) {
   const CliRun r = run("--out " + out_ + kTiny + " --no-curve --hidden 16");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(fileCount(), 1);
-  EXPECT_EQ(followahead::io::readWeightsFile(out_).layers.size(), 2u);
+  const followahead::QNetWeights w = followahead::io::readWeightsFile(out_);
+  EXPECT_EQ(w.layers.size(), 2u);
+  EXPECT_EQ(w.metadata.at("value_scale"), "1");
+  ASSERT_EQ(run("--out " + out_ + kTiny + " --no-curve --values mean").exit_code, 0);
+  EXPECT_EQ(followahead::io::readWeightsFile(out_).metadata.at("value_scale"), "0.01");
   const CliRun help = run("--help");
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.output.find("--samples"), std::string::npos);

@@ -60,6 +60,10 @@ TEST(DoubleDqn, TargetUsesOnlineArgmaxAndTargetValue) {
   b.obs_end.col(0) << 0.0f, 0.5f, 0.45f, 0.0f;  // online: 1 (0.5 > 0.45); target: 7 vs 7.5 -> not chosen
   doubleDqnTargets(online, target, b, 0.9, y, s1, s2);
   EXPECT_NEAR(y(0), 1.0 + std::pow(0.9, 3) * 7.0, 1e-5);
+  // --values mean scales the returns only; the bootstrapped part is already on the net's scale.
+  doubleDqnTargets(online, target, b, 0.9, y, s1, s2, 0.1);
+  EXPECT_NEAR(y(0), 0.1 * 1.0 + std::pow(0.9, 3) * 7.0, 1e-5);
+  EXPECT_NEAR(y(1), 0.1 * -2.0 + 0.9 * 10.0, 1e-5);
 }
 
 TEST(Trainer, LossDecreasesOnASmallDataset) {

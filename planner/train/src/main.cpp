@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
   app.add_option("--hidden", hidden, "hidden layer widths, comma separated")->capture_default_str();
   app.add_option("--iterations", iterations, "mini-batch updates")->capture_default_str();
   app.add_option("--batch", o.train.batch, "mini-batch size")->capture_default_str();
+  std::string values = "sum";
+  app.add_option("--values", values, "sum: Q is the discounted return; mean: (1 - gamma) times it, in [-1, 1]")
+      ->check(CLI::IsMember({"sum", "mean"}))
+      ->capture_default_str();
   app.add_option("--lr", o.train.learning_rate, "Adam learning rate")->capture_default_str();
   app.add_option("--target-period", o.train.target_period, "iterations between target-net refreshes")
       ->capture_default_str();
@@ -120,6 +124,7 @@ int main(int argc, char** argv) {
     o.data.threads = threads;
     o.train.seed = o.data.seed;
     o.train.gamma = o.data.gamma;
+    o.train.value_scale = values == "mean" ? 1.0 - o.train.gamma : 1.0;
     o.out = out;
     if (!no_curve) {
       std::filesystem::path stem = o.out;

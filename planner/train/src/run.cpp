@@ -118,6 +118,7 @@ TrainResult runTraining(const RunOptions& o, std::FILE* log) {
   m["learning_rate"] = num(o.train.learning_rate);
   m["target_period"] = std::to_string(o.train.target_period);
   m["gamma"] = num(o.train.gamma);
+  m["value_scale"] = num(o.train.value_scale);
   m["final_loss"] = num(result.final_loss);
   m["train_seconds"] = num(total_seconds, "%.1f");
   m["dataset_seconds"] = num(gen_seconds, "%.1f");

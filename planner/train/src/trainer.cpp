@@ -18,12 +18,14 @@ void TrainConfig::validate() const {
   if (target_period < 1) fail("target_period must be at least 1");
   if (!(gamma > 0.0 && gamma <= 1.0)) fail("gamma must be in (0, 1]");
   if (!(huber_delta > 0.0)) fail("huber_delta must be positive");
+  if (!(value_scale > 0.0) || !std::isfinite(value_scale)) fail("value_scale must be positive");
   if (curve_period < 1) fail("curve_period must be at least 1");
   if (eval_points < 0) fail("eval_points must not be negative");
 }
 
 void doubleDqnTargets(const Mlp& online, const Mlp& target, const Batch& batch, double gamma,
-                      Eigen::VectorXf& targets, ForwardCache& scratch_a, ForwardCache& scratch_b) {
+                      Eigen::VectorXf& targets, ForwardCache& scratch_a, ForwardCache& scratch_b,
+                      double value_scale) {
   const Eigen::MatrixXf& q_online = online.forward(batch.obs_end, scratch_a);
   const Eigen::MatrixXf& q_target = target.forward(batch.obs_end, scratch_b);
   const Eigen::Index n = batch.obs_end.cols();
@@ -32,7 +34,7 @@ void doubleDqnTargets(const Mlp& online, const Mlp& target, const Batch& batch, 
     Eigen::Index best = 0;
     q_online.col(j).maxCoeff(&best);  // online net chooses, target net values: Double DQN
     const double discount = std::pow(gamma, batch.steps[static_cast<std::size_t>(j)]);
-    targets(j) = static_cast<float>(batch.ret(j) + discount * q_target(best, j));
+    targets(j) = static_cast<float>(value_scale * batch.ret(j) + discount * q_target(best, j));
   }
 }
 
@@ -98,7 +100,7 @@ TrainResult trainQNet(const Dataset& data, const DatasetConfig& dc, const TrainC
       batch.action[static_cast<std::size_t>(j)] = data.action[static_cast<std::size_t>(i)];
       batch.steps[static_cast<std::size_t>(j)] = data.steps[static_cast<std::size_t>(i)];
     }
-    doubleDqnTargets(online, target, batch, c.gamma, targets, scratch_a, scratch_b);
+    doubleDqnTargets(online, target, batch, c.gamma, targets, scratch_a, scratch_b, c.value_scale);
     const Eigen::MatrixXf& q = online.forward(batch.obs, cache);
     const double loss = huberLoss(q, batch.action, targets, d_q, c.huber_delta);
     if (!std::isfinite(loss)) throw std::runtime_error("trainQNet: the loss diverged (try a smaller --lr)");

@@ -22,6 +22,9 @@ struct TrainConfig {
   int target_period = 500;      ///< iterations between copies of the online net into the target net
   double gamma = 0.99;          ///< must match the dataset's
   double huber_delta = 1.0;
+  /// Multiplies the returns in the targets. 1 - gamma makes Q the discount-weighted mean reward, in [-1, 1]
+  /// like eq. 1 and like the paper's node values ("values within the range of [-1, 1]", occlusion -1).
+  double value_scale = 1.0;
   std::uint64_t seed = 1;        ///< initial weights and mini-batch draws
   std::int64_t curve_period = 500;  ///< iterations per training-curve point (mean loss over the period)
   int eval_points = 20;              ///< closed-loop evaluations along the curve (0: none)
@@ -51,9 +54,10 @@ struct Batch {
   std::vector<std::uint8_t> action, steps;
 };
 
-/// Double DQN targets: y = R + gamma^k Q_target(o', argmax_a' Q_online(o', a')).
+/// Double DQN targets: y = scale R + gamma^k Q_target(o', argmax_a' Q_online(o', a')).
 void doubleDqnTargets(const Mlp& online, const Mlp& target, const Batch& batch, double gamma,
-                      Eigen::VectorXf& targets, ForwardCache& scratch_a, ForwardCache& scratch_b);
+                      Eigen::VectorXf& targets, ForwardCache& scratch_a, ForwardCache& scratch_b,
+                      double value_scale = 1.0);
 
 /// Trains a Q-net on `data` (generated with `data_config`). Single-threaded and deterministic: the same
 /// dataset and config give bit-identical weights.
