@@ -13,7 +13,7 @@ groups:
       Table I and Fig. 4 ("Performance comparison of DRL, MCTS, MCTS-DRL for two different human trajectories
       ... The MCTS-DRL method outperforms the standalone MCTS and DRL algorithms, effectively following in front of
       the human, avoiding obstacles, and producing a consistent and stable behavior"). MCTS: mean ± std over 20 trials.
-    methods: [drl, mcts, mcts_drl, mcts_drl_ctrv]
+    methods: [drl, mcts, mcts_drl, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [drl, mcts, mcts_drl]
     runs:
       - scenario: table1_circle_obstacles.yaml
@@ -39,7 +39,7 @@ groups:
       1.53 ± 0.34, -10.01 ± 98.97. All ten mean distances lie in [1.12, 1.53] m; the paper's claim is "the robot
       successfully maintained the human-robot relative distance within the range of [1, 2] m for all trajectories".
       Its alpha is signed (negative values), so ours is given signed too, plus |alpha| as eq. 1 uses it.
-    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv]
+    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [mcts_drl]
     runs:
       - {scenario: free_straight_ahead.yaml, label: "Straight, start 1.5 m ahead"}
@@ -60,7 +60,7 @@ groups:
       robot altered its path at a time of 12 s to avoid occlusion rather than rotating around the obstacle" (U);
       "the robot changed its path at 17 s to avoid occlusion" (S). Green arrows: robot and person orientation at
       those times. Left panel without, right panel with the obstacle.
-    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv]
+    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [mcts_drl]
     runs:
       - {scenario: room_straight.yaml, label: "Straight, no obstacle"}
@@ -77,7 +77,7 @@ groups:
       Fig. 8: "the human walked towards the corner of the corridor, while the robot, to avoid colliding with
       obstacles, turned right and remained beside the human ... Subsequently, the robot continued to navigate
       ahead of the human successfully."
-    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv]
+    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [drl, mcts_drl]
     runs:
       - {scenario: l_corridor.yaml, label: "L corridor, 2.4 m wide"}
@@ -88,7 +88,7 @@ groups:
     text: >-
       Not in the paper: real building maps from examples/maps (Willow Garage corridors and a T-junction, the AWS
       small house through its rooms, a replayed pedestrian in the AWS warehouse aisle).
-    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv]
+    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [mcts_drl]
     runs:
       - {scenario: willow_corridor.yaml, label: "Willow Garage corridor + right turn at a T-junction"}
@@ -102,7 +102,7 @@ groups:
       Real walkers replayed rigidly (rotated and translated) into free space. They are not paper shapes: speed
       varies, people stop and drift. Robot speed is bounded to [0.5, 0.65] m/s as in the paper, so a walker faster
       than that cannot be led.
-    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv]
+    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [mcts_drl]
     runs:
       - {scenario: track_students001_81.yaml, label: "students001 #81 (0.48 m/s)"}
@@ -116,7 +116,7 @@ groups:
       The robot is at most 0.65 m/s fast, the person walks 0.6 m/s: a robot that starts level with or behind the
       person, or so close that merging in front costs it the gap, can gain only 0.05 m/s. Shown so that no bad case
       is hidden; these starts are not in the Table II group above.
-    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv]
+    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [mcts_drl]
     runs:
       - {scenario: free_straight_right_close.yaml, label: "Straight, start 1 m ahead 1 m right"}

@@ -89,7 +89,8 @@ TEST(SimServerMode, TheRealServerScoresWhatTheLibraryScores) {
   Scenario sc = loadScenario(fs::path(FA_SOURCE_DIR) / "examples/scenarios/room_straight_obstacle.yaml");
   sc.duration = 8.0;
   auto world = loadWorld(sc);
-  for (const char* name : {"drl", "mcts_drl"}) {
+  // mcts_drl_oracle sends the person's true future as the request's prediction, and the server must use it.
+  for (const char* name : {"drl", "mcts_drl", "mcts_drl_oracle"}) {
     SCOPED_TRACE(name);
     MethodSpec m;
     ASSERT_TRUE(findMethod(name, m));

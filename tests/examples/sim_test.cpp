@@ -52,6 +52,13 @@ double eq1(double d, double alpha_deg) {
   return std::max(rd + (45.0 - alpha_deg) / 45.0, -1.0);
 }
 
+// The bundled Q-net, or null before one is committed.
+std::shared_ptr<const QNet> bundledNet() {
+  const fs::path weights = fs::path(FA_SOURCE_DIR) / "models/qnet-default.json";
+  if (!fs::exists(weights)) return nullptr;
+  return std::make_shared<const QNet>(io::readWeightsFile(weights));
+}
+
 }  // namespace
 
 TEST(SimScoring, RobotStandingStillScoresEq1) {
@@ -244,9 +251,8 @@ TEST(SimFigure, RainbowRunsFromPurpleToRed) {
 }
 
 TEST(SimClosedLoop, MctsDrlKeepsOffTheWallsAndTheBox) {
-  const fs::path weights = fs::path(FA_SOURCE_DIR) / "models/qnet-default.json";
-  if (!fs::exists(weights)) GTEST_SKIP() << "no bundled weights yet: " << weights;
-  auto qnet = std::make_shared<const QNet>(io::readWeightsFile(weights));
+  const auto qnet = bundledNet();
+  if (!qnet) GTEST_SKIP() << "no bundled weights yet";
   Scenario sc = loadScenario(kScenarios / "room_straight_obstacle.yaml");
   sc.duration = 12.0;
   auto world = loadWorld(sc);
@@ -258,4 +264,71 @@ TEST(SimClosedLoop, MctsDrlKeepsOffTheWallsAndTheBox) {
   EXPECT_EQ(run.metrics.no_goal, 0);
   EXPECT_EQ(run.metrics.steps, 24);
   for (const TimedPose& p : run.robot_trace) EXPECT_GE(world->clearance(p.x, p.y), sc.robot.radius);
+}
+
+// Every action of the paper moves forward, so a robot facing a wall gets no goal; the simulator then turns it
+// in place towards the person (a rotate recovery) instead of standing, which would repeat the same plan
+// forever.
+TEST(SimClosedLoop, ARobotFacingAWallTurnsInPlaceUntilItHasAGoal) {
+  const auto qnet = bundledNet();
+  if (!qnet) GTEST_SKIP() << "no bundled weights yet";
+  const Scenario sc = parse(R"(
+map: maps/l_corridor.yaml
+person:
+  start: {x: -1.0, y: 0, theta_deg: 0}
+  speed: 0.3
+  path: [{straight: 0.6}]
+robot:
+  start: {x: 0.6, y: 0.7, theta_deg: 0}
+duration: 5
+)");
+  auto world = loadWorld(sc);
+  MethodSpec m;
+  ASSERT_TRUE(findMethod("mcts_drl", m));
+  LocalBackend backend(qnet, world);
+  const RunResult run = simulate(sc, *world, &backend, m, SimOptions{});
+  ASSERT_FALSE(run.steps[0].has_goal);  // the east wall ahead, the north wall to the left
+  EXPECT_NEAR(run.steps[1].robot.x, 0.6, 1e-12);
+  EXPECT_NEAR(run.steps[1].robot.y, 0.7, 1e-12);
+  EXPECT_GT(std::abs(wrapAngle(run.steps[1].robot.theta)), 0.3);  // turned towards the person (west)
+  int with_goal = 0;
+  for (const StepRecord& s : run.steps) with_goal += s.has_goal;
+  EXPECT_GT(with_goal, 3);
+  EXPECT_GT(std::hypot(run.steps.back().robot.x - 0.6, run.steps.back().robot.y - 0.7),
+            0.3);  // then it drove
+  EXPECT_EQ(run.metrics.collisions, 0);
+}
+
+// The oracle diagnostic plans with the person's true future: on a walk that turns, its goals differ from the
+// line fit's, and its plans' person poses are the scenario's.
+TEST(SimClosedLoop, TheOracleDiagnosticPlansWithTheTrueFuture) {
+  const auto qnet = bundledNet();
+  if (!qnet) GTEST_SKIP() << "no bundled weights yet";
+  Scenario sc = loadScenario(kScenarios / "free_u_ahead.yaml");
+  sc.duration = 20.0;
+  auto world = loadWorld(sc);
+  MethodSpec oracle, line;
+  ASSERT_TRUE(findMethod("mcts_drl_oracle", oracle));
+  ASSERT_TRUE(findMethod("mcts_drl", line));
+  EXPECT_TRUE(oracle.oracle);
+  EXPECT_FALSE(line.oracle);
+  LocalBackend backend(qnet, world);
+  const RunResult a = simulate(sc, *world, &backend, oracle, SimOptions{});
+  const RunResult b = simulate(sc, *world, &backend, line, SimOptions{});
+  int differ = 0;
+  for (std::size_t i = 0; i + 1 < a.steps.size(); ++i)
+    differ += std::hypot(a.steps[i].goal.x - b.steps[i].goal.x, a.steps[i].goal.y - b.steps[i].goal.y) > 0.05;
+  EXPECT_GT(differ, 5);
+  // The planner saw the true pose 3 s ahead: ask it directly for one step.
+  PlanRequest req;
+  req.robot = a.steps[4].robot;
+  for (int j = 0; j <= 6; ++j) req.prediction.push_back(sc.person.poseAt(2.0 + 0.5 * j));
+  PlanResult r;
+  SearchConfig config = SearchConfig::paper();
+  config.robot_radius = sc.robot.radius;
+  config.safety_margin = sc.robot.plan_margin;
+  backend.plan(req, config, sc.expansions, r);
+  ASSERT_EQ(r.status, PlanStatus::Ok);
+  EXPECT_NEAR(r.goal.x, a.steps[4].goal.x, 1e-9);
+  EXPECT_NEAR(r.goal.y, a.steps[4].goal.y, 1e-9);
 }

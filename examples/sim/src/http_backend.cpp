@@ -83,10 +83,17 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
               {"depth", config.max_depth},
               {"predictor", toString(config.predictor)},
               {"robot_radius", config.robot_radius},
+              {"safety_margin", config.safety_margin},
               {"tree", "path"}}}};
   // Only the random method reads the seed; leaving it out elsewhere keeps those requests minimal.
   if (config.method == SearchMethod::Mcts) body["options"]["seed"] = config.seed;
   if (!impl_->map_id.empty()) body["map"] = json{{"id", impl_->map_id}};
+  if (!request.prediction.empty()) {
+    json pred = json::array();
+    for (const TimedPose& p : request.prediction)
+      pred.push_back({{"t", p.t}, {"x", p.x}, {"y", p.y}, {"theta", p.theta}});
+    body["human"]["prediction"] = std::move(pred);
+  }
   auto res = impl_->client->Post("/v1/plan", body.dump(), "application/json");
   if (!res || res->status != 200) fail("POST /v1/plan", res);
   json ans;

@@ -260,15 +260,26 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
     for (const auto& [k, v] : qnet->weights().metadata) md << "  - " << k << ": " << v << "\n";
   }
   if (!opt.weights_note.empty()) md << "- **Note on the weights:** " << opt.weights_note << "\n";
-  md << "- Simulator: plan every 0.5 s from the true robot pose and 3 s of observed person poses (10 Hz); the robot "
-        "drives at 20 Hz straight at the returned goal on the plan's clock (the tree's path where that line is blocked) "
-        "with v in [0.5, 0.65] m/s (or standing within 0.15 m of the goal), |omega| <= 2 rad/s; the planner plans with "
-        "the radius plus a 0.1 m margin; a move into an obstacle (clearance < robot radius 0.3 m) is blocked and counted as a "
+  md << "- Simulator: plan every 0.5 s from the true robot pose and 3 s of observed person poses (10 Hz); "
+        "the robot "
+        "drives at 20 Hz straight at the returned goal on the plan's clock (the tree's path where that line "
+        "is blocked) "
+        "with v in [0.5, 0.65] m/s (or standing within 0.15 m of the goal), |omega| <= 2 rad/s; without a "
+        "goal it turns in "
+        "place towards the person (a rotate recovery); the planner plans with the radius plus a 0.1 m safety "
+        "margin (and "
+        "plans a robot inside the margin out of it); a move into an obstacle (clearance < robot radius 0.3 "
+        "m) is blocked and counted as a "
         "contact. Scores use the true poses at each 0.5 s step (eq. 1).\n"
-     << "- Random methods (`mcts`) run over " << opt.seeds << " seeds, as the paper does (mean ± std over seeds); "
-        "`drl` and `mcts_drl` are deterministic. `mcts_drl_ctrv` is our variant (the CTRV predictor in place of the paper's line fit); it "
-        "never replaces `mcts_drl`.\n"
-     << "- Every number below is also in `runs.csv` (one row per run); the figures' runs are in `steps/`.\n\n";
+     << "- Random methods (`mcts`) run over " << opt.seeds
+     << " seeds, as the paper does (mean ± std over seeds); "
+        "`drl` and `mcts_drl` are deterministic. `mcts_drl_ctrv` is our variant (the CTRV predictor in place "
+        "of the paper's line fit); it "
+        "never replaces `mcts_drl`. `mcts_drl_oracle` is a diagnostic, not a method: `mcts_drl` given the "
+        "person's true future "
+        "poses instead of a prediction, to show what the predictor costs.\n"
+     << "- Every number below is also in `runs.csv` (one row per run); the figures' runs are in "
+        "`steps/`.\n\n";
 
   for (const Group& g : groups) {
     md << "## " << g.title << "\n\n";

@@ -18,15 +18,17 @@ struct MethodRow {
   PredictorKind predictor;
   bool stand;
   bool random;
+  bool oracle;
 };
 
 // The paper's three first; every variant after them has its own name.
 constexpr MethodRow kMethods[] = {
-    {"drl", SearchMethod::Drl, PredictorKind::Linear, false, false},
-    {"mcts", SearchMethod::Mcts, PredictorKind::Linear, false, true},
-    {"mcts_drl", SearchMethod::MctsDrl, PredictorKind::Linear, false, false},
-    {"mcts_drl_ctrv", SearchMethod::MctsDrl, PredictorKind::Ctrv, false, false},
-    {"stand", SearchMethod::MctsDrl, PredictorKind::Linear, true, false},
+    {"drl", SearchMethod::Drl, PredictorKind::Linear, false, false, false},
+    {"mcts", SearchMethod::Mcts, PredictorKind::Linear, false, true, false},
+    {"mcts_drl", SearchMethod::MctsDrl, PredictorKind::Linear, false, false, false},
+    {"mcts_drl_ctrv", SearchMethod::MctsDrl, PredictorKind::Ctrv, false, false, false},
+    {"mcts_drl_oracle", SearchMethod::MctsDrl, PredictorKind::Linear, false, false, true},
+    {"stand", SearchMethod::MctsDrl, PredictorKind::Linear, true, false, false},
 };
 
 }  // namespace
@@ -34,7 +36,7 @@ constexpr MethodRow kMethods[] = {
 bool findMethod(const std::string& name, MethodSpec& out) {
   for (const MethodRow& m : kMethods) {
     if (name == m.name) {
-      out = MethodSpec{m.name, m.search, m.predictor, m.stand, m.random};
+      out = MethodSpec{m.name, m.search, m.predictor, m.stand, m.random, m.oracle};
       return true;
     }
   }
@@ -143,7 +145,9 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   SearchConfig config = SearchConfig::paper();
   config.method = method.search;
   config.predictor = method.predictor;
-  config.robot_radius = sc.robot.radius + sc.robot.plan_margin;  // the contact check below uses radius alone
+  config.robot_radius = sc.robot.radius;  // the contact check below uses the radius alone
+  config.safety_margin = sc.robot.plan_margin;
+  const double plan_radius = config.robot_radius + config.safety_margin;
 
   Pose2D robot = sc.robot.start;
   std::vector<Pose2D> path;
@@ -178,6 +182,10 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
         if (sc.observation.heading) hs.theta = wrapAngle(p.theta + sc.observation.noise_std * noise(noise_rng));
         request.history.push_back(hs);
       }
+      if (method.oracle) {
+        for (int j = 0; j <= config.max_depth; ++j)
+          request.prediction.push_back(sc.person.poseAt(t + j * config.time_step));
+      }
       config.seed = opt.seed * 1000003ull + static_cast<std::uint64_t>(k);
       const auto t0 = std::chrono::steady_clock::now();
       backend->plan(request, config, sc.expansions, result);
@@ -189,9 +197,9 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
         step.goal = result.goal;
         // As the paper's robot does (a navigation stack driving to the goal 3 s ahead), drive straight at the
         // goal on the plan's clock; where that line is blocked, follow the tree's collision-free path instead.
-        const bool direct = opt.track == TrackMode::Goal &&
-                            world.segmentClear({robot.x, robot.y}, {result.goal.x, result.goal.y},
-                                               config.robot_radius);
+        const bool direct =
+            opt.track == TrackMode::Goal &&
+            world.segmentClear({robot.x, robot.y}, {result.goal.x, result.goal.y}, plan_radius);
         if (direct || result.path.size() < 2) {
           path = {robot, result.goal};
           path_step = config.time_step * std::max<std::size_t>(1, result.path.size() > 1 ? result.path.size() - 1 : config.max_depth);
@@ -201,13 +209,17 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
           path_step = config.time_step;
         }
       } else {
-        path.clear();  // no goal: stand
+        path.clear();  // no goal: turn in place towards the person, as a rotate recovery would
       }
     }
     bool hit = false;
     for (int i = 0; i < ticks; ++i) {
-      const UnicycleCommand cmd =
-          method.stand ? UnicycleCommand{} : trackPath(robot, path, i * h, path_step, opt.limits);
+      UnicycleCommand cmd;
+      if (!method.stand) {
+        cmd = !path.empty()
+                  ? trackPath(robot, path, i * h, path_step, opt.limits)
+                  : turnTowards(robot, request.history.back().x, request.history.back().y, opt.limits);
+      }
       const Pose2D next = integrateUnicycle(robot, cmd, h);
       const bool blocked = world.clearance(next.x, next.y) < sc.robot.radius;
       if (blocked) {

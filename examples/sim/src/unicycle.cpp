@@ -42,6 +42,11 @@ UnicycleCommand trackPath(const Pose2D& robot, std::span<const Pose2D> path, dou
   return cmd;
 }
 
+UnicycleCommand turnTowards(const Pose2D& robot, double x, double y, const UnicycleLimits& lim) {
+  const double err = wrapAngle(std::atan2(y - robot.y, x - robot.x) - robot.theta);
+  return UnicycleCommand{0.0, std::clamp(lim.heading_gain * err, -lim.omega_max, lim.omega_max)};
+}
+
 Pose2D integrateUnicycle(const Pose2D& p, const UnicycleCommand& cmd, double dt) {
   if (std::abs(cmd.omega) < 1e-9)
     return Pose2D{p.x + cmd.v * dt * std::cos(p.theta), p.y + cmd.v * dt * std::sin(p.theta), p.theta};

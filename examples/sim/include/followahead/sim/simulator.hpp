@@ -18,11 +18,14 @@ namespace followahead::sim {
 /// A named way of choosing the robot's goal. The three paper methods map onto SearchMethod; each added variant
 /// has its own name so that "mcts_drl" always means the paper's method.
 struct MethodSpec {
-  std::string name;                  ///< "drl", "mcts", "mcts_drl", "mcts_drl_ctrv", "stand"
+  std::string name;  ///< "drl", "mcts", "mcts_drl", "mcts_drl_ctrv", "mcts_drl_oracle", "stand"
   SearchMethod search = SearchMethod::MctsDrl;
   PredictorKind predictor = PredictorKind::Linear;
   bool stand = false;                ///< the robot never moves (a baseline for tests: no planner call)
   bool random = false;               ///< results depend on the seed (run over many seeds)
+  /// A diagnostic, not a method: the planner gets the person's true future poses (the request's
+  /// `prediction`) instead of predicting them, so its row shows what the predictor costs.
+  bool oracle = false;
 };
 
 /// Looks a method up by name; returns false for an unknown name.

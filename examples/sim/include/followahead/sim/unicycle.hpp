@@ -33,6 +33,11 @@ struct UnicycleCommand {
 UnicycleCommand trackPath(const Pose2D& robot, std::span<const Pose2D> path, double elapsed, double step_time,
                           const UnicycleLimits& limits);
 
+/// Turns in place towards (x, y) (v = 0, omega = heading_gain * heading error, clamped): what a navigation
+/// stack's rotate recovery does when the planner has no goal, e.g. when the robot faces a wall and every move
+/// of the paper's action set (all of them forward) would hit it.
+UnicycleCommand turnTowards(const Pose2D& robot, double x, double y, const UnicycleLimits& limits);
+
 /// Exact unicycle motion for `dt` seconds at a constant command (arc when omega != 0).
 Pose2D integrateUnicycle(const Pose2D& pose, const UnicycleCommand& cmd, double dt);
 
