@@ -13,7 +13,7 @@ groups:
       Table I and Fig. 4 ("Performance comparison of DRL, MCTS, MCTS-DRL for two different human trajectories
       ... The MCTS-DRL method outperforms the standalone MCTS and DRL algorithms, effectively following in front of
       the human, avoiding obstacles, and producing a consistent and stable behavior"). MCTS: mean ± std over 20 trials.
-    methods: [drl, mcts, mcts_drl, mcts_drl_ctrv, mcts_drl_oracle]
+    methods: [drl, mcts, mcts_drl, drl_blind, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [drl, mcts, mcts_drl]
     runs:
       - scenario: table1_circle_obstacles.yaml
@@ -60,7 +60,7 @@ groups:
       robot altered its path at a time of 12 s to avoid occlusion rather than rotating around the obstacle" (U);
       "the robot changed its path at 17 s to avoid occlusion" (S). Green arrows: robot and person orientation at
       those times. Left panel without, right panel with the obstacle.
-    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv, mcts_drl_oracle]
+    methods: [mcts_drl, drl, mcts, drl_blind, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [mcts_drl]
     runs:
       - {scenario: room_straight.yaml, label: "Straight, no obstacle"}
@@ -77,7 +77,7 @@ groups:
       Fig. 8: "the human walked towards the corner of the corridor, while the robot, to avoid colliding with
       obstacles, turned right and remained beside the human ... Subsequently, the robot continued to navigate
       ahead of the human successfully."
-    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv, mcts_drl_oracle]
+    methods: [mcts_drl, drl, mcts, drl_blind, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [drl, mcts_drl]
     runs:
       - {scenario: l_corridor.yaml, label: "L corridor, 2.4 m wide"}
@@ -88,7 +88,7 @@ groups:
     text: >-
       Not in the paper: real building maps from examples/maps (Willow Garage corridors and a T-junction, the AWS
       small house through its rooms, a replayed pedestrian in the AWS warehouse aisle).
-    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv, mcts_drl_oracle]
+    methods: [mcts_drl, drl, mcts, drl_blind, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [mcts_drl]
     runs:
       - {scenario: willow_corridor.yaml, label: "Willow Garage corridor + right turn at a T-junction"}

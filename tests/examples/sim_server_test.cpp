@@ -89,8 +89,9 @@ TEST(SimServerMode, TheRealServerScoresWhatTheLibraryScores) {
   Scenario sc = loadScenario(fs::path(FA_SOURCE_DIR) / "examples/scenarios/room_straight_obstacle.yaml");
   sc.duration = 8.0;
   auto world = loadWorld(sc);
-  // mcts_drl_oracle sends the person's true future as the request's prediction, and the server must use it.
-  for (const char* name : {"drl", "mcts_drl", "mcts_drl_oracle"}) {
+  // mcts_drl_oracle sends the person's true future as the request's prediction, and the server must use it;
+  // drl_blind leaves the map out of its requests.
+  for (const char* name : {"drl", "mcts_drl", "mcts_drl_oracle", "drl_blind"}) {
     SCOPED_TRACE(name);
     MethodSpec m;
     ASSERT_TRUE(findMethod(name, m));

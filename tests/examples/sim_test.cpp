@@ -327,8 +327,37 @@ TEST(SimClosedLoop, TheOracleDiagnosticPlansWithTheTrueFuture) {
   SearchConfig config = SearchConfig::paper();
   config.robot_radius = sc.robot.radius;
   config.safety_margin = sc.robot.plan_margin;
-  backend.plan(req, config, sc.expansions, r);
+  backend.plan(req, config, sc.expansions, true, r);
   ASSERT_EQ(r.status, PlanStatus::Ok);
   EXPECT_NEAR(r.goal.x, a.steps[4].goal.x, 1e-9);
   EXPECT_NEAR(r.goal.y, a.steps[4].goal.y, 1e-9);
+}
+
+// drl_blind plans as if there were no obstacles (the paper's DRL baseline): its plans never see a collision,
+// and the robot, which still meets the box, touches it; drl on the same walk does not.
+TEST(SimClosedLoop, TheBlindDrlBaselinePlansWithoutTheMap) {
+  const auto qnet = bundledNet();
+  if (!qnet) GTEST_SKIP() << "no bundled weights yet";
+  const Scenario sc = loadScenario(kScenarios / "table1_s_obstacles.yaml");
+  auto world = loadWorld(sc);
+  MethodSpec blind, drl;
+  ASSERT_TRUE(findMethod("drl_blind", blind));
+  ASSERT_TRUE(findMethod("drl", drl));
+  EXPECT_TRUE(blind.blind);
+  EXPECT_FALSE(drl.blind);
+  LocalBackend backend(qnet, world);
+  PlanRequest req;
+  req.robot = {0.7, -0.2, 1.5708};  // facing the box, 0.5 m below it
+  req.prediction = {{0.0, -1.0, 0.0, 0.0}, {0.5, -0.85, 0.0, 0.0}};
+  SearchConfig config = SearchConfig::paper();
+  config.method = SearchMethod::Drl;
+  PlanResult with_map, without;
+  backend.plan(req, config, sc.expansions, true, with_map);
+  backend.plan(req, config, sc.expansions, false, without);
+  EXPECT_GT(with_map.stats.collisions, 0);
+  EXPECT_EQ(without.stats.collisions, 0);
+  const RunResult b = simulate(sc, *world, &backend, blind, SimOptions{});
+  const RunResult d = simulate(sc, *world, &backend, drl, SimOptions{});
+  EXPECT_GT(b.metrics.collisions, 0);
+  EXPECT_EQ(d.metrics.collisions, 0);
 }

@@ -68,7 +68,8 @@ HttpBackend::~HttpBackend() = default;
 
 std::string HttpBackend::describe() const { return "server " + impl_->url; }
 
-void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, int expansions, PlanResult& out) {
+void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, int expansions, bool use_map,
+                       PlanResult& out) {
   json hist = json::array();
   for (const HumanSample& s : request.history) {
     json j{{"t", s.t}, {"x", s.x}, {"y", s.y}};
@@ -87,7 +88,7 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
               {"tree", "path"}}}};
   // Only the random method reads the seed; leaving it out elsewhere keeps those requests minimal.
   if (config.method == SearchMethod::Mcts) body["options"]["seed"] = config.seed;
-  if (!impl_->map_id.empty()) body["map"] = json{{"id", impl_->map_id}};
+  if (use_map && !impl_->map_id.empty()) body["map"] = json{{"id", impl_->map_id}};
   if (!request.prediction.empty()) {
     json pred = json::array();
     for (const TimedPose& p : request.prediction)

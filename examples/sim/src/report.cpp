@@ -277,7 +277,11 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
         "of the paper's line fit); it "
         "never replaces `mcts_drl`. `mcts_drl_oracle` is a diagnostic, not a method: `mcts_drl` given the "
         "person's true future "
-        "poses instead of a prediction, to show what the predictor costs.\n"
+        "poses instead of a prediction, to show what the predictor costs. `drl_blind` is the paper's DRL "
+        "baseline as the paper "
+        "describes it: the same greedy Q policy planned without the map (the robot still meets the "
+        "obstacles); `drl` is the "
+        "service's, which masks colliding moves and prefers visible ones.\n"
      << "- Every number below is also in `runs.csv` (one row per run); the figures' runs are in "
         "`steps/`.\n\n";
 

@@ -19,16 +19,18 @@ struct MethodRow {
   bool stand;
   bool random;
   bool oracle;
+  bool blind;
 };
 
 // The paper's three first; every variant after them has its own name.
 constexpr MethodRow kMethods[] = {
-    {"drl", SearchMethod::Drl, PredictorKind::Linear, false, false, false},
-    {"mcts", SearchMethod::Mcts, PredictorKind::Linear, false, true, false},
-    {"mcts_drl", SearchMethod::MctsDrl, PredictorKind::Linear, false, false, false},
-    {"mcts_drl_ctrv", SearchMethod::MctsDrl, PredictorKind::Ctrv, false, false, false},
-    {"mcts_drl_oracle", SearchMethod::MctsDrl, PredictorKind::Linear, false, false, true},
-    {"stand", SearchMethod::MctsDrl, PredictorKind::Linear, true, false, false},
+    {"drl", SearchMethod::Drl, PredictorKind::Linear, false, false, false, false},
+    {"mcts", SearchMethod::Mcts, PredictorKind::Linear, false, true, false, false},
+    {"mcts_drl", SearchMethod::MctsDrl, PredictorKind::Linear, false, false, false, false},
+    {"mcts_drl_ctrv", SearchMethod::MctsDrl, PredictorKind::Ctrv, false, false, false, false},
+    {"mcts_drl_oracle", SearchMethod::MctsDrl, PredictorKind::Linear, false, false, true, false},
+    {"drl_blind", SearchMethod::Drl, PredictorKind::Linear, false, false, false, true},
+    {"stand", SearchMethod::MctsDrl, PredictorKind::Linear, true, false, false, false},
 };
 
 }  // namespace
@@ -36,7 +38,7 @@ constexpr MethodRow kMethods[] = {
 bool findMethod(const std::string& name, MethodSpec& out) {
   for (const MethodRow& m : kMethods) {
     if (name == m.name) {
-      out = MethodSpec{m.name, m.search, m.predictor, m.stand, m.random, m.oracle};
+      out = MethodSpec{m.name, m.search, m.predictor, m.stand, m.random, m.oracle, m.blind};
       return true;
     }
   }
@@ -52,10 +54,12 @@ std::vector<std::string> methodNames() {
 LocalBackend::LocalBackend(std::shared_ptr<const QNet> qnet, std::shared_ptr<const World> world)
     : planner_(std::move(qnet)), world_(std::move(world)) {}
 
-void LocalBackend::plan(const PlanRequest& request, const SearchConfig& config, int expansions, PlanResult& out) {
+void LocalBackend::plan(const PlanRequest& request, const SearchConfig& config, int expansions, bool use_map,
+                        PlanResult& out) {
+  static const FreeSpace kFreeSpace;
   StopCondition stop;
   stop.max_expansions = expansions;
-  planner_.plan(request, *world_, config, stop, out);
+  planner_.plan(request, use_map ? *world_ : kFreeSpace, config, stop, out);
 }
 
 double signedAheadAngleDeg(const Pose2D& robot, const Pose2D& person) {
@@ -188,7 +192,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
       }
       config.seed = opt.seed * 1000003ull + static_cast<std::uint64_t>(k);
       const auto t0 = std::chrono::steady_clock::now();
-      backend->plan(request, config, sc.expansions, result);
+      backend->plan(request, config, sc.expansions, !method.blind, result);
       step.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       step.expansions = result.stats.expansions;
       step.nodes = result.stats.nodes;

@@ -26,6 +26,9 @@ struct MethodSpec {
   /// A diagnostic, not a method: the planner gets the person's true future poses (the request's
   /// `prediction`) instead of predicting them, so its row shows what the predictor costs.
   bool oracle = false;
+  /// The planner is not given the map (it plans in free space); the robot still meets the obstacles. The
+  /// paper's DRL baseline as it describes it: trained without obstacles, unable to avoid them.
+  bool blind = false;
 };
 
 /// Looks a method up by name; returns false for an unknown name.
@@ -37,8 +40,10 @@ std::vector<std::string> methodNames();
 class PlanBackend {
  public:
   virtual ~PlanBackend() = default;
-  /// Plans with the given settings. `out.status`, `out.goal`, `out.path` and `out.stats` must be filled.
-  virtual void plan(const PlanRequest& request, const SearchConfig& config, int expansions, PlanResult& out) = 0;
+  /// Plans with the given settings, on the backend's map, or in free space when `use_map` is false.
+  /// `out.status`, `out.goal`, `out.path` and `out.stats` must be filled.
+  virtual void plan(const PlanRequest& request, const SearchConfig& config, int expansions, bool use_map,
+                    PlanResult& out) = 0;
   virtual std::string describe() const = 0;
 };
 
@@ -46,7 +51,8 @@ class PlanBackend {
 class LocalBackend final : public PlanBackend {
  public:
   LocalBackend(std::shared_ptr<const QNet> qnet, std::shared_ptr<const World> world);
-  void plan(const PlanRequest& request, const SearchConfig& config, int expansions, PlanResult& out) override;
+  void plan(const PlanRequest& request, const SearchConfig& config, int expansions, bool use_map,
+            PlanResult& out) override;
   std::string describe() const override { return "library"; }
 
  private:
@@ -61,7 +67,8 @@ class HttpBackend final : public PlanBackend {
  public:
   HttpBackend(const std::string& url, std::string map_id, const World* world_to_upload);
   ~HttpBackend() override;
-  void plan(const PlanRequest& request, const SearchConfig& config, int expansions, PlanResult& out) override;
+  void plan(const PlanRequest& request, const SearchConfig& config, int expansions, bool use_map,
+            PlanResult& out) override;
   std::string describe() const override;
 
  private:
