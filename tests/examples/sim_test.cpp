@@ -1,6 +1,7 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -59,13 +60,19 @@ std::shared_ptr<const QNet> bundledNet() {
   return std::make_shared<const QNet>(io::readWeightsFile(weights));
 }
 
+// The method of that name; a test failure (and the default spec) for an unknown one.
+MethodSpec method(const std::string& name) {
+  MethodSpec m;
+  EXPECT_TRUE(findMethod(name, m)) << "no method " << name;
+  return m;
+}
+
 }  // namespace
 
 TEST(SimScoring, RobotStandingStillScoresEq1) {
   const Scenario sc = parse(kStraight);
   FreeSpace world;
-  MethodSpec stand;
-  ASSERT_TRUE(findMethod("stand", stand));
+  const MethodSpec stand = method("stand");
   const RunResult run = simulate(sc, world, nullptr, stand, SimOptions{});
   ASSERT_EQ(run.steps.size(), 23u);  // t = 0 .. 11 s every 0.5 s
   double expected = 0.0;
@@ -116,8 +123,7 @@ robot:
 expansions: 60
 )");
   FreeSpace world;
-  MethodSpec mcts;
-  ASSERT_TRUE(findMethod("mcts", mcts));
+  const MethodSpec mcts = method("mcts");
   LocalBackend backend(nullptr, std::make_shared<FreeSpace>());
   const RunResult run = simulate(sc, world, &backend, mcts, SimOptions{});
   const UnicycleLimits lim;
@@ -242,8 +248,7 @@ TEST(SimFigure, RainbowRunsFromPurpleToRed) {
   EXPECT_LT(p[1], 1);
   EXPECT_EQ(r, cv::Scalar(0, 0, 255));
   const Scenario sc = parse(kStraight);
-  MethodSpec stand;
-  ASSERT_TRUE(findMethod("stand", stand));
+  const MethodSpec stand = method("stand");
   FreeSpace world;
   const cv::Mat img = drawRun(simulate(sc, world, nullptr, stand, SimOptions{}), world, FigureOptions{});
   EXPECT_GT(img.cols, 100);
@@ -256,8 +261,7 @@ TEST(SimClosedLoop, MctsDrlKeepsOffTheWallsAndTheBox) {
   Scenario sc = loadScenario(kScenarios / "room_straight_obstacle.yaml");
   sc.duration = 12.0;
   auto world = loadWorld(sc);
-  MethodSpec m;
-  ASSERT_TRUE(findMethod("mcts_drl", m));
+  const MethodSpec m = method("mcts_drl");
   LocalBackend backend(qnet, world);
   const RunResult run = simulate(sc, *world, &backend, m, SimOptions{});
   EXPECT_EQ(run.metrics.collisions, 0);
@@ -283,8 +287,7 @@ robot:
 duration: 5
 )");
   auto world = loadWorld(sc);
-  MethodSpec m;
-  ASSERT_TRUE(findMethod("mcts_drl", m));
+  const MethodSpec m = method("mcts_drl");
   LocalBackend backend(qnet, world);
   const RunResult run = simulate(sc, *world, &backend, m, SimOptions{});
   ASSERT_FALSE(run.steps[0].has_goal);  // the east wall ahead, the north wall to the left
@@ -307,9 +310,7 @@ TEST(SimClosedLoop, TheOracleDiagnosticPlansWithTheTrueFuture) {
   Scenario sc = loadScenario(kScenarios / "free_u_ahead.yaml");
   sc.duration = 20.0;
   auto world = loadWorld(sc);
-  MethodSpec oracle, line;
-  ASSERT_TRUE(findMethod("mcts_drl_oracle", oracle));
-  ASSERT_TRUE(findMethod("mcts_drl", line));
+  const MethodSpec oracle = method("mcts_drl_oracle"), line = method("mcts_drl");
   EXPECT_TRUE(oracle.oracle);
   EXPECT_FALSE(line.oracle);
   LocalBackend backend(qnet, world);
@@ -340,9 +341,7 @@ TEST(SimClosedLoop, TheBlindDrlBaselinePlansWithoutTheMap) {
   if (!qnet) GTEST_SKIP() << "no bundled weights yet";
   const Scenario sc = loadScenario(kScenarios / "table1_s_obstacles.yaml");
   auto world = loadWorld(sc);
-  MethodSpec blind, drl;
-  ASSERT_TRUE(findMethod("drl_blind", blind));
-  ASSERT_TRUE(findMethod("drl", drl));
+  const MethodSpec blind = method("drl_blind"), drl = method("drl");
   EXPECT_TRUE(blind.blind);
   EXPECT_FALSE(drl.blind);
   LocalBackend backend(qnet, world);
