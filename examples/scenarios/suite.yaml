@@ -13,7 +13,7 @@ groups:
       Table I and Fig. 4 ("Performance comparison of DRL, MCTS, MCTS-DRL for two different human trajectories
       ... The MCTS-DRL method outperforms the standalone MCTS and DRL algorithms, effectively following in front of
       the human, avoiding obstacles, and producing a consistent and stable behavior"). MCTS: mean ± std over 20 trials.
-    methods: [drl, mcts, mcts_drl, drl_blind, mcts_drl_ctrv, mcts_drl_oracle]
+    methods: [drl, mcts, mcts_drl, drl_masked, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [drl, mcts, mcts_drl]
     runs:
       - scenario: table1_circle_obstacles.yaml
@@ -24,7 +24,7 @@ groups:
         paper: {drl: "-21.84", mcts: "-3.83 ± 4.33", mcts_drl: "**-1.61**"}
 
   - id: table2
-    title: "Table II: follow-ahead in obstacle-free space (straight, S, U; three robot starts each)"
+    title: "Table II: follow-ahead in obstacle-free space (straight, S, U; three to five robot starts each)"
     table: distance
     paper_figure: >-
       Table II (MCTS-DRL vs LBGP; "The proximity of the distance to 1.5 and the orientation to 0 indicates better
@@ -39,6 +39,14 @@ groups:
       1.53 ± 0.34, -10.01 ± 98.97. All ten mean distances lie in [1.12, 1.53] m; the paper's claim is "the robot
       successfully maintained the human-robot relative distance within the range of [1, 2] m for all trajectories".
       Its alpha is signed (negative values), so ours is given signed too, plus |alpha| as eq. 1 uses it.
+
+      "Formation reachable after" is the earliest time a robot leaving its start in a straight line at the
+      paper's top speed (0.65 m/s) could stand 1.5 m straight in front of the person (a lower bound: no turning).
+      Against the 0.6 m/s straight walker the robot gains at most 0.05 m/s, so from a start level with the person,
+      behind it, or beside it and close, the formation comes late or never. The [1, 2] m check applies to the rows
+      where it is reachable in the first half of the run: the others measure the approach, not the following, and
+      eq. 1 rewards cutting in front too close (+0.57 a step at 0.57 m) over staying beside at 1-2 m (-0.40 at
+      alpha 63 deg). Those rows are listed as "not checked", with their numbers, at the top of the report.
     methods: [mcts_drl, drl, mcts, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [mcts_drl]
     runs:
@@ -51,6 +59,8 @@ groups:
       - {scenario: free_u_ahead.yaml, label: "U, start 1.5 m ahead"}
       - {scenario: free_u_side.yaml, label: "U, start 0.5 m ahead 1 m left"}
       - {scenario: free_u_right.yaml, label: "U, start 1 m ahead 1 m right"}
+      - {scenario: free_straight_right_close.yaml, label: "Straight, start 1 m ahead 1 m right"}
+      - {scenario: free_straight_behind.yaml, label: "Straight, start 1 m behind 0.5 m right"}
 
   - id: obstacles
     title: "Figs. 5-7: straight, U and S walks without and with an obstacle (walled 14 m room)"
@@ -60,7 +70,7 @@ groups:
       robot altered its path at a time of 12 s to avoid occlusion rather than rotating around the obstacle" (U);
       "the robot changed its path at 17 s to avoid occlusion" (S). Green arrows: robot and person orientation at
       those times. Left panel without, right panel with the obstacle.
-    methods: [mcts_drl, drl, mcts, drl_blind, mcts_drl_ctrv, mcts_drl_oracle]
+    methods: [mcts_drl, drl, mcts, drl_masked, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [mcts_drl]
     runs:
       - {scenario: room_straight.yaml, label: "Straight, no obstacle"}
@@ -77,7 +87,7 @@ groups:
       Fig. 8: "the human walked towards the corner of the corridor, while the robot, to avoid colliding with
       obstacles, turned right and remained beside the human ... Subsequently, the robot continued to navigate
       ahead of the human successfully."
-    methods: [mcts_drl, drl, mcts, drl_blind, mcts_drl_ctrv, mcts_drl_oracle]
+    methods: [mcts_drl, drl, mcts, drl_masked, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [drl, mcts_drl]
     runs:
       - {scenario: l_corridor.yaml, label: "L corridor, 2.4 m wide"}
@@ -88,7 +98,7 @@ groups:
     text: >-
       Not in the paper: real building maps from examples/maps (Willow Garage corridors and a T-junction, the AWS
       small house through its rooms, a replayed pedestrian in the AWS warehouse aisle).
-    methods: [mcts_drl, drl, mcts, drl_blind, mcts_drl_ctrv, mcts_drl_oracle]
+    methods: [mcts_drl, drl, mcts, drl_masked, mcts_drl_ctrv, mcts_drl_oracle]
     figure_methods: [mcts_drl]
     runs:
       - {scenario: willow_corridor.yaml, label: "Willow Garage corridor + right turn at a T-junction"}
@@ -108,16 +118,3 @@ groups:
       - {scenario: track_students001_81.yaml, label: "students001 #81 (0.48 m/s)"}
       - {scenario: track_students001_29.yaml, label: "students001 #29 (0.22 m/s, stops)"}
       - {scenario: track_hotel_106.yaml, label: "hotel #106 (0.56 m/s)"}
-
-  - id: hardstarts
-    title: "Starts the paper's robot cannot recover from (free space, straight walk at 0.6 m/s)"
-    table: runs
-    text: >-
-      The robot is at most 0.65 m/s fast, the person walks 0.6 m/s: a robot that starts level with or behind the
-      person, or so close that merging in front costs it the gap, can gain only 0.05 m/s. Shown so that no bad case
-      is hidden; these starts are not in the Table II group above.
-    methods: [mcts_drl, drl, mcts, mcts_drl_ctrv, mcts_drl_oracle]
-    figure_methods: [mcts_drl]
-    runs:
-      - {scenario: free_straight_right_close.yaml, label: "Straight, start 1 m ahead 1 m right"}
-      - {scenario: free_straight_behind.yaml, label: "Straight, start 1 m behind 0.5 m right"}

@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   double noise = -1.0;
   run->add_option("scenario", scenario_files, "scenario file(s) (YAML or JSON)")->required()->check(CLI::ExistingFile);
   run->add_option("--method", method_name,
-                  "drl | mcts | mcts_drl | drl_blind | mcts_drl_ctrv | mcts_drl_oracle | stand")
+                  "drl | mcts | mcts_drl | drl_masked | mcts_drl_ctrv | mcts_drl_oracle | stand")
       ->capture_default_str();
   run->add_option("--seed", seed, "first seed")->capture_default_str();
   run->add_option("--seeds", seeds, "number of seeds (seed, seed+1, ...)")->capture_default_str();

@@ -90,8 +90,8 @@ TEST(SimServerMode, TheRealServerScoresWhatTheLibraryScores) {
   sc.duration = 8.0;
   auto world = loadWorld(sc);
   // mcts_drl_oracle sends the person's true future as the request's prediction, and the server must use it;
-  // drl_blind leaves the map out of its requests.
-  for (const char* name : {"drl", "mcts_drl", "mcts_drl_oracle", "drl_blind"}) {
+  // drl (the paper's baseline) leaves the map out of its requests, drl_masked sends it.
+  for (const char* name : {"drl", "drl_masked", "mcts_drl", "mcts_drl_oracle"}) {
     SCOPED_TRACE(name);
     MethodSpec m;
     ASSERT_TRUE(findMethod(name, m));

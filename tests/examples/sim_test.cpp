@@ -241,6 +241,24 @@ TEST(SimScenario, ReplayedTrackIsRigidlyPlaced) {
   }
 }
 
+TEST(SimScenario, FormationReachTimeIsTheStraightLineBound) {
+  const auto walk = [](const std::string& robot) {
+    return parse(
+        "map: free\nperson:\n  start: {x: 0, y: 0, theta_deg: 0}\n  speed: 0.6\n  path: [{straight: 20.0}]\n"
+        "robot:\n  start_relative: " +
+        robot + "\n");
+  };
+  // Already 1.5 m in front: reachable at once.
+  EXPECT_DOUBLE_EQ(formationReachTime(walk("{ahead: 1.5, left: 0}"), 0.65), 0.0);
+  // 0.5 m ahead, 1 m left: |(1 + 0.6 t, -1)| = 0.65 t first holds at t = (1.2 + sqrt(1.94)) / 0.125 = 20.74
+  // s.
+  EXPECT_NEAR(formationReachTime(walk("{ahead: 0.5, left: 1.0}"), 0.65), 20.74, 0.05);
+  // No faster than the walker: a robot behind never gets in front.
+  EXPECT_TRUE(std::isinf(formationReachTime(walk("{ahead: -1.0, left: 0}"), 0.6)));
+  // 2 m ahead and 1 m right: it only has to fall back and step across, about 1.8 s.
+  EXPECT_NEAR(formationReachTime(walk("{ahead: 2.0, left: -1.0}"), 0.65), 1.8, 0.1);
+}
+
 TEST(SimFigure, RainbowRunsFromPurpleToRed) {
   const cv::Scalar p = rainbow(0.0), r = rainbow(1.0);
   EXPECT_GT(p[0], 200);  // blue high and red present: purple
@@ -334,16 +352,18 @@ TEST(SimClosedLoop, TheOracleDiagnosticPlansWithTheTrueFuture) {
   EXPECT_NEAR(r.goal.y, a.steps[4].goal.y, 1e-9);
 }
 
-// drl_blind plans as if there were no obstacles (the paper's DRL baseline): its plans never see a collision,
-// and the robot, which still meets the box, touches it; drl on the same walk does not.
-TEST(SimClosedLoop, TheBlindDrlBaselinePlansWithoutTheMap) {
+// drl plans as if there were no obstacles (the paper's DRL baseline): its plans never see a collision, and
+// the robot, which still meets the box, touches it; drl_masked (the service's drl given the map) does not.
+TEST(SimClosedLoop, ThePapersDrlBaselinePlansWithoutTheMap) {
   const auto qnet = bundledNet();
   if (!qnet) GTEST_SKIP() << "no bundled weights yet";
   const Scenario sc = loadScenario(kScenarios / "table1_s_obstacles.yaml");
   auto world = loadWorld(sc);
-  const MethodSpec blind = method("drl_blind"), drl = method("drl");
+  const MethodSpec blind = method("drl"), drl = method("drl_masked");
   EXPECT_TRUE(blind.blind);
   EXPECT_FALSE(drl.blind);
+  EXPECT_EQ(blind.search, SearchMethod::Drl);
+  EXPECT_EQ(drl.search, SearchMethod::Drl);
   LocalBackend backend(qnet, world);
   PlanRequest req;
   req.robot = {0.7, -0.2, 1.5708};  // facing the box, 0.5 m below it

@@ -277,11 +277,12 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
         "of the paper's line fit); it "
         "never replaces `mcts_drl`. `mcts_drl_oracle` is a diagnostic, not a method: `mcts_drl` given the "
         "person's true future "
-        "poses instead of a prediction, to show what the predictor costs. `drl_blind` is the paper's DRL "
-        "baseline as the paper "
-        "describes it: the same greedy Q policy planned without the map (the robot still meets the "
-        "obstacles); `drl` is the "
-        "service's, which masks colliding moves and prefers visible ones.\n"
+        "poses instead of a prediction, to show what the predictor costs. `drl` is the paper's DRL "
+        "baseline as the paper describes it (\"trained in an obstacle-free environment\", \"unable to ... "
+        "avoid obstacles\"): the greedy Q policy planned without the map, while the robot still meets the "
+        "obstacles. `drl_masked` is ours, the service's `drl` method given the map: it masks colliding moves "
+        "and prefers visible ones. It is not in the paper, and it is shown beside `drl` (and checked against "
+        "below, as information) so that a stronger baseline is not hidden.\n"
      << "- Every number below is also in `runs.csv` (one row per run); the figures' runs are in "
         "`steps/`.\n\n";
 
@@ -311,13 +312,30 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
           failed += !ok;
           checks << "- " << (ok ? "PASS" : "**FAIL**") << ": " << e.label << ": mcts_drl " << fmt("%.2f", ours)
                  << " vs mcts mean " << fmt("%.2f", m) << " and drl " << fmt("%.2f", d) << " (Table I ordering)\n";
+          if (cells[e.scenario_file].count("drl_masked")) {
+            // Not a claim of the paper (its DRL knows no obstacles), so not counted; printed so it is not
+            // hidden.
+            const double dm = cells[e.scenario_file]["drl_masked"].mean(&RunMetrics::reward_sum);
+            checks << "  - information, not a paper claim: mcts_drl " << fmt("%.2f", ours)
+                   << (ours > dm ? " above" : " **below**") << " our drl_masked " << fmt("%.2f", dm) << "\n";
+          }
         }
       }
       md << "\n";
     } else if (g.table == "distance") {
-      md << "| walk | method | paper (Table II, MCTS-DRL) | ours: distance (m) | ours: alpha signed (deg) | ours: |alpha| (deg) | d in [1,2] m | sum of rewards | contacts |\n"
-         << "|---|---|---|---|---|---|---|---|---|\n";
+      md << "| walk | formation reachable after | method | paper (Table II, MCTS-DRL) | ours: distance (m) | "
+            "ours: alpha signed (deg) | ours: |alpha| (deg) | d in [1,2] m | sum of rewards | contacts |\n"
+         << "|---|---|---|---|---|---|---|---|---|---|\n";
       for (const RunEntry& e : g.runs) {
+        const Scenario& sc = scenarios.at(e.scenario_file);
+        const double reach = formationReachTime(sc, UnicycleLimits{}.v_max);
+        // The paper's claim is about being in formation; a start from which the formation cannot be reached
+        // in the first half of the run measures the approach, not the following. Such rows are shown, not
+        // checked.
+        const bool checked = reach <= 0.5 * sc.duration;
+        const std::string reach_text = std::isfinite(reach)
+                                           ? fmt("%.1f", reach) + " s of " + fmt("%.1f", sc.duration) + " s"
+                                           : "not within " + fmt("%.1f", sc.duration) + " s";
         for (const std::string& mname : g.methods) {
           const Cell& c = cells[e.scenario_file][mname];
           const RunMetrics& m0 = c.runs.front().metrics;
@@ -332,15 +350,25 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
             alpha_s = pm(c, &RunMetrics::alpha_signed_mean, "%.1f");
             alpha_u = pm(c, &RunMetrics::alpha_mean, "%.1f");
           }
-          md << "| " << e.label << " | " << mname << " | " << (pit == e.paper.end() ? "—" : pit->second) << " | "
-             << dist << " | " << alpha_s << " | " << alpha_u << " | " << pm(c, &RunMetrics::share_in_band, "%.2f")
-             << " | " << pm(c, &RunMetrics::reward_sum, "%.2f") << " | " << c.collisions() << " |\n";
+          md << "| " << e.label << " | " << reach_text << " | " << mname << " | "
+             << (pit == e.paper.end() ? "—" : pit->second) << " | " << dist << " | " << alpha_s << " | "
+             << alpha_u << " | " << pm(c, &RunMetrics::share_in_band, "%.2f") << " | "
+             << pm(c, &RunMetrics::reward_sum, "%.2f") << " | " << c.collisions() << " |\n";
           if (mname == "mcts_drl") {
             const double dm = c.mean(&RunMetrics::distance_mean);
             const bool ok = dm >= 1.0 && dm <= 2.0;
-            failed += !ok;
-            checks << "- " << (ok ? "PASS" : "**FAIL**") << ": free space, " << e.label << ": mcts_drl mean distance "
-                   << fmt("%.2f", dm) << " m (must lie in [1, 2] m)\n";
+            if (checked) {
+              failed += !ok;
+              checks << "- " << (ok ? "PASS" : "**FAIL**") << ": free space, " << e.label
+                     << ": mcts_drl mean distance " << fmt("%.2f", dm) << " m (must lie in [1, 2] m)\n";
+            } else {
+              checks << "- not checked: free space, " << e.label << ": mcts_drl mean distance "
+                     << fmt("%.2f", dm) << " m" << (ok ? "" : " (outside [1, 2] m)") << "; at "
+                     << fmt("%.2f", UnicycleLimits{}.v_max) << " m/s the robot can be 1.5 m in front "
+                     << (std::isfinite(reach) ? "only after " + reach_text
+                                              : "not within the " + fmt("%.1f", sc.duration) + " s run")
+                     << "\n";
+            }
           }
         }
       }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -22,14 +23,16 @@ struct MethodRow {
   bool blind;
 };
 
-// The paper's three first; every variant after them has its own name.
+// The paper's three first; every variant after them has its own name. The paper's DRL baseline was trained in
+// free space and knows no obstacles (Sections III and IV-A), so `drl` plans without the map; `drl_masked` is
+// the service's greedy policy with the map (colliding moves masked, visible ones preferred).
 constexpr MethodRow kMethods[] = {
-    {"drl", SearchMethod::Drl, PredictorKind::Linear, false, false, false, false},
+    {"drl", SearchMethod::Drl, PredictorKind::Linear, false, false, false, true},
     {"mcts", SearchMethod::Mcts, PredictorKind::Linear, false, true, false, false},
     {"mcts_drl", SearchMethod::MctsDrl, PredictorKind::Linear, false, false, false, false},
+    {"drl_masked", SearchMethod::Drl, PredictorKind::Linear, false, false, false, false},
     {"mcts_drl_ctrv", SearchMethod::MctsDrl, PredictorKind::Ctrv, false, false, false, false},
     {"mcts_drl_oracle", SearchMethod::MctsDrl, PredictorKind::Linear, false, false, true, false},
-    {"drl_blind", SearchMethod::Drl, PredictorKind::Linear, false, false, false, true},
     {"stand", SearchMethod::MctsDrl, PredictorKind::Linear, true, false, false, false},
 };
 
@@ -60,6 +63,17 @@ void LocalBackend::plan(const PlanRequest& request, const SearchConfig& config, 
   StopCondition stop;
   stop.max_expansions = expansions;
   planner_.plan(request, use_map ? *world_ : kFreeSpace, config, stop, out);
+}
+
+double formationReachTime(const Scenario& scenario, double v_max, double lead) {
+  const Pose2D& r0 = scenario.robot.start;
+  for (int i = 0;; ++i) {
+    const double t = 0.05 * i;
+    if (t > scenario.duration + 1e-9) return std::numeric_limits<double>::infinity();
+    const TimedPose p = scenario.person.poseAt(t);
+    const double fx = p.x + lead * std::cos(p.theta), fy = p.y + lead * std::sin(p.theta);
+    if (std::hypot(fx - r0.x, fy - r0.y) <= v_max * t + 1e-9) return t;
+  }
 }
 
 double signedAheadAngleDeg(const Pose2D& robot, const Pose2D& person) {

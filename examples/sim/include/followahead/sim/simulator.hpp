@@ -18,7 +18,7 @@ namespace followahead::sim {
 /// A named way of choosing the robot's goal. The three paper methods map onto SearchMethod; each added variant
 /// has its own name so that "mcts_drl" always means the paper's method.
 struct MethodSpec {
-  std::string name;  ///< "drl", "mcts", "mcts_drl", "mcts_drl_ctrv", "mcts_drl_oracle", "stand"
+  std::string name;  ///< "drl", "mcts", "mcts_drl", "drl_masked", "mcts_drl_ctrv", "mcts_drl_oracle", "stand"
   SearchMethod search = SearchMethod::MctsDrl;
   PredictorKind predictor = PredictorKind::Linear;
   bool stand = false;                ///< the robot never moves (a baseline for tests: no planner call)
@@ -26,8 +26,8 @@ struct MethodSpec {
   /// A diagnostic, not a method: the planner gets the person's true future poses (the request's
   /// `prediction`) instead of predicting them, so its row shows what the predictor costs.
   bool oracle = false;
-  /// The planner is not given the map (it plans in free space); the robot still meets the obstacles. The
-  /// paper's DRL baseline as it describes it: trained without obstacles, unable to avoid them.
+  /// The planner is not given the map (it plans in free space); the robot still meets the obstacles. This is
+  /// `drl`, the paper's DRL baseline as it describes it: trained without obstacles, unable to avoid them.
   bool blind = false;
 };
 
@@ -140,6 +140,12 @@ RunResult simulate(const Scenario& scenario, const World& world, PlanBackend* ba
 
 /// Metrics of a list of steps (index 0 skipped) plus the collision figures.
 RunMetrics computeMetrics(const std::vector<StepRecord>& steps, int collisions, double collision_time);
+
+/// Earliest time (s, on a 0.05 s grid) at which a robot leaving the scenario's start at `v_max` in a straight
+/// line could stand `lead` metres straight in front of the person, or +infinity if not within the scenario's
+/// duration. A lower bound (no turning, no obstacles): a start with a late time cannot be in the paper's
+/// formation for most of the run, whatever the planner does (0.65 m/s against a 0.6 m/s walker).
+double formationReachTime(const Scenario& scenario, double v_max, double lead = 1.5);
 
 /// Signed alpha in degrees: the angle from the person's heading to the person-to-robot vector, (-180, 180].
 double signedAheadAngleDeg(const Pose2D& robot, const Pose2D& person);
