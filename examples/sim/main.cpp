@@ -80,6 +80,9 @@ int main(int argc, char** argv) {
   int jobs = 2;
   report->add_option("--jobs", jobs, "threads for the seeds of random methods")->capture_default_str();
   report->add_option("--weights-note", weights_note, "a note on the weights put into the report");
+  bool report_check = false;
+  report->add_flag("--check", report_check,
+                   "exit with 1 when a check of \"what it must show\" fails (for ctest)");
 
   auto* maps = app.add_subcommand("make-maps", "write the synthetic maps of the suite (map_server YAML + PGM)");
   std::string maps_dir = (source_dir / "examples/scenarios/maps").string();
@@ -147,7 +150,7 @@ int main(int argc, char** argv) {
       ro.jobs = jobs;
       const int failed = generateReport(ro, makeFactory(server, qnet), qnet);
       std::cout << "wrote " << (fs::path(out_dir) / "REPORT.md").string() << " (" << failed << " check(s) failed)\n";
-      return 0;
+      return report_check && failed > 0 ? 1 : 0;
     }
     if (*run) {
       MethodSpec method;

@@ -27,6 +27,12 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
+// "17.0 s of 18.7 s" for formationReachTime's answer, or "not within 18.7 s".
+std::string reachText(double reach, double duration) {
+  return std::isfinite(reach) ? fmt("%.1f", reach) + " s of " + fmt("%.1f", duration) + " s"
+                              : "not within " + fmt("%.1f", duration) + " s";
+}
+
 std::string readText(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
@@ -176,6 +182,7 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
   // Every (scenario file, method) once, even when several groups show it.
   std::map<std::string, std::map<std::string, Cell>> cells;
   std::map<std::string, Scenario> scenarios;
+  std::map<std::string, std::string> label_of;  // the first group's label of each scenario file
   std::map<std::string, std::shared_ptr<const World>> worlds;
   std::ofstream runs_csv(opt.out_dir / "runs.csv");
   runs_csv << metricsCsvHeader() << "\n";
@@ -186,6 +193,7 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
         auto world = loadWorld(sc);
         checkAgainstWorld(sc, *world);
         scenarios[e.scenario_file] = sc;
+        label_of[e.scenario_file] = e.label;
         worlds[e.scenario_file] = world;
       }
       const Scenario& sc = scenarios[e.scenario_file];
@@ -329,13 +337,7 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
       for (const RunEntry& e : g.runs) {
         const Scenario& sc = scenarios.at(e.scenario_file);
         const double reach = formationReachTime(sc, UnicycleLimits{}.v_max);
-        // The paper's claim is about being in formation; a start from which the formation cannot be reached
-        // in the first half of the run measures the approach, not the following. Such rows are shown, not
-        // checked.
-        const bool checked = reach <= 0.5 * sc.duration;
-        const std::string reach_text = std::isfinite(reach)
-                                           ? fmt("%.1f", reach) + " s of " + fmt("%.1f", sc.duration) + " s"
-                                           : "not within " + fmt("%.1f", sc.duration) + " s";
+        const std::string reach_text = reachText(reach, sc.duration);
         for (const std::string& mname : g.methods) {
           const Cell& c = cells[e.scenario_file][mname];
           const RunMetrics& m0 = c.runs.front().metrics;
@@ -354,22 +356,6 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
              << (pit == e.paper.end() ? "—" : pit->second) << " | " << dist << " | " << alpha_s << " | "
              << alpha_u << " | " << pm(c, &RunMetrics::share_in_band, "%.2f") << " | "
              << pm(c, &RunMetrics::reward_sum, "%.2f") << " | " << c.collisions() << " |\n";
-          if (mname == "mcts_drl") {
-            const double dm = c.mean(&RunMetrics::distance_mean);
-            const bool ok = dm >= 1.0 && dm <= 2.0;
-            if (checked) {
-              failed += !ok;
-              checks << "- " << (ok ? "PASS" : "**FAIL**") << ": free space, " << e.label
-                     << ": mcts_drl mean distance " << fmt("%.2f", dm) << " m (must lie in [1, 2] m)\n";
-            } else {
-              checks << "- not checked: free space, " << e.label << ": mcts_drl mean distance "
-                     << fmt("%.2f", dm) << " m" << (ok ? "" : " (outside [1, 2] m)") << "; at "
-                     << fmt("%.2f", UnicycleLimits{}.v_max) << " m/s the robot can be 1.5 m in front "
-                     << (std::isfinite(reach) ? "only after " + reach_text
-                                              : "not within the " + fmt("%.1f", sc.duration) + " s run")
-                     << "\n";
-            }
-          }
         }
       }
       md << "\n";
@@ -415,6 +401,30 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
       const fs::path png = opt.out_dir / "figures" / (name + ".png");
       writePng(sideBySide(panels), png);
       md << "![" << e.label << "](figures/" << png.filename().string() << ")\n\n";
+    }
+  }
+
+  // Table II's claim, on every free-space run (Table II's walks and the replayed tracks). It is about being
+  // in formation: a start from which the robot cannot stand in front within the first half of the run
+  // measures the approach, not the following, so such runs are listed with their numbers but not counted.
+  for (const auto& [file, by_method] : cells) {
+    const Scenario& sc = scenarios.at(file);
+    auto it = by_method.find("mcts_drl");
+    if (!sc.map.file.empty() || it == by_method.end()) continue;
+    const double dm = it->second.mean(&RunMetrics::distance_mean);
+    const bool ok = dm >= 1.0 && dm <= 2.0;
+    const double reach = formationReachTime(sc, UnicycleLimits{}.v_max);
+    const std::string what =
+        "free space, " + label_of.at(file) + ": mcts_drl mean distance " + fmt("%.2f", dm) + " m";
+    if (reach <= 0.5 * sc.duration) {
+      failed += !ok;
+      checks << "- " << (ok ? "PASS" : "**FAIL**") << ": " << what << " (must lie in [1, 2] m)\n";
+    } else {
+      checks << "- not checked: " << what << (ok ? "" : " (outside [1, 2] m)") << "; at "
+             << fmt("%.2f", UnicycleLimits{}.v_max) << " m/s the robot can be 1.5 m in front "
+             << (std::isfinite(reach) ? "only after " + reachText(reach, sc.duration)
+                                      : "not within the " + fmt("%.1f", sc.duration) + " s run")
+             << "\n";
     }
   }
 
