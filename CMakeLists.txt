@@ -48,7 +48,7 @@ target_include_directories(followahead_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUD
 target_link_libraries(followahead_octomap INTERFACE ${OCTOMAP_LIBRARIES})
 
 set(FA_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
-set(FA_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "shared/data (real maps, tracks)")
+set(FA_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/examples/data" CACHE PATH "the data scenarios name as @data/ (pedestrian tracks)")
 
 add_subdirectory(planner)
 foreach(dir server clients examples)

@@ -33,7 +33,7 @@ COPY . .
 # here: the unit tests use examples/.
 RUN test -f models/qnet-default.json || { echo "models/qnet-default.json missing: the image bundles the default weights" >&2; exit 1; } \
  && cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFA_WERROR=${WERROR} -DFA_BUILD_BENCH=OFF -DFA_ROS=OFF \
-          -DFA_SHARED_DATA_DIR=/nonexistent -DCMAKE_INSTALL_PREFIX=/usr/local \
+          -DFA_DATA_DIR=/nonexistent -DCMAKE_INSTALL_PREFIX=/usr/local \
  && cmake --build /build -j "${JOBS}" --target fa-server fa-bridge planner_tests \
  && /build/tests/planner_tests --gtest_brief=1
 COPY docker/stage-runtime.sh /usr/local/sbin/stage-runtime

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${FA_BUILD_DIR:-build}
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFA_SHARED_DATA_DIR="${FA_SHARED_DATA_DIR:-$PWD/../shared/data}"
+  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release ${FA_DATA_DIR:+-DFA_DATA_DIR=$FA_DATA_DIR}
 fi
 cmake --build "$build" -j "${FA_JOBS:-2}" --target fa-sim
 "$build"/examples/sim/fa-sim make-maps examples/scenarios/maps > /dev/null

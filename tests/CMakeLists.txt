@@ -9,7 +9,7 @@ function(fa_test_folder name folder)
   endif()
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gmock GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE FA_SHARED_DATA_DIR="${FA_SHARED_DATA_DIR}"
+  target_compile_definitions(${name} PRIVATE FA_DATA_DIR="${FA_DATA_DIR}"
                                              FA_SOURCE_DIR="${FA_SOURCE_DIR}" FA_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "FA_BINARY_DIR=${CMAKE_BINARY_DIR}")
 endfunction()

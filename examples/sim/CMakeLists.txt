@@ -11,7 +11,7 @@ target_link_libraries(followahead_sim PUBLIC followahead_planner followahead_io 
                                              OpenCV::imgcodecs PRIVATE yaml-cpp nlohmann_json::nlohmann_json
                                              PkgConfig::HTTPLIB Threads::Threads)
 target_compile_definitions(followahead_sim PRIVATE FA_SOURCE_DIR="${FA_SOURCE_DIR}"
-                                                   FA_SHARED_DATA_DIR="${FA_SHARED_DATA_DIR}")
+                                                   FA_DATA_DIR="${FA_DATA_DIR}")
 
 add_executable(fa-sim main.cpp)
 target_link_libraries(fa-sim PRIVATE followahead_sim CLI11::CLI11)

@@ -9,8 +9,8 @@ if(TARGET sim_tests AND TARGET fa-server)
 endif()
 
 # The paper's claims (examples/results/REPORT.md's "what it must show") as a regression test: the whole suite,
-# 20 seeds, about 10 s on 2 cores. It needs the shared data's pedestrian tracks.
-if(TARGET fa-sim AND EXISTS "${FA_SHARED_DATA_DIR}/trajectories")
+# 20 seeds, about 10 s on 2 cores. Its pedestrian tracks are in examples/data: without them it fails.
+if(TARGET fa-sim)
   add_test(NAME SimReport.ThePapersClaimsHold
            COMMAND fa-sim report --check --out "${CMAKE_CURRENT_BINARY_DIR}/report")
   set_tests_properties(SimReport.ThePapersClaimsHold PROPERTIES TIMEOUT 600)

@@ -222,7 +222,7 @@ TEST(SimScenario, SegmentPathsHaveThePaperGeometry) {
 }
 
 TEST(SimScenario, ReplayedTrackIsRigidlyPlaced) {
-  const fs::path csv = fs::path(FA_SHARED_DATA_DIR) / "trajectories/students001.csv";
+  const fs::path csv = fs::path(FA_DATA_DIR) / "trajectories/students001.csv";
   if (!fs::exists(csv)) GTEST_SKIP() << "shared data not present: " << csv;
   const auto tracks = listTracks(csv);
   ASSERT_FALSE(tracks.empty());

@@ -5,7 +5,7 @@
 #   tests/fuzz/run.sh                    # all harnesses, 60 s each
 #   FUZZ_SECONDS=10 tests/fuzz/run.sh fuzz_weights fuzz_map_image
 # Env: FUZZ_SECONDS, FUZZ_BUILD_DIR (default <repo>/build-fuzz), FUZZ_JOBS (build parallelism, default 2),
-#      CXX_FUZZ (default clang++-14), FA_SHARED_DATA_DIR, FUZZ_SEED (libFuzzer's -seed; default 0 = a new
+#      CXX_FUZZ (default clang++-14), FA_DATA_DIR, FUZZ_SEED (libFuzzer's -seed; default 0 = a new
 #      random seed each run; CI fixes it so that a run can be repeated on another machine).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
@@ -20,7 +20,7 @@ t0=$(date +%s)
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_CXX_COMPILER="$CXX_FUZZ" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS="$flags" -DFA_BUILD_BENCH=OFF -DFA_ROS=OFF \
-  ${FA_SHARED_DATA_DIR:+-DFA_SHARED_DATA_DIR=$FA_SHARED_DATA_DIR} >/dev/null
+  ${FA_DATA_DIR:+-DFA_DATA_DIR=$FA_DATA_DIR} >/dev/null
 nice cmake --build "$BUILD" -j"${FUZZ_JOBS:-2}" --target "${HARNESSES[@]}"
 t1=$(date +%s)
 echo "build: $((t1 - t0)) s"
