@@ -8,6 +8,7 @@
 #include "followahead/io/map_io.hpp"
 #include "followahead/io/weights_io.hpp"
 #include "followahead/sim/figure.hpp"
+#include "followahead/sim/predictor_bench.hpp"
 #include "followahead/sim/report.hpp"
 #include "followahead/sim/scenario.hpp"
 #include "followahead/sim/simulator.hpp"
@@ -96,6 +97,8 @@ int main(int argc, char** argv) {
   std::string show_map, show_png;
   show->add_option("map", show_map, "map_server YAML")->required()->check(CLI::ExistingFile);
   show->add_option("png", show_png, "output PNG")->required();
+  double show_ppm = 20.0;
+  show->add_option("--ppm", show_ppm, "pixels per metre")->capture_default_str();
 
   auto* tracks = app.add_subcommand("tracks", "list the tracks of an ETH/UCY CSV (to pick one to replay)");
   std::string track_csv;
@@ -103,6 +106,16 @@ int main(int argc, char** argv) {
   tracks->add_option("csv", track_csv, "track CSV (track_id,t,x,y)")->required()->check(CLI::ExistingFile);
   tracks->add_option("--min-duration", min_duration, "s")->capture_default_str();
   tracks->add_option("--max-mean-speed", max_speed, "m/s")->capture_default_str();
+
+  auto* predictors = app.add_subcommand(
+      "predictors", "ADE / FDE of the person predictors on the ETH/UCY scenes (8 observed, 12 predicted at 2.5 Hz)");
+  std::string data_dir = defaultDataDir().string();
+  std::vector<double> bench_noise{0.0};
+  std::vector<std::string> bench_predictors = benchPredictorNames();
+  predictors->add_option("--data", data_dir, "folder with trajectories/")->capture_default_str();
+  predictors->add_option("--noise", bench_noise, "m of Gaussian noise on the observed positions; one table each")
+      ->capture_default_str();
+  predictors->add_option("--predictor", bench_predictors, "predictors to score")->capture_default_str();
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -125,7 +138,16 @@ int main(int argc, char** argv) {
       return bad ? 2 : 0;
     }
     if (*show) {
-      writePng(drawMap(io::loadMapServerMap(show_map), 20.0), show_png);
+      writePng(drawMap(io::loadMapServerMap(show_map), show_ppm), show_png);
+      return 0;
+    }
+    if (*predictors) {
+      for (double n : bench_noise) {
+        PredictorBenchOptions po;
+        po.noise_std = n;
+        std::cout << "noise " << n << " m:\n"
+                  << predictorTable(benchmarkPredictors(standardScenes(data_dir), bench_predictors, po)) << "\n";
+      }
       return 0;
     }
     if (*tracks) {

@@ -32,7 +32,8 @@ void SearchConfig::validate() const {
   require(std::isfinite(safety_margin) && safety_margin >= 0.0, "safety_margin", "must be finite and >= 0");
   require(std::isfinite(rollout_discount) && rollout_discount > 0.0 && rollout_discount <= 1.0,
           "rollout_discount", "must be in (0, 1]");
-  require(predictor == PredictorKind::Linear || predictor == PredictorKind::Ctrv, "predictor", "unknown kind");
+  require(predictor == PredictorKind::Linear || predictor == PredictorKind::Ctrv || predictor == PredictorKind::Cv,
+          "predictor", "unknown kind");
   require(std::isfinite(sight.sensor_height) && sight.sensor_height >= 0.0, "sight.sensor_height",
           "must be finite and >= 0");
   require(std::isfinite(sight.person_height) && sight.person_height >= 0.0, "sight.person_height",
@@ -72,6 +73,8 @@ const char* toString(PredictorKind kind) {
       return "linear";
     case PredictorKind::Ctrv:
       return "ctrv";
+    case PredictorKind::Cv:
+      return "cv";
   }
   return "unknown";
 }
@@ -81,6 +84,8 @@ bool parsePredictorKind(const std::string& text, PredictorKind& out) {
     out = PredictorKind::Linear;
   } else if (text == "ctrv") {
     out = PredictorKind::Ctrv;
+  } else if (text == "cv") {
+    out = PredictorKind::Cv;
   } else {
     return false;
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -64,7 +65,7 @@ double standingHeading(std::span<const HumanSample> history) {
   return 0.0;
 }
 
-std::vector<TimedPose> predictLinear(std::span<const HumanSample> history, int steps,
+std::vector<TimedPose> predictLinear(std::span<const HumanSample> history, int steps, double t_from,
                                      const PredictorConfig& config) {
   const std::span<const HumanSample> samples = history.subspan(windowStart(history, config.window));
   const LinearFit fit = fitLine(samples);
@@ -76,9 +77,107 @@ std::vector<TimedPose> predictLinear(std::span<const HumanSample> history, int s
   std::vector<TimedPose> out;
   out.reserve(static_cast<std::size_t>(steps) + 1);
   for (int k = 0; k <= steps; ++k) {
-    const double dt = k * config.time_step;
-    const Eigen::Vector2d p = fit.position + velocity * dt;
-    out.push_back({t_now + dt, p.x(), p.y(), theta});
+    const double t = t_from + k * config.time_step;
+    const Eigen::Vector2d p = fit.position + velocity * (t - t_now);
+    out.push_back({t, p.x(), p.y(), theta});
+  }
+  return out;
+}
+
+// Standard deviation of the position noise, from the residuals of each sample against the line through its
+// two neighbours (for smooth motion sampled densely these are noise, with variance sigma^2 (1 + w0^2 + w2^2)).
+// The median of their magnitudes makes it robust to a turn or a bad detection; pooled over x and y.
+double estimatePositionNoise(std::span<const HumanSample> s, double floor) {
+  if (s.size() < 3) {
+    return floor;
+  }
+  double scaled[2 * 64];
+  std::size_t n = 0;
+  const std::size_t first = s.size() > 65 ? s.size() - 65 : 0;
+  for (std::size_t i = first + 1; i + 1 < s.size() && n + 2 <= std::size(scaled); ++i) {
+    const double t0 = s[i - 1].t, t1 = s[i].t, t2 = s[i + 1].t;
+    const double w0 = (t2 - t1) / (t2 - t0), w2 = (t1 - t0) / (t2 - t0);
+    const double gain = std::sqrt(1.0 + w0 * w0 + w2 * w2);
+    scaled[n++] = std::abs(s[i].x - (w0 * s[i - 1].x + w2 * s[i + 1].x)) / gain;
+    scaled[n++] = std::abs(s[i].y - (w0 * s[i - 1].y + w2 * s[i + 1].y)) / gain;
+  }
+  if (n == 0) {
+    return floor;
+  }
+  std::nth_element(scaled, scaled + n / 2, scaled + n);
+  return std::max(floor, scaled[n / 2] / 0.6745);  // median of |N(0, s)| is 0.6745 s
+}
+
+struct CvState {
+  Eigen::Vector2d position;  // at the newest sample's time
+  Eigen::Vector2d velocity;  // m/s
+  double velocity_std = 0.0; // m/s, per axis, from the filter's covariance
+  double position_noise = 0.0;
+};
+
+// Constant-velocity Kalman filter over the window, x and y independent (white-noise acceleration of spectral
+// density q, measurement noise r estimated from the samples). It starts at the oldest sample with an
+// uninformative velocity, so the window alone decides; cost O(samples).
+CvState filterCv(std::span<const HumanSample> samples, const PredictorConfig& config) {
+  const double sigma = estimatePositionNoise(samples, config.min_position_noise);
+  const double r = sigma * sigma;
+  const double q = config.acceleration_density;
+  double px[2] = {samples.front().x, samples.front().y};
+  double vx[2] = {0.0, 0.0};
+  // Covariance [[a, b], [b, c]], the same for both axes (same measurements times and noise).
+  double a = r, b = 0.0, c = 4.0;  // velocity prior: 2 m/s standard deviation
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    const double dt = samples[i].t - samples[i - 1].t;
+    // Predict.
+    for (int k = 0; k < 2; ++k) {
+      px[k] += vx[k] * dt;
+    }
+    const double a1 = a + 2.0 * dt * b + dt * dt * c + q * dt * dt * dt / 3.0;
+    const double b1 = b + dt * c + q * dt * dt / 2.0;
+    const double c1 = c + q * dt;
+    // Update with the measured position.
+    const double s = a1 + r;
+    const double k0 = a1 / s, k1 = b1 / s;
+    const double z[2] = {samples[i].x, samples[i].y};
+    for (int k = 0; k < 2; ++k) {
+      const double innovation = z[k] - px[k];
+      px[k] += k0 * innovation;
+      vx[k] += k1 * innovation;
+    }
+    a = (1.0 - k0) * a1;
+    b = (1.0 - k0) * b1;
+    c = c1 - k1 * b1;
+  }
+  return {{px[0], px[1]}, {vx[0], vx[1]}, std::sqrt(std::max(0.0, c)), sigma};
+}
+
+// Whether the samples show a walk rather than a standing person's noise: the window's least-squares velocity is
+// faster than still_speed and than twice its standard error under the estimated position noise.
+bool walking(std::span<const HumanSample> samples, const CvState& cv, const PredictorConfig& config) {
+  const LinearFit fit = fitLine(samples);
+  double mean_t = 0.0;
+  for (const HumanSample& s : samples) mean_t += s.t;
+  mean_t /= static_cast<double>(samples.size());
+  double spread = 0.0;
+  for (const HumanSample& s : samples) spread += (s.t - mean_t) * (s.t - mean_t);
+  const double se = spread > 0.0 ? cv.position_noise / std::sqrt(spread) : 0.0;
+  return fit.velocity.norm() >= std::max(config.still_speed, 2.0 * se);
+}
+
+std::vector<TimedPose> predictCv(std::span<const HumanSample> history, int steps, double t_from,
+                                 const PredictorConfig& config) {
+  const std::span<const HumanSample> samples = history.subspan(windowStart(history, config.window));
+  const CvState cv = filterCv(samples, config);
+  const double t_now = history.back().t;
+  const bool moving = walking(samples, cv, config);
+  const Eigen::Vector2d velocity = moving ? cv.velocity : Eigen::Vector2d::Zero();
+  const double theta = moving ? std::atan2(cv.velocity.y(), cv.velocity.x()) : standingHeading(history);
+  std::vector<TimedPose> out;
+  out.reserve(static_cast<std::size_t>(steps) + 1);
+  for (int k = 0; k <= steps; ++k) {
+    const double t = t_from + k * config.time_step;
+    const Eigen::Vector2d p = cv.position + velocity * (t - t_now);
+    out.push_back({t, p.x(), p.y(), theta});
   }
   return out;
 }
@@ -93,34 +192,49 @@ Eigen::Vector2d arcOffset(double heading_now, double omega, double speed, double
   return {r * (std::sin(h) - std::sin(heading_now)), -r * (std::cos(h) - std::cos(heading_now))};
 }
 
-// Constant turn rate and velocity: chord headings of consecutive samples, placed at the segment mid-times
-// (exact for a uniform circular walk), are fitted by a line whose slope is the turn rate; the speed is the
-// arc length (chord corrected for the turn) over the time; the current position is the least-squares
-// translation of the fitted arc onto the samples.
-std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int steps,
+// Constant turn rate and velocity. Chord headings of the samples, placed at the chords' mid-times (exact for a
+// uniform circular walk), are fitted by a line whose slope is the turn rate; the speed is the arc length
+// (chords corrected for the turn) over the time; the current position is the least-squares translation of the
+// fitted arc onto the samples. Against tracker noise the chords are taken between samples far enough apart that
+// a chord is at least 4 noise standard deviations long, and the turn is kept only where it is significant
+// (more than 2.5 standard errors of the fitted slope); otherwise, and wherever the fit has too little to go on,
+// the Cv prediction answers.
+std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int steps, double t_from,
                                    const PredictorConfig& config) {
   const std::span<const HumanSample> samples = history.subspan(windowStart(history, config.window));
   if (samples.size() < 3) {
-    return predictLinear(history, steps, config);
+    return predictCv(history, steps, t_from, config);
+  }
+  const CvState cv = filterCv(samples, config);
+  if (!walking(samples, cv, config)) {
+    return predictCv(history, steps, t_from, config);
   }
   const double t_now = history.back().t;
-  std::vector<double> seg_t, seg_h;
-  seg_t.reserve(samples.size());
-  seg_h.reserve(samples.size());
-  double unwrapped = 0.0;
-  for (std::size_t i = 1; i < samples.size(); ++i) {
-    const double dx = samples[i].x - samples[i - 1].x;
-    const double dy = samples[i].y - samples[i - 1].y;
-    if (std::hypot(dx, dy) < kMinDisplacement) {
-      continue;
+  const double min_chord = std::max(kMinDisplacement, 4.0 * cv.position_noise);
+  std::vector<std::size_t> knots;  // sample indices, newest last, consecutive ones >= min_chord apart
+  knots.reserve(samples.size());
+  knots.push_back(samples.size() - 1);
+  for (std::size_t i = samples.size() - 1; i-- > 0;) {
+    const HumanSample& last = samples[knots.back()];
+    if (std::hypot(samples[i].x - last.x, samples[i].y - last.y) >= min_chord) {
+      knots.push_back(i);
     }
-    const double h = std::atan2(dy, dx);
+  }
+  std::reverse(knots.begin(), knots.end());
+  if (knots.size() < 4) {
+    return predictCv(history, steps, t_from, config);
+  }
+  std::vector<double> seg_t, seg_h;
+  seg_t.reserve(knots.size());
+  seg_h.reserve(knots.size());
+  double unwrapped = 0.0;
+  for (std::size_t j = 1; j < knots.size(); ++j) {
+    const HumanSample& p0 = samples[knots[j - 1]];
+    const HumanSample& p1 = samples[knots[j]];
+    const double h = std::atan2(p1.y - p0.y, p1.x - p0.x);
     unwrapped = seg_h.empty() ? h : unwrapped + wrapAngle(h - unwrapped);
     seg_h.push_back(unwrapped);
-    seg_t.push_back(0.5 * (samples[i].t + samples[i - 1].t) - t_now);
-  }
-  if (seg_h.size() < 2) {
-    return predictLinear(history, steps, config);
+    seg_t.push_back(0.5 * (p0.t + p1.t) - t_now);
   }
   const auto m = static_cast<Eigen::Index>(seg_h.size());
   Eigen::MatrixXd design(m, 2);
@@ -131,19 +245,27 @@ std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int ste
     rhs(i) = seg_h[static_cast<std::size_t>(i)];
   }
   const Eigen::Vector2d coef = design.colPivHouseholderQr().solve(rhs);
+  // Standard error of the slope from the residuals (m - 2 degrees of freedom; a perfect fit gives 0).
+  const Eigen::VectorXd residual = rhs - design * coef;
+  const double mean_t = design.col(1).mean();
+  const double spread = (design.col(1).array() - mean_t).square().sum();
+  const double slope_se =
+      m > 2 && spread > 0.0 ? std::sqrt(residual.squaredNorm() / static_cast<double>(m - 2) / spread) : 0.0;
   const double heading_now = coef(0);
   const double omega = coef(1);
+  if (!(std::abs(omega) > 2.5 * slope_se) || std::abs(omega) > 2.0) {
+    return predictCv(history, steps, t_from, config);
+  }
 
   double arc = 0.0;
-  for (std::size_t i = 1; i < samples.size(); ++i) {
-    const double chord = std::hypot(samples[i].x - samples[i - 1].x, samples[i].y - samples[i - 1].y);
-    const double half_turn = 0.5 * omega * (samples[i].t - samples[i - 1].t);
+  for (std::size_t j = 1; j < knots.size(); ++j) {
+    const HumanSample& p0 = samples[knots[j - 1]];
+    const HumanSample& p1 = samples[knots[j]];
+    const double chord = std::hypot(p1.x - p0.x, p1.y - p0.y);
+    const double half_turn = 0.5 * omega * (p1.t - p0.t);
     arc += std::abs(half_turn) < 1e-9 ? chord : chord * half_turn / std::sin(half_turn);
   }
-  const double speed = arc / (samples.back().t - samples.front().t);
-  if (speed < config.still_speed) {
-    return predictLinear(history, steps, config);
-  }
+  const double speed = arc / (samples[knots.back()].t - samples[knots.front()].t);
 
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   for (const HumanSample& s : samples) {
@@ -154,9 +276,9 @@ std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int ste
   std::vector<TimedPose> out;
   out.reserve(static_cast<std::size_t>(steps) + 1);
   for (int k = 0; k <= steps; ++k) {
-    const double tau = k * config.time_step;
-    const Eigen::Vector2d p = position + arcOffset(heading_now, omega, speed, tau);
-    out.push_back({t_now + tau, p.x(), p.y(), wrapAngle(heading_now + omega * tau)});
+    const double t = t_from + k * config.time_step;
+    const Eigen::Vector2d p = position + arcOffset(heading_now, omega, speed, t - t_now);
+    out.push_back({t, p.x(), p.y(), wrapAngle(heading_now + omega * (t - t_now))});
   }
   return out;
 }
@@ -164,8 +286,14 @@ std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int ste
 }  // namespace
 
 void PredictorConfig::validate() const {
-  if (kind != PredictorKind::Linear && kind != PredictorKind::Ctrv) {
+  if (kind != PredictorKind::Linear && kind != PredictorKind::Ctrv && kind != PredictorKind::Cv) {
     throw std::invalid_argument("PredictorConfig.kind: unknown kind");
+  }
+  if (!std::isfinite(acceleration_density) || acceleration_density <= 0.0) {
+    throw std::invalid_argument("PredictorConfig.acceleration_density: must be finite and > 0");
+  }
+  if (!std::isfinite(min_position_noise) || min_position_noise <= 0.0) {
+    throw std::invalid_argument("PredictorConfig.min_position_noise: must be finite and > 0");
   }
   if (!std::isfinite(window) || window <= 0.0) {
     throw std::invalid_argument("PredictorConfig.window: must be finite and > 0");
@@ -201,11 +329,29 @@ std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> hist
   if (std::string error = validateHistory(history); !error.empty()) {
     throw std::invalid_argument("history: " + error);
   }
+  return predict(history, steps, history.back().t);
+}
+
+std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> history, int steps,
+                                               double t_from) const {
+  if (std::string error = validateHistory(history); !error.empty()) {
+    throw std::invalid_argument("history: " + error);
+  }
   if (steps < 0) {
     throw std::invalid_argument("steps must be >= 0");
   }
-  return config_.kind == PredictorKind::Ctrv ? predictCtrv(history, steps, config_)
-                                             : predictLinear(history, steps, config_);
+  if (!std::isfinite(t_from) || t_from < history.back().t) {
+    throw std::invalid_argument("t_from must be finite and not before the newest sample");
+  }
+  switch (config_.kind) {
+    case PredictorKind::Ctrv:
+      return predictCtrv(history, steps, t_from, config_);
+    case PredictorKind::Cv:
+      return predictCv(history, steps, t_from, config_);
+    case PredictorKind::Linear:
+      break;
+  }
+  return predictLinear(history, steps, t_from, config_);
 }
 
 }  // namespace followahead

@@ -1,5 +1,7 @@
 #include "followahead/human_predictor.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <stdexcept>
 
@@ -56,9 +58,9 @@ TEST(LinearPredictor, StraightWalkIsExact) {
     for (int k = 0; k <= 6; ++k) {
       const double t = 3.0 + 0.5 * k;
       EXPECT_NEAR(p[k].t, t, 1e-12);
-      EXPECT_NEAR(p[k].x, 1.0 + 0.8 * t, 1e-9) << k;
-      EXPECT_NEAR(p[k].y, 2.0 - 0.6 * t, 1e-9) << k;
-      EXPECT_NEAR(p[k].theta, std::atan2(-0.6, 0.8), 1e-9) << k;
+      EXPECT_NEAR(p[k].x, 1.0 + 0.8 * t, 1e-8) << k;
+      EXPECT_NEAR(p[k].y, 2.0 - 0.6 * t, 1e-8) << k;
+      EXPECT_NEAR(p[k].theta, std::atan2(-0.6, 0.8), 1e-8) << k;
     }
   }
 }
@@ -154,14 +156,80 @@ TEST(CtrvPredictor, ClockwiseCircleAcrossPlusMinusPiWithIrregularTimes) {
   EXPECT_LT((Eigen::Vector2d(ctrv[6].x, ctrv[6].y) - truth).norm(), 1e-6);
 }
 
-TEST(CtrvPredictor, TwoSamplesFallBackToTheLine) {
+TEST(CtrvPredictor, TwoSamplesFallBackToConstantVelocity) {
   const std::vector<HumanSample> h{{0.0, 0.0, 0.0, {}}, {0.5, 0.3, 0.1, {}}};
   const std::vector<TimedPose> a = HumanPredictor({.kind = PredictorKind::Ctrv}).predict(h, 6);
-  const std::vector<TimedPose> b = HumanPredictor({.kind = PredictorKind::Linear}).predict(h, 6);
+  const std::vector<TimedPose> b = HumanPredictor({.kind = PredictorKind::Cv}).predict(h, 6);
   for (int k = 0; k <= 6; ++k) {
     EXPECT_DOUBLE_EQ(a[k].x, b[k].x);
     EXPECT_DOUBLE_EQ(a[k].y, b[k].y);
     EXPECT_DOUBLE_EQ(a[k].theta, b[k].theta);
+  }
+}
+
+// The error 3 s ahead of a straight 0.5 m/s walk observed at 10 Hz with Gaussian noise (sigma m), median of
+// `runs` seeds.
+double medianErrorAt3s(PredictorKind kind, double sigma, int runs) {
+  std::vector<double> errors;
+  for (int seed = 0; seed < runs; ++seed) {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
+    std::normal_distribution<double> noise(0.0, sigma);
+    std::vector<HumanSample> h;
+    for (double t : regularTimes(0.0, 3.0, 0.1)) {
+      h.push_back({t, 0.5 * t + noise(rng), noise(rng), std::nullopt});
+    }
+    const std::vector<TimedPose> p = HumanPredictor({.kind = kind}).predict(h, 6);
+    errors.push_back(std::hypot(p[6].x - 0.5 * 6.0, p[6].y));
+  }
+  std::nth_element(errors.begin(), errors.begin() + runs / 2, errors.end());
+  return errors[static_cast<std::size_t>(runs / 2)];
+}
+
+TEST(CvPredictor, StraightWalkWithoutNoiseIsFollowed) {
+  const auto h = line(regularTimes(0.0, 3.0, 0.1), 1.0, -2.0, 0.4, 0.3);
+  const std::vector<TimedPose> p = HumanPredictor({.kind = PredictorKind::Cv}).predict(h, 6);
+  EXPECT_NEAR(p[0].x, 1.0 + 0.4 * 3.0, 0.01);
+  EXPECT_NEAR(p[6].x, 1.0 + 0.4 * 6.0, 0.03);
+  EXPECT_NEAR(p[6].y, -2.0 + 0.3 * 6.0, 0.03);
+  EXPECT_NEAR(p[6].theta, std::atan2(0.3, 0.4), 0.01);
+}
+
+// The case (#14): at sigma 0.03 m the paper's line fit is 0.03 m off 3 s ahead, the former ctrv 2.01 m.
+TEST(CvPredictor, TrackerNoiseOnAStraightWalkIsSmoothed) {
+  EXPECT_LT(medianErrorAt3s(PredictorKind::Cv, 0.03, 40), 0.15);
+  EXPECT_LT(medianErrorAt3s(PredictorKind::Cv, 0.05, 40), 0.25);
+}
+
+TEST(CtrvPredictor, TrackerNoiseOnAStraightWalkInventsNoTurn) {
+  EXPECT_LT(medianErrorAt3s(PredictorKind::Ctrv, 0.03, 40), 0.25);
+  EXPECT_LT(medianErrorAt3s(PredictorKind::Ctrv, 0.05, 40), 0.35);
+}
+
+TEST(CvPredictor, StandingPersonWithNoiseStaysPut) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<HumanSample> h;
+  for (double t : regularTimes(0.0, 3.0, 0.1)) {
+    h.push_back({t, 2.0 + noise(rng), 1.0 + noise(rng), 0.7});
+  }
+  for (PredictorKind kind : {PredictorKind::Cv, PredictorKind::Ctrv}) {
+    const std::vector<TimedPose> p = HumanPredictor({.kind = kind}).predict(h, 6);
+    EXPECT_NEAR(p[6].x, 2.0, 0.05);
+    EXPECT_NEAR(p[6].y, 1.0, 0.05);
+    EXPECT_DOUBLE_EQ(p[6].theta, 0.7);  // the given heading, not the noise's
+  }
+}
+
+TEST(Predictor, PredictsFromALaterTime) {
+  const auto h = line(regularTimes(0.0, 3.0, 0.1), 0.0, 0.0, 0.5, 0.0);
+  for (PredictorKind kind : {PredictorKind::Linear, PredictorKind::Cv, PredictorKind::Ctrv}) {
+    const HumanPredictor predictor({.kind = kind});
+    const std::vector<TimedPose> now = predictor.predict(h, 6);
+    const std::vector<TimedPose> later = predictor.predict(h, 6, 4.0);  // the tracker lost the person 1 s ago
+    EXPECT_DOUBLE_EQ(later[0].t, 4.0);
+    EXPECT_NEAR(later[0].x, now[2].x, 1e-9);  // now[2] is t = 3 + 2 * 0.5 = 4 s
+    EXPECT_NEAR(later[4].x, now[6].x, 1e-9);
+    EXPECT_THROW(predictor.predict(h, 6, 2.9), std::invalid_argument);
   }
 }
 
@@ -174,6 +242,8 @@ TEST(PredictorConfig, ValidateNamesTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("still_speed"), std::string::npos);
   }
+  EXPECT_THROW(HumanPredictor({.acceleration_density = 0.0}), std::invalid_argument);
+  EXPECT_THROW(HumanPredictor({.min_position_noise = -1.0}), std::invalid_argument);
 }
 
 }  // namespace

@@ -135,8 +135,6 @@ PersonTrajectory trajectoryFromPolyline(const std::vector<Pose2D>& waypoints, co
   return PersonTrajectory(std::move(out));
 }
 
-namespace {
-
 std::map<int, std::vector<TimedPose>> readTracks(const fs::path& csv) {
   std::ifstream in(csv);
   if (!in) throw std::invalid_argument("cannot read track file " + csv.string());
@@ -161,8 +159,6 @@ std::map<int, std::vector<TimedPose>> readTracks(const fs::path& csv) {
   }
   return tracks;
 }
-
-}  // namespace
 
 std::vector<TrackInfo> listTracks(const fs::path& csv) {
   std::vector<TrackInfo> out;
@@ -213,7 +209,7 @@ PersonTrajectory trajectoryFromTrack(const fs::path& csv, int track_id, double f
   return PersonTrajectory(std::move(s));
 }
 
-fs::path defaultDataDir() { return fs::path(FA_SHARED_DATA_DIR); }
+fs::path defaultDataDir() { return fs::path(FA_DATA_DIR); }
 
 // ---------------------------------------------------------------------------------------------------------------
 // Parsing

@@ -19,7 +19,8 @@ struct HumanSample {
 
 enum class PredictorKind {
   Linear,  ///< least-squares line through x(t), y(t) (the paper's predictor)
-  Ctrv,    ///< constant turn rate and velocity fitted to the same window (curved walks)
+  Ctrv,    ///< constant turn rate and velocity on the Cv filter's state; the turn only where it is significant
+  Cv,      ///< constant velocity from a Kalman filter whose measurement noise is estimated from the samples
 };
 
 struct PredictorConfig {
@@ -27,6 +28,13 @@ struct PredictorConfig {
   double window = 3.0;       ///< seconds of history fitted, counted back from the newest sample
   double time_step = 0.5;    ///< seconds between predicted poses
   double still_speed = 0.05; ///< m/s; slower than this the person is standing and keeps its heading
+  /// Cv / Ctrv: spectral density of the person's acceleration in the filter's motion model, m^2/s^3. Larger
+  /// follows changes of speed and direction sooner, smaller smooths tracker noise more. 0.02 is the best of
+  /// 0.003-30 on the ETH/UCY benchmark both as annotated and with 0.05 m of noise (`fa-sim predictors`).
+  double acceleration_density = 0.02;
+  /// Cv / Ctrv: the smallest position noise the filter assumes (metres, standard deviation); the noise is
+  /// otherwise estimated from the samples' second differences.
+  double min_position_noise = 0.01;
   void validate() const;     ///< throws std::invalid_argument
 };
 
@@ -44,6 +52,10 @@ class HumanPredictor {
   /// still_speed the last given heading is kept, or else the direction of the last displacement.
   /// Throws std::invalid_argument when validateHistory() rejects `history` (a caller error).
   std::vector<TimedPose> predict(std::span<const HumanSample> history, int steps) const;
+
+  /// Same, with index 0 at `t_from` (>= the newest sample's time): the person extrapolated to that time. A
+  /// caller whose tracker has lost the person for a moment plans from the time of its robot pose.
+  std::vector<TimedPose> predict(std::span<const HumanSample> history, int steps, double t_from) const;
 
   const PredictorConfig& config() const { return config_; }
 

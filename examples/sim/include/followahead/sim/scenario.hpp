@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -68,6 +69,10 @@ PersonTrajectory trajectoryFromPolyline(const std::vector<Pose2D>& waypoints, co
 PersonTrajectory trajectoryFromTrack(const std::filesystem::path& csv, int track_id, double from, double to,
                                      const Pose2D& place);
 
+/// Every track of an ETH/UCY CSV (`track_id,t,x,y`) by id, samples in file order (theta 0). Throws
+/// std::invalid_argument naming the file and line of a bad row.
+std::map<int, std::vector<TimedPose>> readTracks(const std::filesystem::path& csv);
+
 /// Summary of one track of a CSV, for choosing tracks to replay (fa-sim tracks).
 struct TrackInfo {
   int id = 0;
@@ -116,7 +121,7 @@ struct Scenario {
 };
 
 /// Directory that `@data/...` paths in scenario files resolve against (the shared data set). The default is the
-/// build's FA_SHARED_DATA_DIR.
+/// build's FA_DATA_DIR.
 std::filesystem::path defaultDataDir();
 
 /// Parses a scenario file (YAML or JSON; JSON is read as YAML). Relative paths resolve against the file's folder;
