@@ -461,7 +461,10 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
   out.tree.add(root);
 
   // Only contact makes the root a collision: inside the safety margin, moves that lead out are still planned.
-  if (!world.poseClear(root.robot.x, root.robot.y, config.robot_radius)) {
+  // Decided on the exact distance: the grid's lower bound can be a cell and a half short, and a robot refused
+  // there gets the same answer at every plan.
+  const double root_clearance = world.exactClearance(root.robot.x, root.robot.y, config.robot_radius);
+  if (!(root_clearance > 0.0 && root_clearance >= config.robot_radius)) {
     out.status = PlanStatus::NoGoal;
     out.reason = "robot pose is in collision";
   } else {

@@ -151,6 +151,50 @@ double OccupancyGrid::clearance(double x, double y) const {
   return clearance_.at<float>(c.y(), c.x());
 }
 
+double OccupancyGrid::exactClearance(double x, double y, double limit) const {
+  const double lower = clearance(x, y);
+  const Eigen::Vector2i c = worldToCell(x, y);
+  if (!inside(c.x(), c.y())) {
+    return 0.0;
+  }
+  // The true distance lies in [lower, lower + clearanceError()]; beyond `limit` the caller does not care.
+  const double reach = std::min(limit, lower + clearanceError());
+  if (!(lower < limit) || !std::isfinite(reach)) {
+    return lower;
+  }
+  // Grid-frame coordinates in cells; the blocking frame around the map counts like the map's own blocking cells.
+  const double dx = x - info_.origin.x, dy = y - info_.origin.y;
+  const double u = (cos_origin_ * dx + sin_origin_ * dy) / info_.resolution;
+  const double v = (-sin_origin_ * dx + cos_origin_ * dy) / info_.resolution;
+  const double reach_cells = reach / info_.resolution;
+  const int x0 = static_cast<int>(std::floor(u - reach_cells)) - 1, x1 = static_cast<int>(std::floor(u + reach_cells)) + 1;
+  const int y0 = static_cast<int>(std::floor(v - reach_cells)) - 1, y1 = static_cast<int>(std::floor(v + reach_cells)) + 1;
+  double best = reach_cells * reach_cells;
+  bool found = false;
+  for (int cy = y0; cy <= y1; ++cy) {
+    for (int cx = x0; cx <= x1; ++cx) {
+      bool blocking = !inside(cx, cy);
+      if (!blocking) {
+        const CellState s = cells_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(info_.width) +
+                                   static_cast<std::size_t>(cx)];
+        blocking = s == CellState::Occupied || (s == CellState::Unknown && options_.unknown_is_obstacle);
+      }
+      if (!blocking) {
+        continue;
+      }
+      // Distance from (u, v) to the square [cx, cx + 1] x [cy, cy + 1].
+      const double ex = std::max({cx - u, 0.0, u - (cx + 1)});
+      const double ey = std::max({cy - v, 0.0, v - (cy + 1)});
+      const double d2 = ex * ex + ey * ey;
+      if (d2 < best) {
+        best = d2;
+        found = true;
+      }
+    }
+  }
+  return found ? std::sqrt(best) * info_.resolution : std::max(reach, lower);
+}
+
 double OccupancyGrid::clearanceError() const { return 1.5 * std::sqrt(2.0) * info_.resolution; }
 
 bool OccupancyGrid::lineOfSight(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const {

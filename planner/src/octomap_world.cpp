@@ -129,6 +129,10 @@ bool OctoMapWorld::lineOfSight(const Pose2D& robot, const Pose2D& person, const 
   return std::hypot(hx, hy) <= sight.person_radius;
 }
 
+double OctoMapWorld::exactClearance(double x, double y, double limit) const {
+  return slice_->exactClearance(x, y, limit);
+}
+
 WorldBounds OctoMapWorld::bounds() const { return slice_->bounds(); }
 
 std::size_t OctoMapWorld::memoryBytes() const {

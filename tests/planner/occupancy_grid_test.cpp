@@ -136,6 +136,32 @@ TEST(OccupancyGrid, ClearanceNeverExceedsTheTrueDistanceSoCloseRobotsCollide) {
   EXPECT_GT(close, 1000);  // the property was exercised
 }
 
+TEST(OccupancyGrid, ExactClearanceIsTheTrueDistanceUpToTheLimit) {
+  std::mt19937 rng(7);
+  std::bernoulli_distribution occupied(0.03);
+  std::vector<bool> occ(40 * 30);
+  for (std::size_t i = 0; i < occ.size(); ++i) {
+    occ[i] = occupied(rng);
+  }
+  const auto g = gridWhere(40, 30, 0.05, [&](int cx, int cy) { return occ[static_cast<std::size_t>(cy * 40 + cx)]; });
+  std::uniform_real_distribution<double> ux(-0.1, 2.1), uy(-0.1, 1.6), ul(0.0, 0.5);
+  int exact = 0, above = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const double x = ux(rng), y = uy(rng), limit = ul(rng);
+    const double truth = std::max(0.0, bruteForceDistance(g, x, y));  // outside the map: 0
+    const double got = g.exactClearance(x, y, limit);
+    if (truth < limit) {
+      ASSERT_NEAR(got, truth, 1e-9) << x << ", " << y << " limit " << limit;
+      ++exact;
+    } else {
+      ASSERT_GE(got, limit - 1e-9) << x << ", " << y << " truth " << truth;
+      ++above;
+    }
+  }
+  EXPECT_GT(exact, 2000);
+  EXPECT_GT(above, 2000);
+}
+
 TEST(OccupancyGrid, RobotJustTooCloseToAWallCollides) {
   // Wall along cx = 10 (x in [0.5, 0.55]) of a 0.05 m grid; a robot of radius 0.3 at 0.25 m from its face.
   const auto g = gridWhere(40, 40, 0.05, [](int cx, int) { return cx == 10; });

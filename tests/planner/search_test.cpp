@@ -408,8 +408,12 @@ TEST(Planner, ARobotAtTheEdgeOfItsMarginIsPlannedOutOfIt) {
   ASSERT_EQ(out.status, PlanStatus::Ok) << out.reason;
   EXPECT_GT(map.clearance(out.path[1].x, out.path[1].y), map.clearance(inside.x, inside.y));
   checkTree(out, config, map);
-  const PlanResult touching =
-      planner.plan(walkRequest({inside.x, inside.y + 0.1, -0.3}, -1.5, 0.0, 0.0, 0.3), map, config, {});
+  // "In contact" is decided on the exact distance: the grid's lower bound is up to 1.5 sqrt(2) cells short.
+  Pose2D contact = inside;
+  while (map.exactClearance(contact.x, contact.y, 1.0) >= config.robot_radius) {
+    contact.y += 0.005;
+  }
+  const PlanResult touching = planner.plan(walkRequest(contact, -1.5, 0.0, 0.0, 0.3), map, config, {});
   EXPECT_EQ(touching.status, PlanStatus::NoGoal);
   EXPECT_EQ(touching.reason, "robot pose is in collision");
 }

@@ -51,6 +51,9 @@ class OccupancyGrid final : public World {
   CellState cell(int cx, int cy) const;
 
   double clearance(double x, double y) const override;
+  /// Distance to the nearest blocking cell's square (cells are squares of `resolution`), searched over the
+  /// cells that can be nearer than min(limit, clearance + clearanceError()).
+  double exactClearance(double x, double y, double limit) const override;
   double checkStep() const override { return 0.5 * info_.resolution; }
   /// 1.5 sqrt(2) cells: a point lies within half a diagonal of its cell's centre, and the per-cell bound
   /// subtracts a whole diagonal (see the constructor).

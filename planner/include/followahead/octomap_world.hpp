@@ -28,6 +28,7 @@ class OctoMapWorld final : public World {
   ~OctoMapWorld() override;
 
   double clearance(double x, double y) const override;
+  double exactClearance(double x, double y, double limit) const override;
   double checkStep() const override;
   double clearanceError() const override;
   bool lineOfSight(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const override;

@@ -28,6 +28,15 @@ class World {
   /// outside the map. Free space returns +infinity.
   virtual double clearance(double x, double y) const = 0;
 
+  /// The true distance in metres from (x, y) to the nearest obstacle when it is below `limit`, else any value
+  /// >= `limit` (so a caller asks only as far as it needs); 0 on an obstacle and outside the map. Slower than
+  /// `clearance`: it is for the decisions where the lower bound's error would matter (is the robot touching?).
+  /// The default answers `clearance`, exact for worlds whose clearance is exact.
+  virtual double exactClearance(double x, double y, double limit) const {
+    (void)limit;
+    return clearance(x, y);
+  }
+
   /// Sampling step (metres) that `segmentClear` uses: half a cell, so no wall one cell thick is skipped.
   virtual double checkStep() const = 0;
 
