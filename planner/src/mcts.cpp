@@ -437,10 +437,19 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     if (std::string error = validateHistory(request.history); !error.empty()) {
       return invalid("history: " + error);
     }
+    const double newest = request.history.back().t;
+    if (request.now && !std::isfinite(*request.now)) {
+      return invalid("now is not a finite number");
+    }
+    const double t_from = request.now ? std::max(*request.now, newest) : newest;
+    if (t_from - newest > kMaxHistoryAge) {
+      return invalid("history: the newest sample is " + std::to_string(t_from - newest) +
+                     " s older than now (at most " + std::to_string(kMaxHistoryAge) + " s)");
+    }
     PredictorConfig pc;
     pc.kind = config.predictor;
     pc.time_step = config.time_step;
-    const std::vector<TimedPose> predicted = HumanPredictor(pc).predict(request.history, config.max_depth);
+    const std::vector<TimedPose> predicted = HumanPredictor(pc).predict(request.history, config.max_depth, t_from);
     out.human_prediction.assign(predicted.begin(), predicted.end());
   }
 

@@ -567,6 +567,29 @@ TEST(Planner, GivenPredictionIsUsedAsIs) {
   }
 }
 
+TEST(Planner, PredictsThePersonForwardToNow) {
+  const FreeSpace world;
+  SearchConfig config;
+  config.predictor = PredictorKind::Linear;
+  Planner planner(steeringNet());
+  PlanRequest req = walkRequest({1.0, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.5);  // newest sample at t = 2 s, x = 0
+  const double newest = req.history.back().t;
+  PlanResult at_newest = planner.plan(req, world, config, budget(20));
+  req.now = newest + 1.0;  // the tracker lost the person a second ago
+  PlanResult later = planner.plan(req, world, config, budget(20));
+  ASSERT_EQ(later.status, PlanStatus::Ok);
+  EXPECT_NEAR(later.human_prediction[0].t, newest + 1.0, 1e-9);
+  EXPECT_NEAR(later.human_prediction[0].x, at_newest.human_prediction[2].x, 1e-9);
+  req.now = newest - 0.05;  // a robot pose a little older than the person: the newest sample's time
+  EXPECT_NEAR(planner.plan(req, world, config, budget(20)).human_prediction[0].t, newest, 1e-12);
+  req.now = newest + kMaxHistoryAge + 1.0;
+  const PlanResult stale = planner.plan(req, world, config, budget(20));
+  EXPECT_EQ(stale.status, PlanStatus::InvalidRequest);
+  EXPECT_NE(stale.reason.find("older than now"), std::string::npos);
+  req.now = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(planner.plan(req, world, config, budget(20)).status, PlanStatus::InvalidRequest);
+}
+
 TEST(Planner, NeverAGoalInCollisionOnARealMap) {
   const OccupancyGrid map = io::loadMapServerMap(FA_SOURCE_DIR "/examples/maps/aws_small_house.yaml");
   std::vector<Eigen::Vector2d> free_cells;

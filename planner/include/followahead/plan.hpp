@@ -19,7 +19,14 @@ struct PlanRequest {
   std::vector<HumanSample> history;    ///< time-ascending; at least 2 samples unless `prediction` is given
   std::vector<TimedPose> prediction;   ///< optional: used as is in place of the predictor. prediction[0] is
                                        ///< the person now, prediction[k] at depth k (the last one repeats)
+  /// Time of `robot` on the history's clock. When the person has been out of the tracker's view for a while,
+  /// the newest sample is older than this and the person is predicted forward to it (at most
+  /// kMaxHistoryAge seconds). Unset, or earlier than the newest sample: the newest sample's time.
+  std::optional<double> now;
 };
+
+/// Seconds the newest history sample may lie before PlanRequest::now.
+constexpr double kMaxHistoryAge = 30.0;
 
 /// When to stop searching: whichever comes first. The search is anytime: stopping early answers with the best
 /// goal found so far.
