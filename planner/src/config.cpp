@@ -16,7 +16,8 @@ void require(bool ok, const char* field, const char* what) {
 }  // namespace
 
 void SearchConfig::validate() const {
-  require(method == SearchMethod::MctsDrl || method == SearchMethod::Mcts || method == SearchMethod::Drl,
+  require(method == SearchMethod::MctsDrl || method == SearchMethod::Mcts || method == SearchMethod::Drl ||
+              method == SearchMethod::Lead,
           "method", "unknown method");
   // depth is stored in a uint8_t per node.
   require(max_depth >= 1 && max_depth <= 255, "max_depth", "must be in [1, 255]");
@@ -34,6 +35,14 @@ void SearchConfig::validate() const {
           "rollout_discount", "must be in (0, 1]");
   require(predictor == PredictorKind::Linear || predictor == PredictorKind::Ctrv || predictor == PredictorKind::Cv,
           "predictor", "unknown kind");
+  require(std::isfinite(max_speed) && max_speed > 0.0 && max_speed <= 10.0, "max_speed", "must be in (0, 10]");
+  require(std::isfinite(max_turn_rate) && max_turn_rate > 0.0, "max_turn_rate", "must be finite and > 0");
+  require(std::isfinite(acceleration) && acceleration > 0.0, "acceleration", "must be finite and > 0");
+  require(std::isfinite(lead_distance) && lead_distance >= 0.0 && lead_distance <= 10.0, "lead_distance",
+          "must be in [0, 10]");
+  require(std::isfinite(discount) && discount > 0.0 && discount <= 1.0, "discount", "must be in (0, 1]");
+  require(leaf == LeafValue::Net || leaf == LeafValue::Zero || leaf == LeafValue::Rollout, "leaf", "unknown leaf value");
+  require(std::isfinite(person_clearance) && person_clearance >= 0.0, "person_clearance", "must be finite and >= 0");
   require(std::isfinite(sight.sensor_height) && sight.sensor_height >= 0.0, "sight.sensor_height",
           "must be finite and >= 0");
   require(std::isfinite(sight.person_height) && sight.person_height >= 0.0, "sight.person_height",
@@ -50,6 +59,8 @@ const char* toString(SearchMethod method) {
       return "mcts";
     case SearchMethod::Drl:
       return "drl";
+    case SearchMethod::Lead:
+      return "lead";
   }
   return "unknown";
 }
@@ -61,6 +72,8 @@ bool parseSearchMethod(const std::string& text, SearchMethod& out) {
     out = SearchMethod::Mcts;
   } else if (text == "drl") {
     out = SearchMethod::Drl;
+  } else if (text == "lead") {
+    out = SearchMethod::Lead;
   } else {
     return false;
   }
@@ -86,6 +99,31 @@ bool parsePredictorKind(const std::string& text, PredictorKind& out) {
     out = PredictorKind::Ctrv;
   } else if (text == "cv") {
     out = PredictorKind::Cv;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+const char* toString(LeafValue leaf) {
+  switch (leaf) {
+    case LeafValue::Net:
+      return "net";
+    case LeafValue::Zero:
+      return "zero";
+    case LeafValue::Rollout:
+      return "rollout";
+  }
+  return "unknown";
+}
+
+bool parseLeafValue(const std::string& text, LeafValue& out) {
+  if (text == "net") {
+    out = LeafValue::Net;
+  } else if (text == "zero") {
+    out = LeafValue::Zero;
+  } else if (text == "rollout") {
+    out = LeafValue::Rollout;
   } else {
     return false;
   }

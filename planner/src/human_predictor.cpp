@@ -164,14 +164,35 @@ bool walking(std::span<const HumanSample> samples, const CvState& cv, const Pred
   return fit.velocity.norm() >= std::max(config.still_speed, 2.0 * se);
 }
 
+// Heading of a standing person seen through noisy positions: the newest given theta, else the direction of the
+// newest displacement (from the newest sample back through the whole history) clearly longer than the noise
+// (4 sigma sqrt 2, at least 0.15 m). `known` is false when there is neither: the heading is then a guess.
+double standingHeadingOverNoise(std::span<const HumanSample> history, double sigma, bool& known) {
+  known = true;
+  for (auto it = history.rbegin(); it != history.rend(); ++it) {
+    if (it->theta) return wrapAngle(*it->theta);
+  }
+  const double clear = std::max(0.15, 4.0 * std::sqrt(2.0) * sigma);
+  const HumanSample& last = history.back();
+  for (auto it = history.rbegin() + 1; it != history.rend(); ++it) {
+    const double dx = last.x - it->x, dy = last.y - it->y;
+    if (std::hypot(dx, dy) >= clear) return std::atan2(dy, dx);
+  }
+  known = false;
+  return standingHeading(history);
+}
+
 std::vector<TimedPose> predictCv(std::span<const HumanSample> history, int steps, double t_from,
-                                 const PredictorConfig& config) {
+                                 const PredictorConfig& config, PredictionInfo* info) {
   const std::span<const HumanSample> samples = history.subspan(windowStart(history, config.window));
   const CvState cv = filterCv(samples, config);
   const double t_now = history.back().t;
   const bool moving = walking(samples, cv, config);
   const Eigen::Vector2d velocity = moving ? cv.velocity : Eigen::Vector2d::Zero();
-  const double theta = moving ? std::atan2(cv.velocity.y(), cv.velocity.x()) : standingHeading(history);
+  bool known = true;
+  const double theta = moving ? std::atan2(cv.velocity.y(), cv.velocity.x())
+                              : standingHeadingOverNoise(history, cv.position_noise, known);
+  if (info) *info = {!moving, known};
   std::vector<TimedPose> out;
   out.reserve(static_cast<std::size_t>(steps) + 1);
   for (int k = 0; k <= steps; ++k) {
@@ -200,15 +221,16 @@ Eigen::Vector2d arcOffset(double heading_now, double omega, double speed, double
 // (more than 2.5 standard errors of the fitted slope); otherwise, and wherever the fit has too little to go on,
 // the Cv prediction answers.
 std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int steps, double t_from,
-                                   const PredictorConfig& config) {
+                                   const PredictorConfig& config, PredictionInfo* info) {
   const std::span<const HumanSample> samples = history.subspan(windowStart(history, config.window));
   if (samples.size() < 3) {
-    return predictCv(history, steps, t_from, config);
+    return predictCv(history, steps, t_from, config, info);
   }
   const CvState cv = filterCv(samples, config);
   if (!walking(samples, cv, config)) {
-    return predictCv(history, steps, t_from, config);
+    return predictCv(history, steps, t_from, config, info);
   }
+  if (info) *info = {};
   const double t_now = history.back().t;
   const double min_chord = std::max(kMinDisplacement, 4.0 * cv.position_noise);
   std::vector<std::size_t> knots;  // sample indices, newest last, consecutive ones >= min_chord apart
@@ -222,7 +244,7 @@ std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int ste
   }
   std::reverse(knots.begin(), knots.end());
   if (knots.size() < 4) {
-    return predictCv(history, steps, t_from, config);
+    return predictCv(history, steps, t_from, config, info);
   }
   std::vector<double> seg_t, seg_h;
   seg_t.reserve(knots.size());
@@ -254,7 +276,7 @@ std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int ste
   const double heading_now = coef(0);
   const double omega = coef(1);
   if (!(std::abs(omega) > 2.5 * slope_se) || std::abs(omega) > 2.0) {
-    return predictCv(history, steps, t_from, config);
+    return predictCv(history, steps, t_from, config, info);
   }
 
   double arc = 0.0;
@@ -333,7 +355,7 @@ std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> hist
 }
 
 std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> history, int steps,
-                                               double t_from) const {
+                                               double t_from, PredictionInfo* info) const {
   if (std::string error = validateHistory(history); !error.empty()) {
     throw std::invalid_argument("history: " + error);
   }
@@ -345,13 +367,15 @@ std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> hist
   }
   switch (config_.kind) {
     case PredictorKind::Ctrv:
-      return predictCtrv(history, steps, t_from, config_);
+      return predictCtrv(history, steps, t_from, config_, info);
     case PredictorKind::Cv:
-      return predictCv(history, steps, t_from, config_);
+      return predictCv(history, steps, t_from, config_, info);
     case PredictorKind::Linear:
       break;
   }
-  return predictLinear(history, steps, t_from, config_);
+  std::vector<TimedPose> out = predictLinear(history, steps, t_from, config_);
+  if (info) *info = {out.size() > 1 && out[1].x == out[0].x && out[1].y == out[0].y, true};
+  return out;
 }
 
 }  // namespace followahead

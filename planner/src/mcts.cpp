@@ -7,7 +7,9 @@
 #include <string>
 #include <utility>
 
+#include "followahead/map_prediction.hpp"
 #include "followahead/reward.hpp"
+#include "lead.hpp"
 
 namespace followahead {
 
@@ -32,6 +34,13 @@ constexpr int kMaxExpansions = 100000;
 bool finitePose(const Pose2D& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta); }
 
 Pose2D toPose(const TimedPose& p) { return {p.x, p.y, wrapAngle(p.theta)}; }
+
+// Poses of the person's prediction the method reads: the tree's depths, and for Lead 3 s more (its formation
+// "ahead along the path" and its leaf rollouts look beyond the horizon).
+int predictionSteps(const SearchConfig& config) {
+  if (config.method != SearchMethod::Lead) return config.max_depth;
+  return config.max_depth + static_cast<int>(std::ceil(3.0 / config.time_step - 1e-9));
+}
 
 // Nodes of the complete tree of `depth` levels below the root with `branching` children each, saturated at
 // `cap`.
@@ -376,6 +385,9 @@ class Search {
 }  // namespace
 
 Planner::Planner(std::shared_ptr<const QNet> qnet) : qnet_(std::move(qnet)) {}
+Planner::~Planner() = default;
+Planner::Planner(Planner&&) noexcept = default;
+Planner& Planner::operator=(Planner&&) noexcept = default;
 
 PlanResult Planner::plan(const PlanRequest& request, const World& world, const SearchConfig& config,
                          const StopCondition& stop) {
@@ -406,7 +418,8 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     return out.status;
   };
 
-  const bool needs_net = config.method != SearchMethod::Mcts;
+  const bool needs_net = config.method == SearchMethod::MctsDrl || config.method == SearchMethod::Drl ||
+                         (config.method == SearchMethod::Lead && config.leaf == LeafValue::Net);
   if (needs_net && !qnet_) {
     return invalid(std::string("method ") + toString(config.method) + " needs a Q-network and none is loaded");
   }
@@ -428,10 +441,11 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
         return invalid("prediction[" + std::to_string(i) + "] has a non-finite number");
       }
     }
-    // The poses used per depth: the given ones, the last repeated up to max_depth.
-    for (int k = 0; k <= config.max_depth; ++k) {
+    // The poses used per depth: the given ones, the last repeated up to max_depth (Lead looks further).
+    person_.clear();
+    for (int k = 0; k <= predictionSteps(config); ++k) {
       const TimedPose& p = request.prediction[std::min(static_cast<std::size_t>(k), request.prediction.size() - 1)];
-      out.human_prediction.push_back({p.t, p.x, p.y, wrapAngle(p.theta)});
+      person_.push_back({p.t, p.x, p.y, wrapAngle(p.theta)});
     }
   } else {
     if (std::string error = validateHistory(request.history); !error.empty()) {
@@ -449,9 +463,24 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     PredictorConfig pc;
     pc.kind = config.predictor;
     pc.time_step = config.time_step;
-    const std::vector<TimedPose> predicted = HumanPredictor(pc).predict(request.history, config.max_depth, t_from);
-    out.human_prediction.assign(predicted.begin(), predicted.end());
+    PredictionInfo info;
+    person_ = HumanPredictor(pc).predict(request.history, predictionSteps(config), t_from, &info);
+    // A standing person whose heading is only noise: Lead does not chase the guess, it takes the robot's own
+    // side as the person's front (so where it stands counts as ahead).
+    if (config.method == SearchMethod::Lead && info.standing && !info.heading_known) {
+      const double bearing = std::atan2(request.robot.y - person_[0].y, request.robot.x - person_[0].x);
+      for (TimedPose& p : person_) p.theta = bearing;
+    }
   }
+  if (config.method == SearchMethod::Lead) {
+    if (config.map_aware_prediction) {
+      predictAlongFreeSpace(world, config.person_clearance, person_, person_field_, hypotheses_);
+    } else {
+      hypotheses_.assign(1, Hypothesis{person_, 1.0});
+    }
+    person_ = hypotheses_.front().poses;
+  }
+  out.human_prediction.assign(person_.begin(), person_.begin() + config.max_depth + 1);
 
   const std::size_t actions = config.action_turns.size();
   const std::size_t expansions =
@@ -476,6 +505,9 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
   if (!(root_clearance > 0.0 && root_clearance >= config.robot_radius)) {
     out.status = PlanStatus::NoGoal;
     out.reason = "robot pose is in collision";
+  } else if (config.method == SearchMethod::Lead) {
+    if (!lead_) lead_ = std::make_unique<detail::LeadScratch>();
+    detail::planLead(world, config, hypotheses_, needs_net ? qnet_.get() : nullptr, ws_, *lead_, out);
   } else {
     Search search(world, config, needs_net ? qnet_.get() : nullptr, ws_, frontier_, frontier_key_, scratch_,
                   stop.max_expansions, out);

@@ -14,6 +14,17 @@ enum class SearchMethod {
   MctsDrl,  ///< the paper's method: tree search, children valued by the Q-net
   Mcts,     ///< the same search, children valued by a seeded random rollout
   Drl,      ///< no search: the greedy Q policy for `max_depth` steps (colliding actions masked)
+  /// Ours: a search over navigation goals, each valued by the robot's predicted drive to it (the shortest path
+  /// at `max_speed`, as a navigation stack drives it) against the person's map-aware prediction, eq. 1 at every
+  /// step (-1 out of sight) plus a leaf value beyond the horizon. See planner/README.md.
+  Lead,
+};
+
+/// What `Lead` adds beyond its horizon (the ablation of the report).
+enum class LeafValue {
+  Net,      ///< max over actions of the Q-net at the last predicted state
+  Zero,     ///< nothing: the horizon's rewards alone
+  Rollout,  ///< the discounted eq.-1 rewards of seeded random walks (the paper's action set) from that state
 };
 
 /// All per-query settings of one plan, with the paper's values as defaults. Plain data; validate() throws
@@ -34,16 +45,36 @@ struct SearchConfig {
   PredictorKind predictor = PredictorKind::Linear;
   SightConfig sight;
 
+  // Lead only.
+  double max_speed = 0.65;         ///< m/s, the robot's top speed (its navigation stack's limit)
+  double max_turn_rate = 1.8;      ///< rad/s when it turns on the spot
+  double acceleration = 1.0;       ///< m/s^2 of its speed-up and braking
+  double lead_distance = 1.5;      ///< m in front of the person: the middle of eq. 1's [1, 2] m band
+  double discount = 0.95;          ///< per time_step, of the horizon's rewards and the leaf value
+  LeafValue leaf = LeafValue::Net;
+  bool map_aware_prediction = true;  ///< the person walks along free space (turns with corridors, round obstacles)
+  double person_clearance = 0.3;     ///< m the map-aware prediction keeps the person from obstacles
+
   void validate() const;
 
   /// The paper's settings (the defaults), named for tests and docs.
   static SearchConfig paper() { return {}; }
+  /// The service's default: Lead with the Cv predictor, map-aware.
+  static SearchConfig lead() {
+    SearchConfig c;
+    c.method = SearchMethod::Lead;
+    c.predictor = PredictorKind::Cv;
+    return c;
+  }
 };
 
 const char* toString(SearchMethod method);
-/// Parses "mcts_drl" | "mcts" | "drl"; returns false on anything else.
+/// Parses "mcts_drl" | "mcts" | "drl" | "lead"; returns false on anything else.
 bool parseSearchMethod(const std::string& text, SearchMethod& out);
 const char* toString(PredictorKind kind);
+const char* toString(LeafValue leaf);
+/// Parses "net" | "zero" | "rollout".
+bool parseLeafValue(const std::string& text, LeafValue& out);
 bool parsePredictorKind(const std::string& text, PredictorKind& out);
 
 }  // namespace followahead

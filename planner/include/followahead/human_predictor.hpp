@@ -42,6 +42,15 @@ struct PredictorConfig {
 /// (fewer than 2 samples, non-finite numbers, time not strictly increasing). Thread-safe.
 std::string validateHistory(std::span<const HumanSample> history);
 
+/// What a prediction knows beyond its poses.
+struct PredictionInfo {
+  bool standing = false;      ///< the person stands (the predicted poses do not move)
+  /// The predicted heading rests on something: the person walks, or a given theta, or (standing) a clear
+  /// displacement in the history. False for a standing person seen only through noisy positions: the heading
+  /// is then a guess, and a planner should not chase it.
+  bool heading_known = true;
+};
+
 /// Predicts the person's future poses from its recent history. Stateless and thread-safe.
 class HumanPredictor {
  public:
@@ -55,7 +64,8 @@ class HumanPredictor {
 
   /// Same, with index 0 at `t_from` (>= the newest sample's time): the person extrapolated to that time. A
   /// caller whose tracker has lost the person for a moment plans from the time of its robot pose.
-  std::vector<TimedPose> predict(std::span<const HumanSample> history, int steps, double t_from) const;
+  std::vector<TimedPose> predict(std::span<const HumanSample> history, int steps, double t_from,
+                                 PredictionInfo* info = nullptr) const;
 
   const PredictorConfig& config() const { return config_; }
 

@@ -5,11 +5,16 @@
 #include <vector>
 
 #include "followahead/config.hpp"
+#include "followahead/map_prediction.hpp"
 #include "followahead/plan.hpp"
 #include "followahead/qnet.hpp"
 #include "followahead/world.hpp"
 
 namespace followahead {
+
+namespace detail {
+struct LeadScratch;
+}
 
 /// The follow-ahead planner (Alg. 1 of the paper and its baselines). A Planner holds scratch buffers, so one
 /// instance serves one thread at a time; many Planners may share one QNet and one World.
@@ -17,6 +22,9 @@ class Planner {
  public:
   /// `qnet` may be null; then only SearchMethod::Mcts can plan (the others answer InvalidRequest).
   explicit Planner(std::shared_ptr<const QNet> qnet);
+  ~Planner();
+  Planner(Planner&&) noexcept;
+  Planner& operator=(Planner&&) noexcept;
 
   /// Plans into `out`, reusing its storage. Returns out.status. Throws std::invalid_argument only when
   /// `config` fails validate() (a configuration error); bad request data gives PlanStatus::InvalidRequest.
@@ -31,6 +39,10 @@ class Planner {
  private:
   std::shared_ptr<const QNet> qnet_;
   QNet::Workspace ws_;
+  std::vector<TimedPose> person_;  ///< the person's prediction, longer than the tree for Lead
+  std::vector<Hypothesis> hypotheses_;  ///< Lead: the ways the person may go
+  LocalField person_field_;             ///< Lead: their scratch space
+  std::unique_ptr<detail::LeadScratch> lead_;  ///< Lead's buffers, made on its first plan
   std::vector<std::int32_t> frontier_;
   std::vector<float> frontier_key_;
   std::vector<std::int32_t> scratch_;

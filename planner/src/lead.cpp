@@ -1,0 +1,414 @@
+#include "lead.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include "followahead/reward.hpp"
+
+namespace followahead::detail {
+namespace {
+
+constexpr double kNetGamma = 0.99;   // the discount the bundled Q-nets are trained with (fa-train's default)
+constexpr double kOccluded = -1.0;   // the reward of a step without sight of the person (the paper's value)
+constexpr int kRolloutWalks = 4;
+constexpr int kRolloutSteps = 6;
+constexpr double kSubstep = 0.05;    // s, the drive model's integration step
+constexpr double kFar = 30.0;        // m: the cost-to-go of a robot no path joins to the person
+
+constexpr std::size_t kMaxCandidates = 127;  // a node's action index is an int8_t
+
+Pose2D toPose(const TimedPose& p) { return {p.x, p.y, p.theta}; }
+
+class Lead {
+ public:
+  Lead(const World& world, const SearchConfig& config, const std::vector<Hypothesis>& person, const QNet* qnet,
+       QNet::Workspace& ws, LeadScratch& scratch, PlanResult& out)
+      : world_(world), c_(config), person_(person), qnet_(qnet), ws_(ws), s_(scratch), out_(out),
+        tree_(out.tree), depth_(config.max_depth), radius_(config.robot_radius + config.safety_margin),
+        rng_(config.seed) {}
+
+  void run() {
+    robot_ = tree_[0].robot;
+    bounded_ = std::isfinite(world_.bounds().max_x);
+    makeCandidates();
+    const std::size_t n = s_.goals.size(), K = static_cast<std::size_t>(depth_);
+    s_.valid.assign(n, 0);
+    s_.poses.resize(n * K);
+    s_.rewards.resize(n * K);
+    s_.values.resize(n * K);
+    s_.seen.resize(n * K);
+    double best = -std::numeric_limits<double>::infinity();
+    std::size_t best_index = 0, valid_count = 0;
+    bool best_seen = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!pathTo(s_.goals[i])) {
+        ++out_.stats.collisions;
+        continue;
+      }
+      s_.valid[i] = 1;
+      ++valid_count;
+      ++out_.stats.expansions;
+      drive(s_.goals[i].theta);
+      // Every way the person may go, weighted; the tree shows the likeliest (hypothesis 0).
+      double value = 0.0;
+      bool ever_seen = false;
+      for (std::size_t h = 0; h < person_.size(); ++h) {
+        const double w = person_[h].weight;
+        double discount = 1.0, sum = 0.0;
+        for (std::size_t k = 1; k <= K; ++k) {
+          discount *= c_.discount;
+          const Pose2D person = humanAt(static_cast<int>(k), h);
+          const Pose2D& r = s_.robot_at[k];
+          const bool seen = world_.lineOfSight(r, person, c_.sight);
+          const double reward = seen ? followAheadReward(r, person) : kOccluded;
+          sum += discount * reward;
+          if (k == K) sum += discount * tail(r, person, h);
+          const std::size_t j = i * K + (k - 1);
+          if (h == 0) {
+            s_.poses[j] = r;
+            s_.rewards[j] = 0.0;
+            s_.values[j] = 0.0;
+            s_.seen[j] = seen;
+            ever_seen |= seen;
+            out_.stats.occlusions += !seen;
+          }
+          s_.rewards[j] += w * reward;
+          s_.values[j] += w * sum;
+        }
+        value += w * sum;
+      }
+      // Ties go to the earlier candidate (waiting first, then the nearest times): the calmer answer.
+      if (value > best + 1e-9) {
+        best = value;
+        best_index = i;
+        best_seen = ever_seen;
+      }
+    }
+    if (std::getenv("FA_LEAD_DEBUG")) {
+      std::fprintf(stderr, "plan t=%.2f robot (%.2f,%.2f,%.2f)", person_[0].poses[0].t, robot_.x, robot_.y, robot_.theta);
+      for (const Hypothesis& hy : person_) {
+        std::fprintf(stderr, "\n  person w=%.2f:", hy.weight);
+        for (std::size_t k = 0; k < hy.poses.size(); k += 2) std::fprintf(stderr, " (%.2f,%.2f,%.2f)", hy.poses[k].x, hy.poses[k].y, hy.poses[k].theta);
+      }
+      std::vector<std::size_t> order;
+      for (std::size_t i = 0; i < n; ++i) if (s_.valid[i]) order.push_back(i);
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s_.values[a * K + K - 1] > s_.values[b * K + K - 1]; });
+      for (std::size_t j = 0; j < std::min<std::size_t>(6, order.size()); ++j) {
+        const std::size_t i = order[j];
+        std::fprintf(stderr, "\n  cand %zu goal (%.2f,%.2f) value %.3f rewards", i, s_.goals[i].x, s_.goals[i].y, s_.values[i * K + K - 1]);
+        for (std::size_t k = 0; k < K; ++k) std::fprintf(stderr, " %.2f", s_.rewards[i * K + k]);
+      }
+      std::fprintf(stderr, "\n");
+    }
+    writeTree(valid_count);
+    finish(best_index, best, best_seen);
+  }
+
+  // The tree level by level, so that siblings are contiguous: the root's children are every candidate's first
+  // step (a candidate without a path is a Collision child at its goal), and each step's one child is the same
+  // candidate's next step.
+  void writeTree(std::size_t valid_count) {
+    const std::size_t n = s_.goals.size(), K = static_cast<std::size_t>(depth_);
+    tree_.reserve(1 + n + (K - 1) * valid_count);
+    Node& root = tree_[0];
+    root.first_child = 1;
+    root.child_count = static_cast<std::uint8_t>(n);
+    root.expanded = true;
+    root.visits = static_cast<std::uint32_t>(valid_count + 1);
+    root_value_sum_ = 0.0;
+    level_start_.assign(K + 1, 0);
+    rank_.assign(n, 0);
+    std::size_t rank = 0;
+    for (std::size_t i = 0; i < n; ++i) rank_[i] = s_.valid[i] ? rank++ : 0;
+    for (std::size_t k = 1; k <= K; ++k) {
+      level_start_[k] = tree_.size();
+      const std::size_t next_start = tree_.size() + (k == 1 ? n : valid_count);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (k > 1 && !s_.valid[i]) continue;
+        Node node;
+        node.depth = static_cast<std::uint8_t>(k);
+        node.action = static_cast<std::int8_t>(i);
+        node.human = humanAt(static_cast<int>(k));
+        node.parent = k == 1 ? 0 : static_cast<std::int32_t>(level_start_[k - 1] + (k == 2 ? i : rank_[i]));
+        if (!s_.valid[i]) {
+          node.robot = s_.goals[i];
+          node.status = NodeStatus::Collision;
+        } else {
+          const std::size_t j = i * K + (k - 1);
+          node.robot = s_.poses[j];
+          node.status = s_.seen[j] ? NodeStatus::Ok : NodeStatus::Occluded;
+          node.own_value = s_.rewards[j];
+          node.value = s_.values[j];
+          node.visits = 1;
+          if (k < K) {
+            node.expanded = true;
+            node.first_child = static_cast<std::int32_t>(next_start + rank_[i]);
+            node.child_count = 1;
+          }
+          if (k == 1) root_value_sum_ += s_.values[i * K + K - 1];
+        }
+        tree_.add(node);
+      }
+    }
+    tree_[0].value = root_value_sum_;
+  }
+
+ private:
+  Pose2D humanAt(int k, std::size_t h = 0) const {
+    const std::vector<TimedPose>& p = person_[h].poses;
+    return toPose(p[std::min(static_cast<std::size_t>(k), p.size() - 1)]);
+  }
+
+  // The goals worth trying: where the robot is (wait), the formation in front of the person's predicted poses
+  // (nearer and farther, left and right), the formation further along the person's predicted path, and a ring
+  // round the person a second ahead (for sight lines when the formation is blocked).
+  void makeCandidates() {
+    s_.goals.clear();
+    const Pose2D now = humanAt(0);
+    s_.goals.push_back({robot_.x, robot_.y, now.theta});
+    const double lead = c_.lead_distance;
+    for (std::size_t h = 0; h < person_.size(); ++h) {
+      // The likeliest way gets the full set; the others the formation itself, every other depth.
+      const bool main = h == 0;
+      for (int k = main ? 1 : 2; k <= depth_; k += main ? 1 : 2) {
+        const Pose2D p = humanAt(k, h);
+        const double cx = std::cos(p.theta), cy = std::sin(p.theta);
+        for (double d : {lead, lead - 0.5, lead + 0.5}) {
+          for (double l : {0.0, -0.3, 0.3, -0.6, 0.6}) {
+            if (!main && (d != lead || std::abs(l) > 0.35)) continue;
+            add({p.x + d * cx - l * cy, p.y + d * cy + l * cx, p.theta});
+          }
+        }
+      }
+      // Ahead along the predicted path: where the person will be lead / speed seconds after each depth.
+      const Pose2D p0 = humanAt(0, h), p1 = humanAt(1, h);
+      const double speed = std::hypot(p1.x - p0.x, p1.y - p0.y) / c_.time_step;
+      if (speed > 0.2) {
+        const int ahead = static_cast<int>(std::lround(lead / speed / c_.time_step));
+        for (int k = main ? 1 : 2; k <= depth_; k += main ? 1 : 2) {
+          const Pose2D f = humanAt(k + ahead, h);
+          const double cx = std::cos(f.theta), cy = std::sin(f.theta);
+          for (double l : {0.0, -0.3, 0.3}) add({f.x - l * cy, f.y + l * cx, f.theta});
+        }
+      }
+    }
+    const Pose2D q = humanAt(std::min(depth_, static_cast<int>(std::lround(1.0 / c_.time_step))));
+    for (int i = 0; i < 12; ++i) {
+      const double a = q.theta + i * std::numbers::pi / 6.0;
+      add({q.x + lead * std::cos(a), q.y + lead * std::sin(a), q.theta});
+    }
+  }
+
+  // Keeps a goal the robot can stand on with its margin (exact distance, only where the lower bound is short).
+  void add(const Pose2D& goal) {
+    if (!(std::isfinite(goal.x) && std::isfinite(goal.y)) || s_.goals.size() >= kMaxCandidates) return;
+    for (const Pose2D& g : s_.goals) {
+      if (std::abs(g.x - goal.x) < 0.1 && std::abs(g.y - goal.y) < 0.1) return;  // one is enough
+    }
+    if (bounded_) {
+      const double lower = world_.clearance(goal.x, goal.y);
+      if (lower < radius_ && world_.exactClearance(goal.x, goal.y, radius_) < radius_) return;
+    }
+    s_.goals.push_back(goal);
+  }
+
+  // The path the navigation stack would drive to `goal` into s_.path: the straight line where it keeps the
+  // margin, else the local field's shortest path. False when there is none.
+  bool pathTo(const Pose2D& goal) {
+    s_.path.clear();
+    const Eigen::Vector2d a(robot_.x, robot_.y), b(goal.x, goal.y);
+    if ((b - a).norm() < 1e-6 || world_.segmentClear(a, b, radius_)) {
+      s_.path.push_back(a);
+      s_.path.push_back(b);
+      return true;
+    }
+    if (!bounded_) return false;
+    if (!field_ready_) {
+      computeField();
+      field_ready_ = true;
+    }
+    s_.field.path(goal.x, goal.y, s_.path);
+    return s_.path.size() >= 2;
+  }
+
+  // The window both fields cover: the robot and the person's whole prediction, with room round them.
+  WorldBounds window() const {
+    WorldBounds w{robot_.x, robot_.y, robot_.x, robot_.y};
+    for (const Hypothesis& h : person_) {
+      for (const TimedPose& p : h.poses) {
+        w.min_x = std::min(w.min_x, p.x), w.max_x = std::max(w.max_x, p.x);
+        w.min_y = std::min(w.min_y, p.y), w.max_y = std::max(w.max_y, p.y);
+      }
+    }
+    const double pad = c_.lead_distance + 1.5;
+    w.min_x -= pad, w.min_y -= pad, w.max_x += pad, w.max_y += pad;
+    return w;
+  }
+
+  LocalField::Config fieldConfig() const {
+    LocalField::Config fc;
+    fc.body_radius = c_.robot_radius;
+    fc.margin = c_.safety_margin;
+    return fc;
+  }
+
+  void computeField() { s_.field.compute(world_, {robot_.x, robot_.y}, window(), fieldConfig()); }
+
+  // The robot's poses at each depth while its navigation stack drives s_.path: it turns on the spot while the
+  // path leads more than 45 deg off its heading, then drives at up to max_speed, accelerating and braking at
+  // `acceleration` so as to stop at the goal, and there turns to the goal's heading.
+  void drive(double goal_theta) {
+    const std::vector<Eigen::Vector2d>& path = s_.path;
+    std::vector<Pose2D>& at = s_.robot_at;
+    at.assign(static_cast<std::size_t>(depth_) + 1, robot_);
+    double total = 0.0;
+    for (std::size_t i = 1; i < path.size(); ++i) total += (path[i] - path[i - 1]).norm();
+    // Heading of the path's first 0.3 m.
+    const auto pointAt = [&](double s, double& heading) {
+      double acc = 0.0;
+      for (std::size_t i = 1; i < path.size(); ++i) {
+        const double seg = (path[i] - path[i - 1]).norm();
+        if (seg > 1e-9) heading = std::atan2(path[i].y() - path[i - 1].y(), path[i].x() - path[i - 1].x());
+        if (acc + seg >= s || i + 1 == path.size()) {
+          const double f = seg > 1e-9 ? std::clamp((s - acc) / seg, 0.0, 1.0) : 1.0;
+          return Eigen::Vector2d(path[i - 1] + f * (path[i] - path[i - 1]));
+        }
+        acc += seg;
+      }
+      return path.back();
+    };
+    double theta = robot_.theta;
+    double start_heading = theta;
+    if (total > 0.05) pointAt(std::min(total, 0.3), start_heading);
+    const double off = std::abs(wrapAngle(start_heading - robot_.theta));
+    double turn_left = total > 0.05 ? std::max(0.0, off - std::numbers::pi / 4) : 0.0;
+    double v = off > std::numbers::pi / 4 ? 0.0 : c_.max_speed * std::cos(off);
+    double s = 0.0, t = 0.0;
+    for (int k = 1; k <= depth_; ++k) {
+      const double until = k * c_.time_step;
+      while (t < until - 1e-9) {
+        const double h = std::min(kSubstep, until - t);
+        t += h;
+        if (turn_left > 0.0) {
+          turn_left -= c_.max_turn_rate * h;
+          continue;
+        }
+        if (s < total) {
+          const double brake = std::sqrt(2.0 * c_.acceleration * std::max(0.0, total - s));
+          v = std::min({c_.max_speed, v + c_.acceleration * h, brake});
+          s = std::min(total, s + v * h);
+        }
+      }
+      double heading = start_heading;
+      const Eigen::Vector2d p = total > 0.05 ? pointAt(s, heading) : path.back();
+      if (s >= total - 1e-6) {
+        // Arrived (or never left): turning to the goal's heading at max_turn_rate since arriving.
+        const double e = wrapAngle(goal_theta - theta);
+        theta = wrapAngle(theta + std::clamp(e, -c_.max_turn_rate * c_.time_step, c_.max_turn_rate * c_.time_step));
+      } else {
+        theta = turn_left > 0.0 ? robot_.theta : heading;
+      }
+      at[static_cast<std::size_t>(k)] = {p.x(), p.y(), theta};
+    }
+  }
+
+  // Beyond the horizon: the robot still has to close the distance to the person round the obstacles (the
+  // cost-to-go: the shortest path to the person at the horizon, less the lead and half a metre, at max_speed,
+  // every step of it worth kOccluded), then the leaf value. In the units of the horizon's discounted rewards.
+  double tail(const Pose2D& robot, const Pose2D& person, std::size_t h) {
+    double distance = std::hypot(person.x - robot.x, person.y - robot.y);
+    if (bounded_ && !world_.segmentClear({robot.x, robot.y}, {person.x, person.y}, c_.robot_radius)) {
+      if (!to_person_ready_[h]) {
+        s_.to_person[h].compute(world_, {person.x, person.y}, window(), fieldConfig());
+        to_person_ready_[h] = true;
+      }
+      distance = std::min(s_.to_person[h].length(robot.x, robot.y), kFar);
+    }
+    const double steps = std::max(0.0, distance - c_.lead_distance - 0.5) / (c_.max_speed * c_.time_step);
+    const double g = c_.discount, gn = std::pow(g, steps);
+    const double closing = g < 1.0 ? kOccluded * g * (1.0 - gn) / (1.0 - g) : kOccluded * steps;
+    return closing + gn * leaf(robot, person);
+  }
+
+  // What the search adds beyond its horizon, in the units of its own discounted rewards.
+  double leaf(const Pose2D& robot, const Pose2D& person) {
+    switch (c_.leaf) {
+      case LeafValue::Zero:
+        return 0.0;
+      case LeafValue::Net: {
+        if (qnet_ == nullptr) return 0.0;
+        float q[128];
+        qnet_->evaluateOne(robot, person, q, ws_);
+        const double v = *std::max_element(q, q + qnet_->actionCount());
+        // The net's value is a 0.99-discounted sum: (1 - 0.99) v is the reward it expects per step, continued
+        // at this search's discount.
+        return (1.0 - kNetGamma) * v * c_.discount / (1.0 - c_.discount);
+      }
+      case LeafValue::Rollout: {
+        double sum = 0.0;
+        const std::size_t actions = c_.action_turns.size();
+        for (int w = 0; w < kRolloutWalks; ++w) {
+          Pose2D r = robot;
+          double disc = 1.0;
+          for (int j = 1; j <= kRolloutSteps; ++j) {
+            disc *= c_.discount;
+            const Pose2D next = applyStep(r, c_.action_turns[rng_() % actions], c_.step_length);
+            if (!world_.moveClear({r.x, r.y}, {next.x, next.y}, radius_, c_.robot_radius)) {
+              sum -= disc;
+              break;
+            }
+            r = next;
+            sum += disc * followAheadReward(r, humanAt(depth_ + j));
+          }
+        }
+        return sum / kRolloutWalks;
+      }
+    }
+    return 0.0;
+  }
+
+  void finish(std::size_t index, double value, bool seen) {
+    const std::size_t K = static_cast<std::size_t>(depth_);
+    out_.status = PlanStatus::Ok;
+    out_.reason = seen ? std::string() : std::string("person out of sight on every candidate");
+    out_.goal = s_.goals[index];
+    out_.goal_node = static_cast<std::int32_t>(K == 1 ? level_start_[1] + index : level_start_[K] + rank_[index]);
+    out_.value = value;
+    out_.path.clear();
+    out_.path.push_back(robot_);
+    for (std::size_t k = 1; k <= K; ++k) out_.path.push_back(s_.poses[index * K + (k - 1)]);
+  }
+
+  const World& world_;
+  const SearchConfig& c_;
+  const std::vector<Hypothesis>& person_;
+  const QNet* qnet_;
+  QNet::Workspace& ws_;
+  LeadScratch& s_;
+  PlanResult& out_;
+  SearchTree& tree_;
+  int depth_;
+  double radius_;
+  std::mt19937_64 rng_;
+  Pose2D robot_;
+  bool bounded_ = false;
+  bool field_ready_ = false;
+  bool to_person_ready_[3] = {false, false, false};
+  double root_value_sum_ = 0.0;
+  std::vector<std::size_t> level_start_;
+  std::vector<std::size_t> rank_;
+};
+
+}  // namespace
+
+void planLead(const World& world, const SearchConfig& config, const std::vector<Hypothesis>& person,
+              const QNet* qnet, QNet::Workspace& ws, LeadScratch& scratch, PlanResult& out) {
+  Lead(world, config, person, qnet, ws, scratch, out).run();
+}
+
+}  // namespace followahead::detail
