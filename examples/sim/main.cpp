@@ -1,12 +1,15 @@
 // fa-sim: the closed-loop follow-ahead simulator (see examples/sim/README.md).
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "followahead/io/map_io.hpp"
 #include "followahead/io/weights_io.hpp"
+#include "followahead/sim/closed_loop.hpp"
 #include "followahead/sim/figure.hpp"
 #include "followahead/sim/predictor_bench.hpp"
 #include "followahead/sim/report.hpp"
@@ -99,6 +102,8 @@ int main(int argc, char** argv) {
   show->add_option("png", show_png, "output PNG")->required();
   double show_ppm = 20.0;
   show->add_option("--ppm", show_ppm, "pixels per metre")->capture_default_str();
+  std::vector<double> show_area;
+  show->add_option("--area", show_area, "min_x min_y max_x max_y (m): draw only this part")->expected(4);
 
   auto* tracks = app.add_subcommand("tracks", "list the tracks of an ETH/UCY CSV (to pick one to replay)");
   std::string track_csv;
@@ -116,6 +121,19 @@ int main(int argc, char** argv) {
   predictors->add_option("--noise", bench_noise, "m of Gaussian noise on the observed positions; one table each")
       ->capture_default_str();
   predictors->add_option("--predictor", bench_predictors, "predictors to score")->capture_default_str();
+
+  auto* closed = app.add_subcommand("closed-loop", "run the closed-loop suite (real maps, real tracks) and print its tables");
+  std::string closed_suite = (source_dir / "examples/scenarios/real/suite.yaml").string();
+  std::vector<std::string> closed_methods;
+  std::vector<std::string> closed_only;
+  int closed_seeds = -1, closed_jobs = 2;
+  std::string closed_csv;
+  closed->add_option("suite", closed_suite, "suite file")->capture_default_str();
+  closed->add_option("--methods", closed_methods, "methods to run in place of the suite's (the baseline is kept)");
+  closed->add_option("--only", closed_only, "run only these scenario files (names as in the suite)");
+  closed->add_option("--seeds", closed_seeds, "seeds in place of the suite's");
+  closed->add_option("--jobs", closed_jobs, "runs at a time")->capture_default_str();
+  closed->add_option("--csv", closed_csv, "write one row per run");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -138,7 +156,10 @@ int main(int argc, char** argv) {
       return bad ? 2 : 0;
     }
     if (*show) {
-      writePng(drawMap(io::loadMapServerMap(show_map), show_ppm), show_png);
+      const OccupancyGrid grid = io::loadMapServerMap(show_map);
+      WorldBounds area = grid.bounds();
+      if (show_area.size() == 4) area = WorldBounds{show_area[0], show_area[1], show_area[2], show_area[3]};
+      writePng(drawMap(grid, show_ppm, &area), show_png);
       return 0;
     }
     if (*predictors) {
@@ -155,6 +176,36 @@ int main(int argc, char** argv) {
       for (const TrackInfo& t : listTracks(track_csv))
         if (t.duration >= min_duration && t.mean_speed <= max_speed)
           std::printf("%6d %9.1f %9.1f %9.2f %9.2f\n", t.id, t.duration, t.length, t.mean_speed, t.max_speed);
+      return 0;
+    }
+    if (*closed) {
+      ClosedLoopSpec spec = readClosedLoopSpec(closed_suite);
+      if (!closed_methods.empty()) {
+        std::vector<std::string> m{spec.baseline};
+        for (const std::string& x : closed_methods)
+          if (x != spec.baseline) m.push_back(x);
+        spec.methods = m;
+        if (std::find(m.begin(), m.end(), spec.default_method) == m.end()) spec.default_method = m.back();
+      }
+      if (closed_seeds > 0) spec.seeds = closed_seeds;
+      if (!closed_only.empty()) {
+        for (ClosedLoopFamily& f : spec.families) {
+          std::vector<std::string> keep;
+          for (const std::string& s : f.scenarios)
+            if (std::find(closed_only.begin(), closed_only.end(), s) != closed_only.end()) keep.push_back(s);
+          f.scenarios = keep;
+        }
+        std::erase_if(spec.families, [](const ClosedLoopFamily& f) { return f.scenarios.empty(); });
+      }
+      auto qnet = loadQNet(weights, false);
+      const ClosedLoopResult result = runClosedLoop(spec, makeFactory(server, qnet), closed_jobs);
+      int failed = 0;
+      std::cout << closedLoopMarkdown(spec, result, failed) << "\n(" << result.seconds << " s, " << failed
+                << " check(s) failed)\n";
+      if (!closed_csv.empty()) {
+        std::ofstream out(closed_csv);
+        out << closedLoopCsv(result);
+      }
       return 0;
     }
     if (*report) {

@@ -158,9 +158,8 @@ cv::Mat drawRun(const RunResult& run, const World& world, const FigureOptions& o
   return canvas;
 }
 
-cv::Mat drawMap(const OccupancyGrid& grid, double pixels_per_metre) {
-  const GridInfo& info = grid.info();
-  const WorldBounds b = grid.bounds();
+cv::Mat drawMap(const OccupancyGrid& grid, double pixels_per_metre, const WorldBounds* area) {
+  const WorldBounds b = area ? *area : grid.bounds();
   const double scale = pixels_per_metre;
   const int w = static_cast<int>(std::ceil((b.max_x - b.min_x) * scale));
   const int h = static_cast<int>(std::ceil((b.max_y - b.min_y) * scale));
@@ -175,16 +174,19 @@ cv::Mat drawMap(const OccupancyGrid& grid, double pixels_per_metre) {
       else if (s == CellState::Unknown) row[u] = cv::Vec3b(190, 190, 190);
     }
   }
-  (void)info;
+  // Labels every 5 m, or every metre when zoomed in far enough to read them.
+  const double label_every = scale >= 30.0 ? 1.0 : 5.0;
   for (double x = std::ceil(b.min_x); x <= b.max_x; x += 1.0) {
     const bool major = std::fmod(std::abs(x), 5.0) < 1e-9;
     cv::line(img, fr.px(x, b.min_y), fr.px(x, b.max_y), major ? cv::Scalar(255, 120, 120) : cv::Scalar(255, 210, 210), 1);
-    if (major) cv::putText(img, fmt("%.0f", x), fr.px(x, b.min_y) + cv::Point(2, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(200, 0, 0), 1);
+    if (std::fmod(std::abs(x), label_every) < 1e-9)
+      cv::putText(img, fmt("%.0f", x), fr.px(x, b.min_y) + cv::Point(2, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(200, 0, 0), 1);
   }
   for (double y = std::ceil(b.min_y); y <= b.max_y; y += 1.0) {
     const bool major = std::fmod(std::abs(y), 5.0) < 1e-9;
     cv::line(img, fr.px(b.min_x, y), fr.px(b.max_x, y), major ? cv::Scalar(255, 120, 120) : cv::Scalar(255, 210, 210), 1);
-    if (major) cv::putText(img, fmt("%.0f", y), fr.px(b.min_x, y) + cv::Point(2, -3), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(200, 0, 0), 1);
+    if (std::fmod(std::abs(y), label_every) < 1e-9)
+      cv::putText(img, fmt("%.0f", y), fr.px(b.min_x, y) + cv::Point(2, -3), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(200, 0, 0), 1);
   }
   return img;
 }

@@ -11,6 +11,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "followahead/io/map_io.hpp"
+#include "followahead/occupancy_grid.hpp"
+#include "followahead/sim/nav_stack.hpp"
 
 namespace followahead::sim {
 
@@ -131,6 +133,71 @@ PersonTrajectory trajectoryFromPolyline(const std::vector<Pose2D>& waypoints, co
       out.push_back({t + f * len / v, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), th});
     }
     t += len / v;
+  }
+  return PersonTrajectory(std::move(out));
+}
+
+PersonTrajectory trajectoryFromRoute(const World& world, const std::vector<RouteWaypoint>& route, double speed,
+                                     double clearance, double sample_dt) {
+  if (route.size() < 2) throw std::invalid_argument("a route needs at least two waypoints");
+  if (!(speed > 0)) throw std::invalid_argument("the route's speed must be > 0");
+  NavStackConfig cfg;
+  cfg.inflation = 0.0;
+  cfg.cost_range = 0.8;
+  cfg.cost_weight = 4.0;
+  cfg.goal_search = 0.6;
+  const NavCostmap costmap(world, clearance, cfg);
+  // The straightened path keeps a margin more than the walk's clearance, so that rounding a corner on the way
+  // (the walker cuts it by up to about a tenth of its lookahead) keeps the clearance.
+  constexpr double kTurnRate = 1.5, kLookahead = 0.35, kArrive = 0.08, kShortcutMargin = 0.15;
+  std::vector<TimedPose> out;
+  double t = 0.0;
+  Eigen::Vector2d p(route[0].x, route[0].y);
+  double heading = 0.0;
+  for (std::size_t leg = 0; leg + 1 < route.size(); ++leg) {
+    const Eigen::Vector2d a(route[leg].x, route[leg].y), b(route[leg + 1].x, route[leg + 1].y);
+    std::vector<Eigen::Vector2d> raw = costmap.plan(a, b);
+    if (raw.size() < 2)
+      throw std::invalid_argument("no walkable path (" + std::to_string(clearance) + " m from obstacles) from waypoint " +
+                                  std::to_string(leg) + " to " + std::to_string(leg + 1));
+    // Straighten: from each kept point, jump to the farthest later point the straight line reaches clear.
+    std::vector<Eigen::Vector2d> line{raw.front()};
+    for (std::size_t i = 0; i + 1 < raw.size();) {
+      std::size_t j = raw.size() - 1;
+      while (j > i + 1 && !world.segmentClear(raw[i], raw[j], clearance + kShortcutMargin)) --j;
+      line.push_back(raw[j]);
+      i = j;
+    }
+    if (leg == 0) {
+      heading = std::atan2(line[1].y() - line[0].y(), line[1].x() - line[0].x());
+      out.push_back({0.0, p.x(), p.y(), heading});
+    }
+    if (route[leg].wait > 0) {
+      for (double w = sample_dt; w <= route[leg].wait + 1e-9; w += sample_dt) out.push_back({t += sample_dt, p.x(), p.y(), heading});
+    }
+    // Walk the polyline: steer at the point kLookahead ahead along it, turning at most kTurnRate.
+    std::size_t seg = 0;
+    for (int guard = 0; (p - line.back()).norm() > kArrive; ++guard) {
+      if (guard > 200000) throw std::invalid_argument("the route walker did not arrive (leg " + std::to_string(leg) + ")");
+      while (seg + 2 < line.size() && (p - line[seg + 1]).norm() < kLookahead) ++seg;
+      Eigen::Vector2d target = line[seg + 1];
+      // The lookahead point on the next segment once the current corner is within reach.
+      const double to_corner = (line[seg + 1] - p).norm();
+      if (to_corner < kLookahead && seg + 2 < line.size()) {
+        const Eigen::Vector2d dir = (line[seg + 2] - line[seg + 1]).normalized();
+        target = line[seg + 1] + dir * std::min(kLookahead - to_corner, (line[seg + 2] - line[seg + 1]).norm());
+      }
+      const double want = std::atan2(target.y() - p.y(), target.x() - p.x());
+      const double err = wrapAngle(want - heading);
+      heading = wrapAngle(heading + std::clamp(err, -kTurnRate * sample_dt, kTurnRate * sample_dt));
+      const double v = speed * std::max(0.45, std::cos(err));
+      const double step = std::min(v * sample_dt, (line.back() - p).norm());
+      p += step * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+      out.push_back({t += sample_dt, p.x(), p.y(), heading});
+    }
+  }
+  if (route.back().wait > 0) {
+    for (double w = sample_dt; w <= route.back().wait + 1e-9; w += sample_dt) out.push_back({t += sample_dt, p.x(), p.y(), heading});
   }
   return PersonTrajectory(std::move(out));
 }
@@ -436,6 +503,36 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
       }
       p.finish();
       sc.person = trajectoryFromPolyline(pts, speeds);
+    } else if (p.has("route")) {
+      YAML::Node rt = p.get("route");
+      if (!rt.IsSequence() || rt.size() < 2) p.fail("route", "needs at least two [x, y] (or [x, y, wait_s]) points");
+      std::vector<RouteWaypoint> via;
+      for (std::size_t i = 0; i < rt.size(); ++i) {
+        const std::string field = "route[" + std::to_string(i) + "]";
+        if (!rt[i].IsSequence() || (rt[i].size() != 2 && rt[i].size() != 3)) p.fail(field, "must be [x, y] or [x, y, wait_s]");
+        RouteWaypoint w;
+        try {
+          w.x = rt[i][0].as<double>();
+          w.y = rt[i][1].as<double>();
+          if (rt[i].size() == 3) w.wait = rt[i][2].as<double>();
+        } catch (const YAML::Exception&) {
+          p.fail(field, "must be numbers");
+        }
+        if (!(w.wait >= 0)) p.fail(field, "wait must be >= 0");
+        via.push_back(w);
+      }
+      const double speed = p.positive("speed", 0.5);
+      const double clearance = p.positive("clearance", 0.4);
+      p.finish();
+      if (sc.map.file.empty()) p.fail("route", "needs a map (route planning walks the map's free space)");
+      try {
+        const OccupancyGrid grid = io::loadMapServerMap(sc.map.file);
+        sc.person = trajectoryFromRoute(grid, via, speed, clearance);
+      } catch (const std::invalid_argument& e) {
+        p.fail("route", e.what());
+      } catch (const std::exception& e) {
+        top.fail("map", std::string("cannot load: ") + e.what());
+      }
     } else if (p.has("track")) {
       const fs::path csv = resolvePath(p.text("track"), base, data_dir);
       if (!fs::is_regular_file(csv)) p.fail("track", "track file '" + csv.string() + "' not found");
@@ -453,7 +550,7 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
         p.fail("id", e.what());
       }
     } else {
-      p.fail("", "must be a list of segments, or a mapping with waypoints or track");
+      p.fail("", "must be a list of segments, or a mapping with waypoints, route or track");
     }
   } else {
     person.fail("path", "must be a list of segments, or a mapping with waypoints or track");
@@ -466,6 +563,13 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
   Fields robot(top.get("robot"), "robot", fname);
   sc.robot.radius = robot.positive("radius", 0.3);
   sc.robot.plan_margin = robot.nonNegative("plan_margin", 0.1);
+  if (robot.has("drive")) {
+    const std::string d = robot.text("drive");
+    if (d == "nav_stack") sc.robot.drive = DriveMode::NavStack;
+    else if (d == "direct") sc.robot.drive = DriveMode::Direct;
+    else if (d == "path") sc.robot.drive = DriveMode::Path;
+    else robot.fail("drive", "must be nav_stack, direct or path (got '" + d + "')");
+  }
   const bool abs = robot.has("start"), rel = robot.has("start_relative");
   if (abs == rel) robot.fail("start", "give exactly one of start {x, y, theta_deg} or start_relative {ahead, left, theta_deg}");
   if (abs) {
@@ -482,12 +586,24 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
   robot.finish();
 
   if (top.has("observation")) {
-    Fields ob(top.get("observation"), "observation", fname);
-    sc.observation.window = ob.positive("window", 3.0);
-    sc.observation.rate = ob.positive("rate", 10.0);
-    sc.observation.noise_std = ob.nonNegative("noise_std", 0.0);
-    sc.observation.heading = ob.flag("heading", true);
-    ob.finish();
+    const YAML::Node node = top.get("observation");
+    if (node.IsScalar()) {
+      if (node.Scalar() != "ideal") top.fail("observation", "must be 'ideal' or a mapping of tracker settings");
+      sc.observation = ObservationSpec::ideal();
+    } else {
+      Fields ob(node, "observation", fname);
+      const ObservationSpec d;
+      sc.observation.window = ob.positive("window", d.window);
+      sc.observation.rate = ob.positive("rate", d.rate);
+      sc.observation.noise_std = ob.nonNegative("noise_std", d.noise_std);
+      sc.observation.drop_rate = ob.nonNegative("drop_rate", d.drop_rate);
+      if (sc.observation.drop_rate >= 1.0) ob.fail("drop_rate", "must be below 1");
+      sc.observation.range = ob.positive("range", d.range);
+      sc.observation.needs_sight = ob.flag("needs_sight", d.needs_sight);
+      sc.observation.heading = ob.flag("heading", d.heading);
+      sc.observation.heading_noise_std = ob.nonNegative("heading_noise_std", d.heading_noise_std);
+      ob.finish();
+    }
   }
   sc.duration = top.positive("duration", sc.person.duration() + 2.0);
   if (top.has("figure")) {

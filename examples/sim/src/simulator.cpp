@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <deque>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <random>
+#include <string>
 
 #include "followahead/reward.hpp"
 
@@ -13,35 +16,61 @@ namespace followahead::sim {
 
 namespace {
 
-struct MethodRow {
-  const char* name;
-  SearchMethod search;
-  PredictorKind predictor;
-  bool stand;
-  bool random;
-  bool oracle;
-  bool blind;
-};
-
 // The paper's three first; every variant after them has its own name. The paper's DRL baseline was trained in
 // free space and knows no obstacles (Sections III and IV-A), so `drl` plans without the map; `drl_masked` is
 // the service's greedy policy with the map (colliding moves masked, visible ones preferred).
-constexpr MethodRow kMethods[] = {
-    {"drl", SearchMethod::Drl, PredictorKind::Linear, false, false, false, true},
-    {"mcts", SearchMethod::Mcts, PredictorKind::Linear, false, true, false, false},
-    {"mcts_drl", SearchMethod::MctsDrl, PredictorKind::Linear, false, false, false, false},
-    {"drl_masked", SearchMethod::Drl, PredictorKind::Linear, false, false, false, false},
-    {"mcts_drl_ctrv", SearchMethod::MctsDrl, PredictorKind::Ctrv, false, false, false, false},
-    {"mcts_drl_oracle", SearchMethod::MctsDrl, PredictorKind::Linear, false, false, true, false},
-    {"stand", SearchMethod::MctsDrl, PredictorKind::Linear, true, false, false, false},
-};
+MethodSpec row(const char* name, SearchMethod search, PredictorKind predictor) {
+  MethodSpec m;
+  m.name = name;
+  m.search = search;
+  m.predictor = predictor;
+  m.random = search == SearchMethod::Mcts;
+  return m;
+}
+
+std::vector<MethodSpec> methodTable() {
+  std::vector<MethodSpec> t;
+  MethodSpec drl = row("drl", SearchMethod::Drl, PredictorKind::Linear);
+  drl.blind = true;
+  t.push_back(drl);
+  t.push_back(row("mcts", SearchMethod::Mcts, PredictorKind::Linear));
+  t.push_back(row("mcts_drl", SearchMethod::MctsDrl, PredictorKind::Linear));
+  MethodSpec ahead = row("ahead", SearchMethod::MctsDrl, PredictorKind::Linear);
+  ahead.ahead = true;
+  t.push_back(ahead);
+  // Lead (ours) and its ablations: the leaf value, the predictor, the map-aware prediction.
+  t.push_back(row("lead", SearchMethod::Lead, PredictorKind::Cv));
+  MethodSpec zero = row("lead_zero", SearchMethod::Lead, PredictorKind::Cv);
+  zero.leaf = LeafValue::Zero;
+  t.push_back(zero);
+  MethodSpec rollout = row("lead_rollout", SearchMethod::Lead, PredictorKind::Cv);
+  rollout.leaf = LeafValue::Rollout;
+  rollout.random = true;
+  t.push_back(rollout);
+  t.push_back(row("lead_linear", SearchMethod::Lead, PredictorKind::Linear));
+  MethodSpec nomap = row("lead_no_map_prediction", SearchMethod::Lead, PredictorKind::Cv);
+  nomap.map_aware = false;
+  t.push_back(nomap);
+  MethodSpec lead_oracle = row("lead_oracle", SearchMethod::Lead, PredictorKind::Cv);
+  lead_oracle.oracle = true;
+  t.push_back(lead_oracle);
+  t.push_back(row("drl_masked", SearchMethod::Drl, PredictorKind::Linear));
+  t.push_back(row("mcts_drl_ctrv", SearchMethod::MctsDrl, PredictorKind::Ctrv));
+  MethodSpec oracle = row("mcts_drl_oracle", SearchMethod::MctsDrl, PredictorKind::Linear);
+  oracle.oracle = true;
+  t.push_back(oracle);
+  MethodSpec stand = row("stand", SearchMethod::MctsDrl, PredictorKind::Linear);
+  stand.stand = true;
+  t.push_back(stand);
+  return t;
+}
 
 }  // namespace
 
 bool findMethod(const std::string& name, MethodSpec& out) {
-  for (const MethodRow& m : kMethods) {
+  for (const MethodSpec& m : methodTable()) {
     if (name == m.name) {
-      out = MethodSpec{m.name, m.search, m.predictor, m.stand, m.random, m.oracle, m.blind};
+      out = m;
       return true;
     }
   }
@@ -50,7 +79,7 @@ bool findMethod(const std::string& name, MethodSpec& out) {
 
 std::vector<std::string> methodNames() {
   std::vector<std::string> out;
-  for (const MethodRow& m : kMethods) out.emplace_back(m.name);
+  for (const MethodSpec& m : methodTable()) out.push_back(m.name);
   return out;
 }
 
@@ -113,6 +142,7 @@ RunMetrics computeMetrics(const std::vector<StepRecord>& steps, int collisions, 
   meanStd(a, m.alpha_mean, m.alpha_std);
   meanStd(as, m.alpha_signed_mean, m.alpha_signed_std);
   if (m.steps > 0) {
+    m.reward_mean = m.reward_sum / m.steps;
     m.share_in_band = static_cast<double>(band) / m.steps;
     m.share_occluded = static_cast<double>(occ) / m.steps;
   }
@@ -128,6 +158,7 @@ RunMetrics computeMetrics(const std::vector<StepRecord>& steps, int collisions, 
   return m;
 }
 
+
 namespace {
 
 Pose2D toPose(const TimedPose& p) { return Pose2D{p.x, p.y, p.theta}; }
@@ -141,116 +172,300 @@ void score(StepRecord& s, const World& world) {
   s.occluded = !world.lineOfSight(s.robot, s.person, SightConfig{});
 }
 
+// The person tracker of ObservationSpec. Every report draws the same random numbers whether or not it is
+// delivered, so that one seed gives every method the same noise.
+class Tracker {
+ public:
+  Tracker(const ObservationSpec& spec, std::uint64_t seed) : spec_(spec), rng_(seed * 0x9E3779B97F4A7C15ull + 17) {}
+
+  void observe(double t, const Pose2D& robot, const PersonTrajectory& person, const World& world) {
+    const double u = uniform_(rng_), nx = normal_(rng_), ny = normal_(rng_), nt = normal_(rng_);
+    const TimedPose p = person.poseAt(t);
+    if (u < spec_.drop_rate) return;
+    if (std::hypot(p.x - robot.x, p.y - robot.y) > spec_.range) return;
+    if (spec_.needs_sight && !world.lineOfSight(robot, toPose(p), SightConfig{})) return;
+    HumanSample h;
+    h.t = t;
+    h.x = p.x + spec_.noise_std * nx;
+    h.y = p.y + spec_.noise_std * ny;
+    if (spec_.heading) h.theta = wrapAngle(p.theta + spec_.heading_noise_std * nt);
+    reports_.push_back(h);
+    while (!reports_.empty() && reports_.front().t < t - spec_.window - 1e-9) reports_.pop_front();
+  }
+
+  /// Reports within the window before `now`, oldest first.
+  void history(double now, std::vector<HumanSample>& out) const {
+    out.clear();
+    for (const HumanSample& h : reports_)
+      if (h.t >= now - spec_.window - 1e-9 && h.t <= now + 1e-9) out.push_back(h);
+  }
+  /// Time of the newest report, -infinity before the first.
+  double lastSeen() const { return reports_.empty() ? -std::numeric_limits<double>::infinity() : reports_.back().t; }
+
+ private:
+  ObservationSpec spec_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  std::deque<HumanSample> reports_;
+};
+
+// The `ahead` baseline: kAheadDistance in front of the newest report along the last second's displacement.
+class AheadBaseline {
+ public:
+  explicit AheadBaseline(double initial_heading) : heading_(initial_heading) {}
+  Pose2D goal(const std::vector<HumanSample>& history) {
+    const HumanSample& last = history.back();
+    const HumanSample* before = &history.front();
+    for (const HumanSample& h : history)
+      if (h.t <= last.t - 1.0 + 1e-9) before = &h;
+    const double dx = last.x - before->x, dy = last.y - before->y;
+    if (std::hypot(dx, dy) >= 0.15) heading_ = std::atan2(dy, dx);
+    return {last.x + kAheadDistance * std::cos(heading_), last.y + kAheadDistance * std::sin(heading_), heading_};
+  }
+
+ private:
+  double heading_;
+};
+
+// Lost events, smoothness and the no-goal reasons of a finished run.
+void runMetrics(RunResult& run, const Scenario& sc, double top_speed, double tick) {
+  RunMetrics& m = run.metrics;
+  // Lost: farther than 4 m, or out of sight for more than 2 s.
+  double last_seen = 0.0;
+  bool lost = false;
+  for (std::size_t k = 1; k < run.steps.size(); ++k) {
+    const StepRecord& s = run.steps[k];
+    if (!s.occluded) last_seen = s.t;
+    const bool now_lost = s.distance > 4.0 || s.t - last_seen > 2.0 + 1e-9;
+    if (now_lost && !lost) {
+      ++m.lost;
+      // The person's mean speed over the 5 s before (0.1 s samples of the true path).
+      double length = 0.0;
+      const double from = std::max(0.0, s.t - 5.0);
+      TimedPose prev = sc.person.poseAt(from);
+      for (double t = from + 0.1; t <= s.t + 1e-9; t += 0.1) {
+        const TimedPose p = sc.person.poseAt(t);
+        length += std::hypot(p.x - prev.x, p.y - prev.y);
+        prev = p;
+      }
+      if (s.t - from < 1e-9 || length / (s.t - from) <= top_speed) ++m.lost_keepable;
+    }
+    lost = now_lost;
+  }
+  // Reversals of the direction of travel between consecutive 0.5 s displacements.
+  for (std::size_t k = 2; k < run.steps.size(); ++k) {
+    const Pose2D& a = run.steps[k - 2].robot;
+    const Pose2D& b = run.steps[k - 1].robot;
+    const Pose2D& c = run.steps[k].robot;
+    const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
+    if (std::hypot(ux, uy) >= 0.05 && std::hypot(vx, vy) >= 0.05 && ux * vx + uy * vy < 0.0) ++m.reversals;
+  }
+  // Loops: the unwrapped heading turned a net full turn within 10 s.
+  const std::size_t window = static_cast<std::size_t>(std::lround(10.0 / tick));
+  std::vector<double> unwrapped;
+  unwrapped.reserve(run.robot_trace.size());
+  for (const TimedPose& p : run.robot_trace)
+    unwrapped.push_back(unwrapped.empty() ? p.theta : unwrapped.back() + wrapAngle(p.theta - unwrapped.back()));
+  bool looping = false;
+  for (std::size_t i = window; i < unwrapped.size(); ++i) {
+    const bool now = std::abs(unwrapped[i] - unwrapped[i - window]) >= 2.0 * std::numbers::pi;
+    if (now && !looping) ++m.loops;
+    looping = now;
+  }
+  // Jerk of the forward speed.
+  double ss = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 2; i < run.speed_trace.size(); ++i) {
+    const double j = (run.speed_trace[i] - 2.0 * run.speed_trace[i - 1] + run.speed_trace[i - 2]) / (tick * tick);
+    ss += j * j;
+    ++n;
+  }
+  m.jerk_rms = n ? std::sqrt(ss / static_cast<double>(n)) : 0.0;
+  m.no_goal = 0;
+  m.holds = 0;
+  m.hold_reasons.clear();
+  for (std::size_t k = 0; k + 1 < run.steps.size(); ++k) {
+    const std::string& why = run.steps[k].hold;
+    if (why.empty()) continue;
+    ++m.holds;
+    ++m.hold_reasons[why];
+    m.no_goal += why.rfind("no goal", 0) == 0;
+  }
+}
+
 }  // namespace
 
 RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend, const MethodSpec& method,
                    const SimOptions& opt) {
   opt.limits.validate();
-  if (!method.stand && backend == nullptr) throw std::invalid_argument("simulate: method needs a plan backend");
+  const bool planner = !method.stand && !method.ahead;
+  if (planner && backend == nullptr) throw std::invalid_argument("simulate: method needs a plan backend");
+  const DriveMode drive = sc.robot.drive;
   RunResult run;
   run.scenario = sc.name;
   run.method = method.name;
   run.seed = opt.seed;
-  run.backend = method.stand ? "none" : backend->describe();
+  run.backend = planner ? backend->describe() : "none";
 
-  std::mt19937_64 noise_rng(opt.seed * 0x9E3779B97F4A7C15ull + 17);
-  std::normal_distribution<double> noise(0.0, 1.0);
+  std::shared_ptr<const NavCostmap> costmap = opt.costmap;
+  if (drive == DriveMode::NavStack && !method.stand) {
+    if (!costmap || std::abs(costmap->robotRadius() - sc.robot.radius) > 1e-12)
+      costmap = std::make_shared<NavCostmap>(world, sc.robot.radius, opt.nav);
+  }
+  std::unique_ptr<NavStack> nav = costmap && !method.stand ? std::make_unique<NavStack>(costmap) : nullptr;
+
   const int n = static_cast<int>(std::floor(sc.duration / sc.dt + 1e-9));
   const int ticks = std::max(1, static_cast<int>(std::round(sc.dt * opt.limits.rate)));
   const double h = sc.dt / ticks;
-  const int history_n = static_cast<int>(std::floor(sc.observation.window * sc.observation.rate + 1e-9));
+  const double top_speed = drive == DriveMode::NavStack ? opt.nav.max_speed : opt.limits.v_max;
 
   SearchConfig config = SearchConfig::paper();
   config.method = method.search;
   config.predictor = method.predictor;
+  config.leaf = method.leaf;
+  config.map_aware_prediction = method.map_aware;
+  config.max_speed = drive == DriveMode::NavStack ? opt.nav.max_speed : opt.limits.v_max;
   config.robot_radius = sc.robot.radius;  // the contact check below uses the radius alone
   config.safety_margin = sc.robot.plan_margin;
   const double plan_radius = config.robot_radius + config.safety_margin;
 
   Pose2D robot = sc.robot.start;
+  UnicycleCommand cmd;  // the NavStack drive's current command (acceleration limits)
   std::vector<Pose2D> path;
   double path_step = config.time_step;  // seconds between consecutive poses of `path`
   PlanRequest request;
   PlanResult result;
-  int collisions = 0;
+  int collisions = 0, contact_ticks = 0;
   double collision_time = 0.0;
   bool touching = false;
+
+  // The tracker has been watching since a window before the start, the robot at its start pose.
+  Tracker tracker(sc.observation, opt.seed);
+  const double rate = sc.observation.rate;
+  long report = static_cast<long>(std::ceil(-sc.observation.window * rate - 1e-9));
+  for (; report <= 0; ++report) tracker.observe(static_cast<double>(report) / rate, robot, sc.person, world);
+  const TimedPose p0 = sc.person.poseAt(0.0);
+  AheadBaseline ahead(std::atan2(robot.y - p0.y, robot.x - p0.x));
+  bool handed_over = false, holding = true;
+  Pose2D last_handed;
 
   run.steps.resize(static_cast<std::size_t>(n) + 1);
   run.steps[0].t = 0.0;
   run.steps[0].robot = robot;
-  run.steps[0].person = toPose(sc.person.poseAt(0.0));
+  run.steps[0].person = toPose(p0);
   score(run.steps[0], world);
   run.robot_trace.push_back({0.0, robot.x, robot.y, robot.theta});
+  run.speed_trace.push_back(0.0);
 
   for (int k = 0; k < n; ++k) {
     const double t = k * sc.dt;
     StepRecord& step = run.steps[static_cast<std::size_t>(k)];
+    auto hold = [&](std::string reason) {
+      step.hold = std::move(reason);
+      if (nav) nav->cancel();
+      holding = true;
+      path.clear();
+    };
     if (!method.stand) {
       request.robot = robot;
-      request.history.clear();
+      request.now = t;
       request.prediction.clear();
-      for (int j = history_n; j >= 0; --j) {
-        const double ts = t - j / sc.observation.rate;
-        const TimedPose p = sc.person.poseAt(ts);
-        HumanSample hs;
-        hs.t = ts;
-        hs.x = p.x + sc.observation.noise_std * noise(noise_rng);
-        hs.y = p.y + sc.observation.noise_std * noise(noise_rng);
-        if (sc.observation.heading) hs.theta = wrapAngle(p.theta + sc.observation.noise_std * noise(noise_rng));
-        request.history.push_back(hs);
-      }
-      if (method.oracle) {
-        for (int j = 0; j <= config.max_depth; ++j)
-          request.prediction.push_back(sc.person.poseAt(t + j * config.time_step));
-      }
-      config.seed = opt.seed * 1000003ull + static_cast<std::uint64_t>(k);
-      const auto t0 = std::chrono::steady_clock::now();
-      backend->plan(request, config, sc.expansions, !method.blind, result);
-      step.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      step.expansions = result.stats.expansions;
-      step.nodes = result.stats.nodes;
-      if (result.status == PlanStatus::Ok) {
-        step.has_goal = true;
-        step.goal = result.goal;
-        // As the paper's robot does (a navigation stack driving to the goal 3 s ahead), drive straight at the
-        // goal on the plan's clock; where that line is blocked, follow the tree's collision-free path instead.
-        const bool direct =
-            opt.track == TrackMode::Goal &&
-            world.segmentClear({robot.x, robot.y}, {result.goal.x, result.goal.y}, plan_radius);
-        if (direct || result.path.size() < 2) {
-          path = {robot, result.goal};
-          path_step = config.time_step * std::max<std::size_t>(1, result.path.size() > 1 ? result.path.size() - 1 : config.max_depth);
-        } else {
-          path = result.path;
-          path.front() = robot;
-          path_step = config.time_step;
-        }
+      tracker.history(t, request.history);
+      bool have_goal = false;
+      Pose2D goal;
+      if (request.history.size() < 2 || t - tracker.lastSeen() > opt.bridge.hold_after + 1e-9) {
+        hold("person lost");
+      } else if (method.ahead) {
+        goal = ahead.goal(request.history);
+        have_goal = true;
       } else {
-        path.clear();  // no goal: turn in place towards the person, as a rotate recovery would
+        if (method.oracle) {
+          // Lead reads 3 s past its horizon.
+          const int steps = config.max_depth + (method.search == SearchMethod::Lead ? 6 : 0);
+          for (int j = 0; j <= steps; ++j) request.prediction.push_back(sc.person.poseAt(t + j * config.time_step));
+        }
+        config.seed = opt.seed * 1000003ull + static_cast<std::uint64_t>(k);
+        const auto t0 = std::chrono::steady_clock::now();
+        backend->plan(request, config, sc.expansions, !method.blind, result);
+        step.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        step.expansions = result.stats.expansions;
+        step.nodes = result.stats.nodes;
+        if (result.status == PlanStatus::Ok) {
+          goal = result.goal;
+          have_goal = true;
+        } else {
+          hold("no goal: " + result.reason);
+        }
+      }
+      if (have_goal) {
+        step.has_goal = true;
+        step.goal = goal;
+        if (drive == DriveMode::NavStack) {
+          // fa-bridge hands a goal over only when it moved or turned enough, and always after a hold.
+          const bool moved = !handed_over || holding ||
+                             std::hypot(goal.x - last_handed.x, goal.y - last_handed.y) > opt.bridge.goal_min_move ||
+                             std::abs(wrapAngle(goal.theta - last_handed.theta)) > opt.bridge.goal_min_turn;
+          if (moved) {
+            handed_over = true;
+            last_handed = goal;
+            if (!nav->setGoal(robot, goal)) step.hold = "navigation stack: no path to the goal";
+          }
+          holding = false;
+        } else if (!method.ahead) {
+          // The paper's robot (a navigation stack driving to the goal 3 s ahead): straight at the goal on the
+          // plan's clock; where that line is blocked, the tree's collision-free path instead.
+          const bool direct = drive == DriveMode::Direct &&
+                              world.segmentClear({robot.x, robot.y}, {goal.x, goal.y}, plan_radius);
+          if (direct || result.path.size() < 2) {
+            path = {robot, goal};
+            path_step = config.time_step *
+                        std::max<std::size_t>(1, result.path.size() > 1 ? result.path.size() - 1 : config.max_depth);
+          } else {
+            path = result.path;
+            path.front() = robot;
+            path_step = config.time_step;
+          }
+        } else {
+          path = {robot, goal};
+          path_step = config.time_step * config.max_depth;
+        }
       }
     }
     bool hit = false;
     for (int i = 0; i < ticks; ++i) {
-      UnicycleCommand cmd;
+      const double tt = t + (i + 1) * h;
+      UnicycleCommand c;
       if (!method.stand) {
-        cmd = !path.empty()
-                  ? trackPath(robot, path, i * h, path_step, opt.limits)
-                  : turnTowards(robot, request.history.back().x, request.history.back().y, opt.limits);
+        if (drive == DriveMode::NavStack) {
+          cmd = nav->command(robot, cmd, h);
+          c = cmd;
+        } else if (!path.empty()) {
+          c = trackPath(robot, path, i * h, path_step, opt.limits);
+        } else if (!request.history.empty()) {
+          // No goal with the paper's drives: turn in place towards the person, as a rotate recovery would.
+          c = turnTowards(robot, request.history.back().x, request.history.back().y, opt.limits);
+        }
       }
-      const Pose2D next = integrateUnicycle(robot, cmd, h);
-      const bool blocked = world.clearance(next.x, next.y) < sc.robot.radius;
+      const Pose2D next = integrateUnicycle(robot, c, h);
+      // Contact is decided on the exact distance (the grid's clearance is a lower bound a cell and a half short).
+      const bool blocked = world.exactClearance(next.x, next.y, sc.robot.radius) < sc.robot.radius;
       if (blocked) {
         // A bumper: the robot cannot move into the obstacle; it may still turn.
         robot.theta = next.theta;
         if (!touching) ++collisions;
+        ++contact_ticks;
         collision_time += h;
         hit = true;
+        cmd.v = 0.0;
       } else {
         robot = next;
       }
       touching = blocked;
-      run.robot_trace.push_back({t + (i + 1) * h, robot.x, robot.y, robot.theta});
+      run.robot_trace.push_back({tt, robot.x, robot.y, robot.theta});
+      run.speed_trace.push_back(blocked ? 0.0 : c.v);
+      for (; static_cast<double>(report) / rate <= tt + 1e-9; ++report)
+        tracker.observe(static_cast<double>(report) / rate, robot, sc.person, world);
     }
     StepRecord& next_step = run.steps[static_cast<std::size_t>(k) + 1];
     next_step.t = (k + 1) * sc.dt;
@@ -260,7 +475,8 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
     score(next_step, world);
   }
   run.metrics = computeMetrics(run.steps, collisions, collision_time);
-  if (method.stand) run.metrics.no_goal = 0;
+  run.metrics.contact_ticks = contact_ticks;
+  runMetrics(run, sc, top_speed, h);
   return run;
 }
 

@@ -29,8 +29,9 @@ cv::Scalar rainbow(double f);
 /// metre scale and the title. `world` may be free space (a white field with a 1 m grid).
 cv::Mat drawRun(const RunResult& run, const World& world, const FigureOptions& options);
 
-/// The whole grid with a 1 m grid (5 m lines labelled in metres): for choosing scenario waypoints.
-cv::Mat drawMap(const OccupancyGrid& grid, double pixels_per_metre = 20.0);
+/// The grid (or `area` of it) with a 1 m grid, labelled in metres every 5 m (every metre from 30 px/m): for
+/// choosing scenario waypoints.
+cv::Mat drawMap(const OccupancyGrid& grid, double pixels_per_metre = 20.0, const WorldBounds* area = nullptr);
 
 /// Puts images side by side (same height, padded white).
 cv::Mat sideBySide(const std::vector<cv::Mat>& images);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -62,6 +63,21 @@ PersonTrajectory trajectoryFromSegments(const Pose2D& start, const std::vector<P
 PersonTrajectory trajectoryFromPolyline(const std::vector<Pose2D>& waypoints, const std::vector<double>& speeds,
                                         double sample_dt = 0.05);
 
+/// A stop of a route: a point the person walks to, and how long they stand there (s, 0: walk on).
+struct RouteWaypoint {
+  double x = 0.0;
+  double y = 0.0;
+  double wait = 0.0;
+};
+
+/// A walk planned on the map, as people walk: the shortest path between consecutive waypoints that keeps
+/// `clearance` metres from obstacles (and prefers the middle of corridors), straightened where the straight line
+/// keeps that clearance, then walked at `speed` m/s by a walker that turns at most 1.5 rad/s and slows down to
+/// round a corner (speed times max(0.45, cos(heading error))). Throws std::invalid_argument when a leg has no such
+/// path.
+PersonTrajectory trajectoryFromRoute(const World& world, const std::vector<RouteWaypoint>& route, double speed,
+                                     double clearance, double sample_dt = 0.05);
+
 /// A track of the ETH/UCY CSVs (`track_id,t,x,y`), cut to [from, to] seconds of the track's own clock (to < 0:
 /// to the end), moved rigidly so its first sample lies at `place` (x, y) and its initial direction of motion
 /// (first 1.2 s) points along place.theta. Time restarts at 0. Throws std::invalid_argument (unknown id, too
@@ -89,19 +105,51 @@ struct MapSpec {
   std::string id;              ///< map id used with --server (file stem, or given)
 };
 
-struct RobotSpec {
-  Pose2D start;
-  double radius = 0.3;  ///< m; the body radius: the simulator counts a contact closer than this to an obstacle
-  /// m added to `radius` for the planner (as a costmap's inflation does): the tracker cuts the plan's 45 degree
-  /// corners by a few centimetres, so a plan that grazes a wall at exactly `radius` would touch it.
-  double plan_margin = 0.1;
+/// How the robot drives the planner's answer.
+enum class DriveMode {
+  /// The goal goes to a navigation stack (NavStack: a global path over the inflated map, a pure-pursuit
+  /// follower, acceleration limits), as the ROS bridge hands it to move_base or nav2; no goal: it stops.
+  NavStack,
+  /// Straight at the goal on the plan's clock, the tree's path where that line is blocked, v in [0.5, 0.65] m/s
+  /// (the paper's robot; the reproduction of its Tables I and II).
+  Direct,
+  /// The tree's path from the root to the goal, step by step, at the same limits as Direct.
+  Path,
 };
 
+struct RobotSpec {
+  Pose2D start;
+  double radius = 0.3;  ///< m; the footprint: the simulator counts a contact closer than this to an obstacle
+  /// m added to `radius` for the planner (its safety_margin, as a costmap's inflation): with the Direct drive the
+  /// tracker cuts the plan's 45 degree corners by a few centimetres, so a plan that grazes a wall at exactly
+  /// `radius` would touch it.
+  double plan_margin = 0.1;
+  DriveMode drive = DriveMode::NavStack;
+};
+
+/// The person tracker: what the bridge is told about the person. The defaults are a real tracker's: noisy
+/// positions, dropped detections, no heading, nothing through walls or beyond its range.
 struct ObservationSpec {
   double window = 3.0;       ///< s of person history sent with each plan (the paper's 3 s)
-  double rate = 10.0;        ///< Hz at which the person is observed
-  double noise_std = 0.0;    ///< m; Gaussian noise on observed x, y (and noise_std rad on theta)
-  bool heading = true;       ///< send the observed heading (theta) with each sample
+  double rate = 10.0;        ///< Hz at which the tracker reports
+  double noise_std = 0.05;   ///< m; Gaussian noise on each reported x and y
+  double drop_rate = 0.1;    ///< probability that a detection is missing (independently per report)
+  double range = 8.0;        ///< m; no detection farther than this from the robot
+  bool needs_sight = true;   ///< no detection without line of sight from the robot (World::lineOfSight)
+  bool heading = false;      ///< report the person's heading too
+  double heading_noise_std = 0.15;  ///< rad of Gaussian noise on a reported heading
+
+  /// Exact, complete observations with heading (`observation: ideal`): the paper's simulation.
+  static ObservationSpec ideal() {
+    ObservationSpec o;
+    o.noise_std = 0.0;
+    o.drop_rate = 0.0;
+    o.range = std::numeric_limits<double>::infinity();
+    o.needs_sight = false;
+    o.heading = true;
+    o.heading_noise_std = 0.0;
+    return o;
+  }
 };
 
 /// Everything one closed-loop experiment needs: a parsed scenario file.

@@ -1,0 +1,37 @@
+# The closed-loop suite of issue #14: the service as a robot would use it, on real maps and real pedestrian tracks.
+# fa-sim closed-loop runs it (and fa-sim report puts it in examples/results/REPORT.md). Every walk is simulated with
+# the defaults of fa-sim: the tracker reports the person at 10 Hz with 0.05 m of Gaussian noise, drops 10 % of the
+# reports, sees nothing through walls or beyond 8 m and gives no heading; the bridge plans every 0.5 s with the last
+# 3 s of reports, holds after 2 s without one and hands a goal over only when it moved 0.15 m or turned 11.5 deg; the
+# navigation stack plans over the map inflated by the footprint + 0.15 m and follows with regulated pure pursuit
+# (v <= 0.65 m/s, |omega| <= 2 rad/s, 1 m/s^2). Scores use the true poses.
+#
+# The checks below were written before any result of the suite was seen; they are issue #14's "what to deliver 4".
+seeds: 3
+baseline: ahead
+default: mcts_drl
+methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv]
+checks:
+  min_share_in_band: 0.85      # the default's time at 1-2 m, pooled over the suite
+  max_alpha_mean_deg: 20.0     # the default's mean |alpha|, pooled over the suite
+  maps_reward_factor: 1.25     # maps: reward/step >= 1.25 x the best of these
+  compare_on_maps: [ahead, mcts, drl, drl_masked]
+  maps_family: maps
+  tracks_family: tracks
+# The tracks: from each of the seven ETH/UCY scenes of examples/data/trajectories, the two longest tracks that last
+# at least 20 s, walk 0.30-0.65 m/s on average and never faster than 1.5 m/s between two samples (the robot's top
+# speed is 0.65 m/s), each cut to its first 60 s. SimSuite.TheTracksAreTheRulesPick checks this list against the rule.
+track_pick: [eth 171, hotel 107, hotel 106, zara01 76, zara01 9, zara02 76, zara02 130, students001 209,
+             students001 165, students003 232, students003 233, uni_examples 25]
+families:
+  - id: maps
+    title: "Real maps: 21 walks planned through the five bundled maps (doors, aisles, corridors, corners, rooms)"
+    scenarios: [willow_corridor_t.yaml, willow_long_corridor.yaml, willow_lounge.yaml, willow_top_corridor.yaml,
+                willow_into_lab.yaml, house_west_to_east.yaml, house_north_wing.yaml, house_kitchen_loop.yaml,
+                house_dining.yaml, house_west_room.yaml, bookstore_aisle_turns.yaml, bookstore_shelf_loop.yaml,
+                bookstore_south_shelves.yaml, bookstore_north_to_east.yaml, bookstore_browse.yaml,
+                warehouse_rack_aisle.yaml, warehouse_west_walkway.yaml, warehouse_box_loop.yaml,
+                warehouse_hotel_106.yaml, tb3_ring.yaml, tb3_between_pillars.yaml]
+  - id: tracks
+    title: "Real pedestrian tracks: 12 ETH/UCY walkers replayed in free space"
+    scenarios: [track_eth_171.yaml, track_hotel_106.yaml, track_hotel_107.yaml, track_students001_165.yaml, track_students001_209.yaml, track_students003_232.yaml, track_students003_233.yaml, track_uni_examples_25.yaml, track_zara01_76.yaml, track_zara01_9.yaml, track_zara02_130.yaml, track_zara02_76.yaml]

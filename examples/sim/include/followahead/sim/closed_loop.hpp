@@ -1,0 +1,100 @@
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "followahead/sim/report.hpp"
+#include "followahead/sim/simulator.hpp"
+
+namespace followahead::sim {
+
+/// One family of the closed-loop suite: walks scored together (real maps; real tracks in free space).
+struct ClosedLoopFamily {
+  std::string id;
+  std::string title;
+  std::vector<std::string> scenarios;  ///< files relative to the suite file's folder
+};
+
+/// The thresholds of the suite's checks, written in the suite file before any result is seen (issue #14).
+struct ClosedLoopChecks {
+  double min_share_in_band = 0.85;   ///< the default, pooled over every walk
+  double max_alpha_mean = 20.0;      ///< deg, pooled
+  double maps_reward_factor = 1.25;  ///< maps: reward/step >= this x the best of `compare_on_maps`
+  std::vector<std::string> compare_on_maps{"ahead", "mcts", "drl"};
+  std::string tracks_family = "tracks";
+  std::string maps_family = "maps";
+};
+
+/// The closed-loop suite (examples/scenarios/real/suite.yaml): every method on every walk over `seeds` seeds
+/// (the tracker noise and the rollouts), the baseline first.
+struct ClosedLoopSpec {
+  std::filesystem::path file;
+  std::vector<ClosedLoopFamily> families;
+  std::vector<std::string> methods;
+  std::string baseline = "ahead";
+  std::string default_method;  ///< the method the checks apply to (the service's default)
+  std::vector<std::string> track_pick;  ///< the rule that picked the tracks, as text for the report
+  int seeds = 3;
+  ClosedLoopChecks checks;
+};
+
+/// Reads the suite file; throws std::runtime_error naming the file and the field.
+ClosedLoopSpec readClosedLoopSpec(const std::filesystem::path& file);
+
+/// Sums of one method over a set of runs; the table's figures are derived from them (time-weighted: every
+/// scored 0.5 s step counts once).
+struct ClosedLoopTotals {
+  long steps = 0;
+  int runs = 0;
+  int contacts = 0;
+  int contact_ticks = 0;
+  long in_band = 0;
+  double alpha_sum = 0.0;
+  long occluded = 0;
+  int lost = 0;
+  int lost_keepable = 0;
+  double reward_sum = 0.0;
+  int no_goal = 0;
+  int holds = 0;
+  std::map<std::string, int> hold_reasons;
+  int reversals = 0;
+  int loops = 0;
+  double jerk_weighted = 0.0;  ///< sum over runs of jerk_rms * steps
+  std::vector<double> plan_ms;
+
+  void add(const RunResult& run);
+  double shareInBand() const { return steps ? static_cast<double>(in_band) / steps : 0.0; }
+  double alphaMean() const { return steps ? alpha_sum / steps : 0.0; }
+  double shareOccluded() const { return steps ? static_cast<double>(occluded) / steps : 0.0; }
+  double rewardPerStep() const { return steps ? reward_sum / steps : 0.0; }
+  double jerk() const { return steps ? jerk_weighted / steps : 0.0; }
+  double planMsQuantile(double q) const;
+};
+
+struct ClosedLoopResult {
+  /// (scenario file, method) -> one run per seed.
+  std::map<std::string, std::map<std::string, std::vector<RunResult>>> runs;
+  /// Per scenario file: share of the walk at which the formation point (1.5 m straight ahead of the person) is
+  /// inside an obstacle or out of the person's sight. A property of the walk, not of a method: above 0 the
+  /// obstacles hide the person from a robot that stays in formation.
+  std::map<std::string, double> formation_blocked;
+  std::map<std::string, std::string> family_of;  ///< scenario file -> family id
+  double seconds = 0.0;                          ///< wall time of the suite
+};
+
+/// Runs the suite, `jobs` runs at a time; prints progress to stderr.
+ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory& factory, int jobs);
+
+/// Totals of `method` over the family (every seed), or over the whole suite when `family` is empty.
+ClosedLoopTotals totals(const ClosedLoopResult& result, const std::string& family, const std::string& method);
+
+/// The report's closed-loop section: the checks (counting failures into `failed`), one table per family and one
+/// for the whole suite, every method and the baseline, then a per-walk table.
+std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResult& result, int& failed);
+
+/// One CSV row per run (scenario, family, method, seed and the run's metrics).
+std::string closedLoopCsv(const ClosedLoopResult& result);
+
+}  // namespace followahead::sim

@@ -1,0 +1,346 @@
+#include "followahead/sim/closed_loop.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <yaml-cpp/yaml.h>
+
+namespace followahead::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::vector<std::string> stringList(const YAML::Node& n, const std::string& where) {
+  std::vector<std::string> out;
+  if (!n) return out;
+  if (!n.IsSequence()) throw std::runtime_error(where + ": must be a list");
+  for (const auto& v : n) out.push_back(v.as<std::string>());
+  return out;
+}
+
+}  // namespace
+
+ClosedLoopSpec readClosedLoopSpec(const fs::path& file) {
+  ClosedLoopSpec spec;
+  spec.file = file;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+  const std::string f = file.string();
+  spec.methods = stringList(root["methods"], f + ": methods");
+  spec.baseline = root["baseline"].as<std::string>("ahead");
+  spec.default_method = root["default"].as<std::string>("");
+  spec.seeds = root["seeds"].as<int>(3);
+  spec.track_pick = stringList(root["track_pick"], f + ": track_pick");
+  if (spec.methods.empty()) throw std::runtime_error(f + ": methods: list at least one method");
+  if (std::find(spec.methods.begin(), spec.methods.end(), spec.baseline) == spec.methods.end())
+    throw std::runtime_error(f + ": baseline '" + spec.baseline + "' is not in methods");
+  if (!spec.default_method.empty() &&
+      std::find(spec.methods.begin(), spec.methods.end(), spec.default_method) == spec.methods.end())
+    throw std::runtime_error(f + ": default '" + spec.default_method + "' is not in methods");
+  for (const std::string& m : spec.methods) {
+    MethodSpec ms;
+    if (!findMethod(m, ms)) throw std::runtime_error(f + ": methods: unknown method '" + m + "'");
+  }
+  if (const YAML::Node c = root["checks"]) {
+    spec.checks.min_share_in_band = c["min_share_in_band"].as<double>(spec.checks.min_share_in_band);
+    spec.checks.max_alpha_mean = c["max_alpha_mean_deg"].as<double>(spec.checks.max_alpha_mean);
+    spec.checks.maps_reward_factor = c["maps_reward_factor"].as<double>(spec.checks.maps_reward_factor);
+    if (c["compare_on_maps"]) spec.checks.compare_on_maps = stringList(c["compare_on_maps"], f + ": checks.compare_on_maps");
+    spec.checks.maps_family = c["maps_family"].as<std::string>(spec.checks.maps_family);
+    spec.checks.tracks_family = c["tracks_family"].as<std::string>(spec.checks.tracks_family);
+  }
+  for (const auto& g : root["families"]) {
+    ClosedLoopFamily fam;
+    fam.id = g["id"].as<std::string>();
+    fam.title = g["title"].as<std::string>(fam.id);
+    fam.scenarios = stringList(g["scenarios"], f + ": families." + fam.id + ".scenarios");
+    if (fam.scenarios.empty()) throw std::runtime_error(f + ": families." + fam.id + ": no scenarios");
+    spec.families.push_back(fam);
+  }
+  if (spec.families.empty()) throw std::runtime_error(f + ": families: none");
+  return spec;
+}
+
+void ClosedLoopTotals::add(const RunResult& run) {
+  const RunMetrics& m = run.metrics;
+  ++runs;
+  steps += m.steps;
+  contacts += m.collisions;
+  contact_ticks += m.contact_ticks;
+  for (std::size_t k = 1; k < run.steps.size(); ++k) {
+    const StepRecord& s = run.steps[k];
+    in_band += s.distance >= 1.0 && s.distance <= 2.0;
+    alpha_sum += s.alpha_deg;
+    occluded += s.occluded;
+    reward_sum += s.reward;
+  }
+  lost += m.lost;
+  lost_keepable += m.lost_keepable;
+  no_goal += m.no_goal;
+  holds += m.holds;
+  for (const auto& [why, n] : m.hold_reasons) hold_reasons[why] += n;
+  reversals += m.reversals;
+  loops += m.loops;
+  jerk_weighted += m.jerk_rms * m.steps;
+  for (std::size_t k = 0; k + 1 < run.steps.size(); ++k)
+    if (run.steps[k].plan_ms > 0) plan_ms.push_back(run.steps[k].plan_ms);
+}
+
+double ClosedLoopTotals::planMsQuantile(double q) const {
+  if (plan_ms.empty()) return 0.0;
+  std::vector<double> v = plan_ms;
+  const auto i = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(i), v.end());
+  return v[i];
+}
+
+namespace {
+
+double formationBlocked(const Scenario& sc, const World& world) {
+  int blocked = 0, n = 0;
+  for (double t = 0.0; t <= sc.duration + 1e-9; t += sc.dt) {
+    const TimedPose p = sc.person.poseAt(t);
+    const Pose2D f{p.x + kAheadDistance * std::cos(p.theta), p.y + kAheadDistance * std::sin(p.theta), p.theta};
+    ++n;
+    blocked += world.exactClearance(f.x, f.y, sc.robot.radius) < sc.robot.radius ||
+               !world.lineOfSight(f, Pose2D{p.x, p.y, p.theta}, SightConfig{});
+  }
+  return n ? static_cast<double>(blocked) / n : 0.0;
+}
+
+}  // namespace
+
+ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory& factory, int jobs) {
+  const auto start = std::chrono::steady_clock::now();
+  ClosedLoopResult out;
+  struct Entry {
+    std::string file;
+    Scenario scenario;
+    std::shared_ptr<const World> world;
+    std::shared_ptr<const NavCostmap> costmap;
+  };
+  std::vector<Entry> entries;
+  const fs::path dir = spec.file.parent_path();
+  const SimOptions defaults;
+  for (const ClosedLoopFamily& fam : spec.families) {
+    for (const std::string& file : fam.scenarios) {
+      Entry e;
+      e.file = file;
+      e.scenario = loadScenario(dir / file);
+      e.world = loadWorld(e.scenario);
+      checkAgainstWorld(e.scenario, *e.world);
+      e.costmap = std::make_shared<NavCostmap>(*e.world, e.scenario.robot.radius, defaults.nav);
+      out.family_of[file] = fam.id;
+      out.formation_blocked[file] = formationBlocked(e.scenario, *e.world);
+      entries.push_back(std::move(e));
+    }
+  }
+  struct Task {
+    std::size_t entry;
+    std::string method;
+    int seed;
+  };
+  std::vector<Task> tasks;
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    for (const std::string& m : spec.methods)
+      for (int s = 0; s < spec.seeds; ++s) tasks.push_back({i, m, s});
+  for (const Entry& e : entries)
+    for (const std::string& m : spec.methods) out.runs[e.file][m].resize(static_cast<std::size_t>(spec.seeds));
+
+  std::atomic<std::size_t> next{0};
+  std::mutex mu;
+  std::exception_ptr error;
+  auto worker = [&] {
+    std::map<std::size_t, std::unique_ptr<PlanBackend>> backends;  // one per scenario for this thread
+    for (;;) {
+      const std::size_t t = next++;
+      if (t >= tasks.size()) return;
+      const Task& task = tasks[t];
+      const Entry& e = entries[task.entry];
+      try {
+        MethodSpec method;
+        findMethod(task.method, method);
+        PlanBackend* backend = nullptr;
+        if (!method.stand && !method.ahead) {
+          auto& b = backends[task.entry];
+          if (!b) b = factory(e.scenario, e.world);
+          backend = b.get();
+        }
+        SimOptions so;
+        so.seed = static_cast<std::uint64_t>(task.seed);
+        so.costmap = e.costmap;
+        RunResult r = simulate(e.scenario, *e.world, backend, method, so);
+        std::lock_guard<std::mutex> lock(mu);
+        out.runs[e.file][task.method][static_cast<std::size_t>(task.seed)] = std::move(r);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        next = tasks.size();
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+ClosedLoopTotals totals(const ClosedLoopResult& result, const std::string& family, const std::string& method) {
+  ClosedLoopTotals t;
+  for (const auto& [file, by_method] : result.runs) {
+    if (!family.empty() && result.family_of.at(file) != family) continue;
+    const auto it = by_method.find(method);
+    if (it == by_method.end()) continue;
+    for (const RunResult& r : it->second) t.add(r);
+  }
+  return t;
+}
+
+namespace {
+
+std::string row(const std::string& label, const ClosedLoopTotals& t) {
+  std::ostringstream s;
+  s << "| " << label << " | " << t.contacts << " | " << fmt("%.1f %%", 100.0 * t.shareInBand()) << " | "
+    << fmt("%.1f", t.alphaMean()) << " | " << fmt("%.1f %%", 100.0 * t.shareOccluded()) << " | " << t.lost << " ("
+    << t.lost_keepable << ") | " << fmt("%.3f", t.rewardPerStep()) << " | " << t.no_goal << " / " << t.holds << " | "
+    << t.reversals << " | " << t.loops << " | " << fmt("%.2f", t.jerk()) << " | "
+    << (t.plan_ms.empty() ? std::string("-") : fmt("%.2f", t.planMsQuantile(0.5)) + " / " + fmt("%.2f", t.planMsQuantile(0.95)))
+    << " |\n";
+  return s.str();
+}
+
+const char* kHeader =
+    "| method | contacts | time at 1-2 m | mean \\|alpha\\| (deg) | occluded | lost (keepable) | reward/step | "
+    "no-goal answers / holds | reversals | loops | jerk (m/s³, RMS) | plan ms p50 / p95 |\n"
+    "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+
+}  // namespace
+
+std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResult& result, int& failed) {
+  std::ostringstream md, checks;
+  const ClosedLoopChecks& c = spec.checks;
+  const std::string& def = spec.default_method;
+  auto check = [&](bool ok, const std::string& text) {
+    failed += !ok;
+    checks << "- " << (ok ? "PASS" : "**FAIL**") << ": " << text << "\n";
+  };
+  if (!def.empty()) {
+    const ClosedLoopTotals all = totals(result, "", def);
+    const ClosedLoopTotals base_all = totals(result, "", spec.baseline);
+    check(all.contacts == 0, "`" + def + "`: no contact over the suite (" + std::to_string(all.contacts) + ")");
+    check(all.shareInBand() >= c.min_share_in_band,
+          "`" + def + "`: time at 1-2 m " + fmt("%.1f %%", 100 * all.shareInBand()) + " >= " +
+              fmt("%.0f %%", 100 * c.min_share_in_band) + " over the suite");
+    check(all.alphaMean() <= c.max_alpha_mean, "`" + def + "`: mean |alpha| " + fmt("%.1f", all.alphaMean()) +
+                                                   " deg <= " + fmt("%.0f", c.max_alpha_mean) + " deg over the suite");
+    check(all.shareOccluded() <= base_all.shareOccluded(),
+          "`" + def + "`: occluded " + fmt("%.1f %%", 100 * all.shareOccluded()) + " <= the baseline's " +
+              fmt("%.1f %%", 100 * base_all.shareOccluded()));
+    check(all.lost_keepable == 0, "`" + def + "`: no lost event where a walking robot could have kept up (" +
+                                      std::to_string(all.lost_keepable) + " of " + std::to_string(all.lost) + ")");
+    check(all.no_goal == 0, "`" + def + "`: no answer without a goal for a robot out of contact (" +
+                                std::to_string(all.no_goal) + ")");
+    const ClosedLoopTotals tr = totals(result, c.tracks_family, def);
+    const ClosedLoopTotals tr_base = totals(result, c.tracks_family, spec.baseline);
+    check(tr.rewardPerStep() >= tr_base.rewardPerStep(),
+          "`" + def + "`: reward/step on the tracks " + fmt("%.3f", tr.rewardPerStep()) + " >= the baseline's " +
+              fmt("%.3f", tr_base.rewardPerStep()));
+    double best = -1e9;
+    std::string best_name;
+    for (const std::string& m : c.compare_on_maps) {
+      const double r = totals(result, c.maps_family, m).rewardPerStep();
+      if (r > best) best = r, best_name = m;
+    }
+    const double maps = totals(result, c.maps_family, def).rewardPerStep();
+    const double need = best >= 0 ? c.maps_reward_factor * best : best / c.maps_reward_factor;
+    check(maps >= need, "`" + def + "`: reward/step on the maps " + fmt("%.3f", maps) + " >= " +
+                            fmt("%.2f", c.maps_reward_factor) + " x the best of the baseline, mcts and drl (" +
+                            best_name + " " + fmt("%.3f", best) + ")");
+  }
+  md << checks.str() << "\n";
+  auto table = [&](const std::string& family, const std::string& title) {
+    md << "**" << title << "**\n\n" << kHeader;
+    for (const std::string& m : spec.methods) {
+      std::string label = m == spec.baseline ? "baseline: `" + m + "` (1.5 m ahead + nav stack)" : "`" + m + "`";
+      if (m == def) label += " (default)";
+      md << row(label, totals(result, family, m));
+    }
+    md << "\n";
+  };
+  for (const ClosedLoopFamily& fam : spec.families) table(fam.id, fam.title);
+  table("", "The whole suite");
+  // Per walk: the default against the baseline, and how much the walk hides the person from the formation.
+  md << "**Per walk** (mean over the seeds; `formation blocked`: share of the walk at which the point 1.5 m "
+        "straight ahead of the person is in an obstacle or out of the person's sight, a property of the walk)\n\n"
+     << "| walk | family | formation blocked | baseline: at 1-2 m, reward/step, occluded |";
+  if (!def.empty()) md << " `" << def << "`: at 1-2 m, reward/step, occluded |";
+  md << "\n|---|---|---|---|" << (def.empty() ? "" : "---|") << "\n";
+  for (const ClosedLoopFamily& fam : spec.families) {
+    for (const std::string& file : fam.scenarios) {
+      md << "| " << fs::path(file).stem().string() << " | " << fam.id << " | "
+         << fmt("%.0f %%", 100 * result.formation_blocked.at(file)) << " |";
+      for (const std::string& m : {spec.baseline, def}) {
+        if (m.empty()) continue;
+        ClosedLoopTotals t;
+        for (const RunResult& r : result.runs.at(file).at(m)) t.add(r);
+        md << " " << fmt("%.0f %%", 100 * t.shareInBand()) << ", " << fmt("%.2f", t.rewardPerStep()) << ", "
+           << fmt("%.0f %%", 100 * t.shareOccluded()) << " |";
+      }
+      md << "\n";
+    }
+  }
+  // Why the robot got no goal, by method.
+  md << "\n**Holds by reason** (plan steps at which the robot was given no goal)\n\n| method | reasons |\n|---|---|\n";
+  for (const std::string& m : spec.methods) {
+    const ClosedLoopTotals t = totals(result, "", m);
+    md << "| `" << m << "` | ";
+    if (t.hold_reasons.empty()) md << "none";
+    bool first = true;
+    for (const auto& [why, n] : t.hold_reasons) {
+      md << (first ? "" : "; ") << why << ": " << n;
+      first = false;
+    }
+    md << " |\n";
+  }
+  return md.str();
+}
+
+std::string closedLoopCsv(const ClosedLoopResult& result) {
+  std::ostringstream out;
+  out << "family," << metricsCsvHeader() << ",reward_mean,contact_ticks,lost,lost_keepable,holds,reversals,loops,jerk_rms\n";
+  for (const auto& [file, by_method] : result.runs) {
+    for (const auto& [method, runs] : by_method) {
+      for (const RunResult& r : runs) {
+        const RunMetrics& m = r.metrics;
+        out << result.family_of.at(file) << "," << metricsCsvRow(r) << "," << fmt("%.4f", m.reward_mean) << ","
+            << m.contact_ticks << "," << m.lost << "," << m.lost_keepable << "," << m.holds << "," << m.reversals
+            << "," << m.loops << "," << fmt("%.3f", m.jerk_rms) << "\n";
+      }
+    }
+  }
+  return out.str();
+}
+
+}  // namespace followahead::sim
