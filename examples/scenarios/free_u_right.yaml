@@ -10,4 +10,6 @@ person:
     - {turn_deg: 180}
     - {straight: 3.0}
 robot:
+  drive: direct               # the paper's robot (the reproduction of its Section IV)
   start_relative: {ahead: 1.0, left: -1.0}
+observation: ideal            # the paper's simulation: exact, complete observations with heading

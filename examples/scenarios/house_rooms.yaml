@@ -7,4 +7,6 @@ person:
     waypoints: [[-7.0, -0.5], [-1.5, -0.5], [-1.5, 2.5], [2.8, 2.5]]
     speeds: [0.5, 0.3, 0.5]
 robot:
+  drive: direct               # the paper's robot (the reproduction of its Section IV)
   start_relative: {ahead: 1.5}
+observation: ideal            # the paper's simulation: exact, complete observations with heading

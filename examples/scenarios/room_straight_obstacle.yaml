@@ -7,5 +7,7 @@ person:
   path:
     - {straight: 10.0}
 robot:
+  drive: direct               # the paper's robot (the reproduction of its Section IV)
   start_relative: {ahead: 1.5}
 figure: {arrows_at: [9]}
+observation: ideal            # the paper's simulation: exact, complete observations with heading

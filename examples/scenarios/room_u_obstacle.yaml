@@ -10,5 +10,7 @@ person:
     - {turn_deg: 180}
     - {straight: 3.0}
 robot:
+  drive: direct               # the paper's robot (the reproduction of its Section IV)
   start_relative: {ahead: 1.5}
 figure: {arrows_at: [12]}
+observation: ideal            # the paper's simulation: exact, complete observations with heading

@@ -10,5 +10,7 @@ person:
     - {turn_deg: 360}
     - {straight: 1.5}
 robot:
+  drive: direct               # the paper's robot (the reproduction of its Section IV)
   start_relative: {ahead: 1.5, left: 0.0}
 figure: {arrows_at: [8, 16]}
+observation: ideal            # the paper's simulation: exact, complete observations with heading

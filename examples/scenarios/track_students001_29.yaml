@@ -8,4 +8,6 @@ person:
     id: 29
     place: {x: 0.0, y: 0.0, theta_deg: 0}
 robot:
+  drive: direct               # the paper's robot (the reproduction of its Section IV)
   start_relative: {ahead: 1.5}
+observation: ideal            # the paper's simulation: exact, complete observations with heading

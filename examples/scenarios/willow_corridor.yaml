@@ -11,4 +11,6 @@ person:
     - {turn_deg: -90}
     - {straight: 5.0}
 robot:
+  drive: direct               # the paper's robot (the reproduction of its Section IV)
   start_relative: {ahead: 1.5}
+observation: ideal            # the paper's simulation: exact, complete observations with heading

@@ -31,10 +31,11 @@ std::shared_ptr<const QNet> loadQNet(const fs::path& file, bool required) {
   return std::make_shared<const QNet>(io::readWeightsFile(file));
 }
 
-BackendFactory makeFactory(const std::string& server, std::shared_ptr<const QNet> qnet) {
-  return [server, qnet](const Scenario& sc, std::shared_ptr<const World> world) -> std::unique_ptr<PlanBackend> {
+BackendFactory makeFactory(const std::string& server, std::shared_ptr<const QNet> qnet,
+                           std::shared_ptr<const QNet> lead_qnet = nullptr) {
+  return [server, qnet, lead_qnet](const Scenario& sc, std::shared_ptr<const World> world) -> std::unique_ptr<PlanBackend> {
     if (!server.empty()) return std::make_unique<HttpBackend>(server, sc.map.id, world.get());
-    return std::make_unique<LocalBackend>(qnet, world);
+    return std::make_unique<LocalBackend>(qnet, world, lead_qnet);
   };
 }
 
@@ -56,6 +57,9 @@ int main(int argc, char** argv) {
   std::string weights = (source_dir / "models/qnet-default.json").string();
   std::string server;
   app.add_option("--weights", weights, "Q-net weights JSON")->capture_default_str();
+  std::string lead_weights = (source_dir / "models/qnet-lead.json").string();
+  app.add_option("--lead-weights", lead_weights, "Lead's leaf-value Q-net (fa-train --actions lead)")
+      ->capture_default_str();
   app.add_option("--server", server, "plan through a running fa-server at this URL (http://127.0.0.1:8080)");
 
   auto* run = app.add_subcommand("run", "run one scenario with one method");
@@ -132,6 +136,8 @@ int main(int argc, char** argv) {
   closed->add_option("--methods", closed_methods, "methods to run in place of the suite's (the baseline is kept)");
   closed->add_option("--only", closed_only, "run only these scenario files (names as in the suite)");
   closed->add_option("--seeds", closed_seeds, "seeds in place of the suite's");
+  std::string closed_default;
+  closed->add_option("--default", closed_default, "the method the checks and the per-walk table are for");
   closed->add_option("--jobs", closed_jobs, "runs at a time")->capture_default_str();
   closed->add_option("--csv", closed_csv, "write one row per run");
 
@@ -188,6 +194,7 @@ int main(int argc, char** argv) {
         if (std::find(m.begin(), m.end(), spec.default_method) == m.end()) spec.default_method = m.back();
       }
       if (closed_seeds > 0) spec.seeds = closed_seeds;
+      if (!closed_default.empty()) spec.default_method = closed_default;
       if (!closed_only.empty()) {
         for (ClosedLoopFamily& f : spec.families) {
           std::vector<std::string> keep;
@@ -198,7 +205,8 @@ int main(int argc, char** argv) {
         std::erase_if(spec.families, [](const ClosedLoopFamily& f) { return f.scenarios.empty(); });
       }
       auto qnet = loadQNet(weights, false);
-      const ClosedLoopResult result = runClosedLoop(spec, makeFactory(server, qnet), closed_jobs);
+      const ClosedLoopResult result =
+          runClosedLoop(spec, makeFactory(server, qnet, loadQNet(lead_weights, false)), closed_jobs);
       int failed = 0;
       std::cout << closedLoopMarkdown(spec, result, failed) << "\n(" << result.seconds << " s, " << failed
                 << " check(s) failed)\n";
@@ -237,7 +245,7 @@ int main(int argc, char** argv) {
         if (noise >= 0) sc.observation.noise_std = noise;
         auto world = loadWorld(sc);
         checkAgainstWorld(sc, *world);
-        auto backend = method.stand ? nullptr : makeFactory(server, qnet)(sc, world);
+        auto backend = method.stand ? nullptr : makeFactory(server, qnet, loadQNet(lead_weights, false))(sc, world);
         RunResult last;
         for (int s = seed; s < seed + seeds; ++s) {
           SimOptions so;

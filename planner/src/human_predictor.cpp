@@ -192,7 +192,7 @@ std::vector<TimedPose> predictCv(std::span<const HumanSample> history, int steps
   bool known = true;
   const double theta = moving ? std::atan2(cv.velocity.y(), cv.velocity.x())
                               : standingHeadingOverNoise(history, cv.position_noise, known);
-  if (info) *info = {!moving, known};
+  if (info) *info = {!moving, known, moving ? std::atan2(cv.velocity_std, cv.velocity.norm()) : 0.0};
   std::vector<TimedPose> out;
   out.reserve(static_cast<std::size_t>(steps) + 1);
   for (int k = 0; k <= steps; ++k) {
@@ -230,7 +230,7 @@ std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int ste
   if (!walking(samples, cv, config)) {
     return predictCv(history, steps, t_from, config, info);
   }
-  if (info) *info = {};
+  if (info) *info = {false, true, std::atan2(cv.velocity_std, cv.velocity.norm())};
   const double t_now = history.back().t;
   const double min_chord = std::max(kMinDisplacement, 4.0 * cv.position_noise);
   std::vector<std::size_t> knots;  // sample indices, newest last, consecutive ones >= min_chord apart
@@ -374,7 +374,7 @@ std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> hist
       break;
   }
   std::vector<TimedPose> out = predictLinear(history, steps, t_from, config_);
-  if (info) *info = {out.size() > 1 && out[1].x == out[0].x && out[1].y == out[0].y, true};
+  if (info) *info = {out.size() > 1 && out[1].x == out[0].x && out[1].y == out[0].y, true, 0.0};
   return out;
 }
 

@@ -1,8 +1,6 @@
 #include "lead.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -18,7 +16,8 @@ constexpr double kOccluded = -1.0;   // the reward of a step without sight of th
 constexpr int kRolloutWalks = 4;
 constexpr int kRolloutSteps = 6;
 constexpr double kSubstep = 0.05;    // s, the drive model's integration step
-constexpr double kFar = 30.0;        // m: the cost-to-go of a robot no path joins to the person
+constexpr double kFar = 30.0;
+constexpr double kTurnFree = 0.5;    // m: goals closer than this keep the robot's heading        // m: the cost-to-go of a robot no path joins to the person
 
 constexpr std::size_t kMaxCandidates = 127;  // a node's action index is an int8_t
 
@@ -88,22 +87,6 @@ class Lead {
         best_index = i;
         best_seen = ever_seen;
       }
-    }
-    if (std::getenv("FA_LEAD_DEBUG")) {
-      std::fprintf(stderr, "plan t=%.2f robot (%.2f,%.2f,%.2f)", person_[0].poses[0].t, robot_.x, robot_.y, robot_.theta);
-      for (const Hypothesis& hy : person_) {
-        std::fprintf(stderr, "\n  person w=%.2f:", hy.weight);
-        for (std::size_t k = 0; k < hy.poses.size(); k += 2) std::fprintf(stderr, " (%.2f,%.2f,%.2f)", hy.poses[k].x, hy.poses[k].y, hy.poses[k].theta);
-      }
-      std::vector<std::size_t> order;
-      for (std::size_t i = 0; i < n; ++i) if (s_.valid[i]) order.push_back(i);
-      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s_.values[a * K + K - 1] > s_.values[b * K + K - 1]; });
-      for (std::size_t j = 0; j < std::min<std::size_t>(6, order.size()); ++j) {
-        const std::size_t i = order[j];
-        std::fprintf(stderr, "\n  cand %zu goal (%.2f,%.2f) value %.3f rewards", i, s_.goals[i].x, s_.goals[i].y, s_.values[i * K + K - 1]);
-        for (std::size_t k = 0; k < K; ++k) std::fprintf(stderr, " %.2f", s_.rewards[i * K + k]);
-      }
-      std::fprintf(stderr, "\n");
     }
     writeTree(valid_count);
     finish(best_index, best, best_seen);
@@ -377,6 +360,9 @@ class Lead {
     out_.status = PlanStatus::Ok;
     out_.reason = seen ? std::string() : std::string("person out of sight on every candidate");
     out_.goal = s_.goals[index];
+    // Eq. 1 does not look at the robot's heading: a goal close by (waiting) keeps the robot's own, so that its
+    // navigation stack does not turn it on the spot for nothing; a goal further off faces the person's way.
+    if (std::hypot(out_.goal.x - robot_.x, out_.goal.y - robot_.y) < kTurnFree) out_.goal.theta = robot_.theta;
     out_.goal_node = static_cast<std::int32_t>(K == 1 ? level_start_[1] + index : level_start_[K] + rank_[index]);
     out_.value = value;
     out_.path.clear();
@@ -398,7 +384,7 @@ class Lead {
   Pose2D robot_;
   bool bounded_ = false;
   bool field_ready_ = false;
-  bool to_person_ready_[3] = {false, false, false};
+  bool to_person_ready_[4] = {false, false, false, false};
   double root_value_sum_ = 0.0;
   std::vector<std::size_t> level_start_;
   std::vector<std::size_t> rank_;

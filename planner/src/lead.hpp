@@ -19,7 +19,7 @@ namespace followahead::detail {
 /// Buffers Lead keeps between plans (owned by the Planner).
 struct LeadScratch {
   LocalField field;      ///< shortest paths from the robot: the candidates' drives
-  LocalField to_person[3];  ///< shortest paths from the person at the horizon, per hypothesis: the cost-to-go
+  LocalField to_person[4];  ///< shortest paths from the person at the horizon, per hypothesis: the cost-to-go
   std::vector<Eigen::Vector2d> path;
   std::vector<Pose2D> robot_at;       ///< the robot's predicted pose per depth for one candidate
   std::vector<Pose2D> goals;          ///< the candidates' goals

@@ -12,8 +12,22 @@ namespace {
 constexpr double kStillSpeed = 0.05;                        // m/s
 constexpr double kCone = 100.0 * std::numbers::pi / 180.0;   // places further off the heading are not a way on
 constexpr double kSpread = 45.0 * std::numbers::pi / 180.0;  // of the weights' fall-off
-constexpr int kSectors = 12;                                 // 30 deg each
+constexpr int kSectors = 36;                                 // 10 deg each
 constexpr double kBand = 0.25;                               // m: a place is reached this close to the distance
+
+// The point `s` metres along a polyline (clamped to its ends).
+Eigen::Vector2d pointAt(const std::vector<Eigen::Vector2d>& path, double s) {
+  double done = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double len = (path[i] - path[i - 1]).norm();
+    if (done + len >= s) {
+      const double f = len > 1e-9 ? std::clamp((s - done) / len, 0.0, 1.0) : 1.0;
+      return path[i - 1] + f * (path[i] - path[i - 1]);
+    }
+    done += len;
+  }
+  return path.back();
+}
 
 }  // namespace
 
@@ -27,13 +41,14 @@ void predictAlongFreeSpace(const World& world, double clearance, const std::vect
   const double heading = std::atan2(base[1].y - base[0].y, base[1].x - base[0].x);
   const double reach = speed * (base.back().t - base.front().t);  // where the prediction ends
   if (reach < 0.5) return;
+  const double look = reach;
   const Eigen::Vector2d from(base[0].x, base[0].y);
   LocalField::Config fc;
   fc.resolution = 0.15;
   fc.body_radius = std::min(clearance, 0.9 * world.clearance(from.x(), from.y()));  // a person in a doorway
   fc.margin = 0.2;
   fc.inside_margin_cost = 3.0;
-  const double pad = reach + 1.0;
+  const double pad = look + 1.0;
   field.compute(world, from, {from.x() - pad, from.y() - pad, from.x() + pad, from.y() + pad}, fc);
 
   // The places reached at the prediction's end, by sector of bearing relative to the heading: per sector, the
@@ -44,7 +59,7 @@ void predictAlongFreeSpace(const World& world, double clearance, const std::vect
   best_off.fill(std::numeric_limits<double>::infinity());
   for (int i = 0; i < field.cells(); ++i) {
     const double len = field.cellLength(i);
-    if (!(std::abs(len - reach) <= kBand)) continue;
+    if (!(std::abs(len - look) <= kBand)) continue;
     const Eigen::Vector2d c = field.cellCentre(i);
     const double off = wrapAngle(std::atan2(c.y() - from.y(), c.x() - from.x()) - heading);
     if (std::abs(off) > kCone) continue;
@@ -88,26 +103,12 @@ void predictAlongFreeSpace(const World& world, double clearance, const std::vect
     h.weight = std::exp(-(w.off / kSpread) * (w.off / kSpread)) / total;
     h.poses.reserve(base.size());
     h.poses.push_back(base[0]);
-    // Walk the path at the person's speed; its cells' centres zigzag, so the heading is that of the path a
-    // step of 0.6 m ahead.
-    std::size_t seg = 1;
-    double done = 0.0;  // path length before path[seg - 1]
+    // Walk the path at the person's speed.
     for (std::size_t k = 1; k < base.size(); ++k) {
       const double s = speed * (base[k].t - base[0].t);
-      while (seg + 1 < path.size() && done + (path[seg] - path[seg - 1]).norm() < s) {
-        done += (path[seg] - path[seg - 1]).norm();
-        ++seg;
-      }
-      const double len = (path[seg] - path[seg - 1]).norm();
-      const double f = len > 1e-9 ? std::clamp((s - done) / len, 0.0, 1.0) : 1.0;
-      const Eigen::Vector2d p = path[seg - 1] + f * (path[seg] - path[seg - 1]);
-      std::size_t ahead = seg;
-      double acc = done + len;
-      while (ahead + 1 < path.size() && acc < s + 0.6) {
-        ++ahead;
-        acc += (path[ahead] - path[ahead - 1]).norm();
-      }
-      const Eigen::Vector2d d = path[ahead] - p;
+      const Eigen::Vector2d p = pointAt(path, s);
+      // The heading: the path's direction over the 0.6 m round the point (the cells' centres zigzag).
+      const Eigen::Vector2d d = pointAt(path, s + 0.3) - pointAt(path, std::max(0.0, s - 0.3));
       const double theta = d.norm() > 1e-6 ? std::atan2(d.y(), d.x()) : h.poses.back().theta;
       h.poses.push_back({base[k].t, p.x(), p.y(), theta});
     }

@@ -384,7 +384,8 @@ class Search {
 
 }  // namespace
 
-Planner::Planner(std::shared_ptr<const QNet> qnet) : qnet_(std::move(qnet)) {}
+Planner::Planner(std::shared_ptr<const QNet> qnet, std::shared_ptr<const QNet> lead_qnet)
+    : qnet_(std::move(qnet)), lead_qnet_(std::move(lead_qnet)) {}
 Planner::~Planner() = default;
 Planner::Planner(Planner&&) noexcept = default;
 Planner& Planner::operator=(Planner&&) noexcept = default;
@@ -418,12 +419,14 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     return out.status;
   };
 
-  const bool needs_net = config.method == SearchMethod::MctsDrl || config.method == SearchMethod::Drl ||
-                         (config.method == SearchMethod::Lead && config.leaf == LeafValue::Net);
-  if (needs_net && !qnet_) {
+  const bool tree_net = config.method == SearchMethod::MctsDrl || config.method == SearchMethod::Drl;
+  const bool lead_net = config.method == SearchMethod::Lead && config.leaf == LeafValue::Net;
+  const QNet* net = lead_net && lead_qnet_ ? lead_qnet_.get() : qnet_.get();
+  const bool needs_net = tree_net || lead_net;
+  if (needs_net && net == nullptr) {
     return invalid(std::string("method ") + toString(config.method) + " needs a Q-network and none is loaded");
   }
-  if (needs_net && static_cast<std::size_t>(qnet_->actionCount()) != config.action_turns.size()) {
+  if (tree_net && static_cast<std::size_t>(qnet_->actionCount()) != config.action_turns.size()) {
     return invalid("the Q-network has " + std::to_string(qnet_->actionCount()) + " actions but action_turns has " +
                    std::to_string(config.action_turns.size()));
   }
@@ -507,7 +510,7 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     out.reason = "robot pose is in collision";
   } else if (config.method == SearchMethod::Lead) {
     if (!lead_) lead_ = std::make_unique<detail::LeadScratch>();
-    detail::planLead(world, config, hypotheses_, needs_net ? qnet_.get() : nullptr, ws_, *lead_, out);
+    detail::planLead(world, config, hypotheses_, lead_net ? net : nullptr, ws_, *lead_, out);
   } else {
     Search search(world, config, needs_net ? qnet_.get() : nullptr, ws_, frontier_, frontier_key_, scratch_,
                   stop.max_expansions, out);

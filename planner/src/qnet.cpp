@@ -68,6 +68,15 @@ QNet::QNet(QNetWeights weights) : weights_(std::move(weights)) {
       fail("action_turns holds a non-finite number");
     }
   }
+  if (!weights_.action_steps.empty() && weights_.action_steps.size() != weights_.action_turns.size()) {
+    fail("action_steps has " + std::to_string(weights_.action_steps.size()) + " entries for " +
+         std::to_string(weights_.action_turns.size()) + " actions");
+  }
+  for (double step : weights_.action_steps) {
+    if (!std::isfinite(step) || step < 0.0) {
+      fail("action_steps must be finite and >= 0");
+    }
+  }
   if (!std::isfinite(weights_.step_length) || weights_.step_length <= 0.0 || !std::isfinite(weights_.time_step) ||
       weights_.time_step <= 0.0) {
     fail("step_length and time_step must be finite and > 0");

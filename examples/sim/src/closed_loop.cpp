@@ -60,6 +60,18 @@ ClosedLoopSpec readClosedLoopSpec(const fs::path& file) {
     MethodSpec ms;
     if (!findMethod(m, ms)) throw std::runtime_error(f + ": methods: unknown method '" + m + "'");
   }
+  if (const YAML::Node o = root["override"]) {
+    if (o["robot_radius"]) spec.robot_radius = o["robot_radius"].as<double>();
+    if (o["plan_margin"]) spec.plan_margin = o["plan_margin"].as<double>();
+    if (o["drive"]) {
+      const std::string d = o["drive"].as<std::string>();
+      if (d == "nav_stack") spec.drive = DriveMode::NavStack;
+      else if (d == "direct") spec.drive = DriveMode::Direct;
+      else if (d == "path") spec.drive = DriveMode::Path;
+      else throw std::runtime_error(f + ": override.drive: nav_stack, direct or path");
+    }
+    spec.real_tracker = o["real_tracker"].as<bool>(false);
+  }
   if (const YAML::Node c = root["checks"]) {
     spec.checks.min_share_in_band = c["min_share_in_band"].as<double>(spec.checks.min_share_in_band);
     spec.checks.max_alpha_mean = c["max_alpha_mean_deg"].as<double>(spec.checks.max_alpha_mean);
@@ -146,6 +158,10 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
       Entry e;
       e.file = file;
       e.scenario = loadScenario(dir / file);
+      if (spec.robot_radius) e.scenario.robot.radius = *spec.robot_radius;
+      if (spec.plan_margin) e.scenario.robot.plan_margin = *spec.plan_margin;
+      if (spec.drive) e.scenario.robot.drive = *spec.drive;
+      if (spec.real_tracker) e.scenario.observation = ObservationSpec{};
       e.world = loadWorld(e.scenario);
       checkAgainstWorld(e.scenario, *e.world);
       e.costmap = std::make_shared<NavCostmap>(*e.world, e.scenario.robot.radius, defaults.nav);

@@ -83,8 +83,9 @@ std::vector<std::string> methodNames() {
   return out;
 }
 
-LocalBackend::LocalBackend(std::shared_ptr<const QNet> qnet, std::shared_ptr<const World> world)
-    : planner_(std::move(qnet)), world_(std::move(world)) {}
+LocalBackend::LocalBackend(std::shared_ptr<const QNet> qnet, std::shared_ptr<const World> world,
+                           std::shared_ptr<const QNet> lead_qnet)
+    : planner_(std::move(qnet), std::move(lead_qnet)), world_(std::move(world)) {}
 
 void LocalBackend::plan(const PlanRequest& request, const SearchConfig& config, int expansions, bool use_map,
                         PlanResult& out) {

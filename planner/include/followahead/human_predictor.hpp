@@ -49,6 +49,9 @@ struct PredictionInfo {
   /// displacement in the history. False for a standing person seen only through noisy positions: the heading
   /// is then a guess, and a planner should not chase it.
   bool heading_known = true;
+  /// Cv / Ctrv: standard deviation (rad) of the walking heading from the filter's velocity uncertainty; 0
+  /// when the predictor gives none.
+  double heading_std = 0.0;
 };
 
 /// Predicts the person's future poses from its recent history. Stateless and thread-safe.

@@ -20,8 +20,10 @@ struct LeadScratch;
 /// instance serves one thread at a time; many Planners may share one QNet and one World.
 class Planner {
  public:
-  /// `qnet` may be null; then only SearchMethod::Mcts can plan (the others answer InvalidRequest).
-  explicit Planner(std::shared_ptr<const QNet> qnet);
+  /// `qnet` may be null; then only SearchMethod::Mcts can plan (the others answer InvalidRequest). `lead_qnet`
+  /// is Lead's leaf value (a net trained for a robot that can slow down and wait, `fa-train --actions lead`);
+  /// without it Lead's LeafValue::Net uses `qnet`.
+  explicit Planner(std::shared_ptr<const QNet> qnet, std::shared_ptr<const QNet> lead_qnet = nullptr);
   ~Planner();
   Planner(Planner&&) noexcept;
   Planner& operator=(Planner&&) noexcept;
@@ -38,6 +40,7 @@ class Planner {
 
  private:
   std::shared_ptr<const QNet> qnet_;
+  std::shared_ptr<const QNet> lead_qnet_;
   QNet::Workspace ws_;
   std::vector<TimedPose> person_;  ///< the person's prediction, longer than the tree for Lead
   std::vector<Hypothesis> hypotheses_;  ///< Lead: the ways the person may go

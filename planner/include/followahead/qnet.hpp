@@ -38,6 +38,9 @@ struct QNetWeights {
   Eigen::VectorXf input_scale;  ///< then multiplied by this (inputs), i.e. 1 / std
   std::vector<double> action_turns;  ///< radians, one per output, in output order (eq. 6's psi)
   double step_length = 0.3;          ///< metres per action the net was trained with
+  /// Metres of each action, in output order, where they differ (a robot that can slow down, wait or turn on
+  /// the spot); empty: every action moves step_length.
+  std::vector<double> action_steps;
   double time_step = 0.5;            ///< seconds per action the net was trained with
   std::vector<DenseLayer> layers;
   std::map<std::string, std::string> metadata;  ///< training metadata, free-form strings (numbers as text)

@@ -132,7 +132,7 @@ QNetWeights parseWeightsJson(const std::string& text) {
   if (!root.is_object()) {
     fail("", std::string("expected an object, got ") + typeName(root));
   }
-  onlyKeys(root, "", {"version", "observation", "input_mean", "input_scale", "action_turns", "step_length",
+  onlyKeys(root, "", {"version", "observation", "input_mean", "input_scale", "action_turns", "action_steps", "step_length",
                       "time_step", "layers", "metadata"});
   const json& version = member(root, "", "version");
   if (!version.is_number_integer() || version.get<int>() != kFormatVersion) {
@@ -155,6 +155,20 @@ QNetWeights parseWeightsJson(const std::string& text) {
   }
   for (std::size_t i = 0; i < turns.size(); ++i) {
     w.action_turns.push_back(number(turns[i], "/action_turns/" + std::to_string(i)));
+  }
+  if (root.contains("action_steps")) {
+    const json& steps = array(root.at("action_steps"), "/action_steps");
+    if (steps.size() != turns.size()) {
+      fail("/action_steps", "has " + std::to_string(steps.size()) + " entries, action_turns has " +
+                                std::to_string(turns.size()));
+    }
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const double v = number(steps[i], "/action_steps/" + std::to_string(i));
+      if (v < 0.0) {
+        fail("/action_steps/" + std::to_string(i), "must be >= 0");
+      }
+      w.action_steps.push_back(v);
+    }
   }
   w.step_length = number(member(root, "", "step_length"), "/step_length");
   w.time_step = number(member(root, "", "time_step"), "/time_step");
@@ -247,6 +261,9 @@ std::string weightsToJson(const QNetWeights& w) {
   root["input_scale"] = vectorJson(w.input_scale);
   root["action_turns"] = w.action_turns;
   root["step_length"] = w.step_length;
+  if (!w.action_steps.empty()) {
+    root["action_steps"] = w.action_steps;
+  }
   root["time_step"] = w.time_step;
   json layers = json::array();
   for (const DenseLayer& layer : w.layers) {

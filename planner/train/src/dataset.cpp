@@ -22,6 +22,10 @@ void DatasetConfig::validate() const {
   if (threads < 1) fail("threads must be at least 1");
   if (action_turns.empty() || action_turns.size() > 255) fail("action_turns must hold 1..255 turns");
   if (!(step_length > 0.0)) fail("step_length must be positive");
+  if (!action_steps.empty() && action_steps.size() != action_turns.size())
+    fail("action_steps must hold one step per action (or none)");
+  for (double s : action_steps)
+    if (!(s >= 0.0)) fail("action_steps must be >= 0");
   if (!(time_step > 0.0)) fail("time_step must be positive");
   if (!(gamma > 0.0 && gamma <= 1.0)) fail("gamma must be in (0, 1]");
   if (min_episode_steps < 1 || max_episode_steps < min_episode_steps || max_episode_steps > 255)
@@ -78,9 +82,10 @@ void generateChunk(const DatasetConfig& c, Rng& rng, Dataset& data, std::size_t 
                                    : rng.uniform(-std::numbers::pi, std::numbers::pi);
     robots[0] = {distance * std::cos(bearing), distance * std::sin(bearing), wrapAngle(heading)};
     const double turn = c.action_turns[a];
+    const double step = c.action_steps.empty() ? c.step_length : c.action_steps[a];
     for (int s = 0; s < n; ++s) {
       const std::size_t k = static_cast<std::size_t>(s);
-      robots[k + 1] = applyStep(robots[k], turn, c.step_length);
+      robots[k + 1] = applyStep(robots[k], turn, step);
       people[k + 1] = advancePerson(people[k], walk, s * c.time_step, c.time_step);
       rewards[k] = followAheadReward(robots[k + 1], people[k + 1]);  // eq. 1 after the move
     }

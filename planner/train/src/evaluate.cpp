@@ -58,7 +58,8 @@ WalkScore runWalk(EvalWalk walk_kind, const Policy& policy, const EvalConfig& c)
   for (int s = 0; s < c.steps; ++s) {
     const int a = policy(robot, person);
     if (a < 0 || a >= static_cast<int>(c.action_turns.size())) throw std::logic_error("runWalk: bad action");
-    robot = applyStep(robot, c.action_turns[static_cast<std::size_t>(a)], c.step_length);
+    const std::size_t ai = static_cast<std::size_t>(a);
+    robot = applyStep(robot, c.action_turns[ai], c.action_steps.empty() ? c.step_length : c.action_steps[ai]);
     person = advancePerson(person, walk, s * c.time_step, c.time_step);
     score.reward_sum += followAheadReward(robot, person);
     score.mean_distance += std::hypot(robot.x - person.x, robot.y - person.y);

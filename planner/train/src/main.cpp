@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <numbers>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -98,6 +99,12 @@ int main(int argc, char** argv) {
   app.add_option("--max-episode-steps", o.data.max_episode_steps, "longest one-action episode (steps)")
       ->capture_default_str();
   app.add_option("--eval-steps", o.eval.steps, "steps of each closed-loop evaluation walk")->capture_default_str();
+  std::string action_set = "paper";
+  app.add_option("--actions", action_set,
+                 "paper: turn -45/0/+45 deg and move step_length (eq. 6); lead: those three, a half step straight "
+                 "on, wait, and turn -45/+45 deg on the spot (a robot that can slow down and wait, as Lead's is)")
+      ->check(CLI::IsMember({"paper", "lead"}))
+      ->capture_default_str();
   app.add_option("--curve-csv", csv, "training curve CSV (default: OUT without .json + .curve.csv)");
   app.add_option("--curve-png", png, "training curve plot (default: OUT without .json + .curve.png)");
   app.add_flag("--no-curve", no_curve, "write neither the curve CSV nor the plot");
@@ -121,6 +128,13 @@ int main(int argc, char** argv) {
         o.data.max_episode_steps > 255)
       throw std::invalid_argument("episode steps must satisfy 1 <= --min-episode-steps <= --max-episode-steps <= 255");
     if (o.eval.steps < 1) throw std::invalid_argument("--eval-steps must be at least 1");
+    if (action_set == "lead") {
+      const double q = std::numbers::pi / 4, step = o.data.step_length;
+      o.data.action_turns = {-q, 0.0, q, 0.0, 0.0, -q, q};
+      o.data.action_steps = {step, step, step, 0.5 * step, 0.0, 0.0, 0.0};
+    }
+    o.eval.action_turns = o.data.action_turns;
+    o.eval.action_steps = o.data.action_steps;
     o.data.threads = threads;
     o.train.seed = o.data.seed;
     o.train.gamma = o.data.gamma;

@@ -46,6 +46,7 @@ QNetWeights toQNetWeights(const Mlp& mlp, const DatasetConfig& dc, const Eigen::
   w.input_scale = input_scale;
   w.action_turns = dc.action_turns;
   w.step_length = dc.step_length;
+  w.action_steps = dc.action_steps;
   w.time_step = dc.time_step;
   w.layers = mlp.layers();
   return w;

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,11 @@ struct ClosedLoopSpec {
   std::vector<std::string> track_pick;  ///< the rule that picked the tracks, as text for the report
   int seeds = 3;
   ClosedLoopChecks checks;
+  /// Applied to every scenario of the suite when set (a development suite re-uses the paper's scenarios with
+  /// the real robot's settings): the footprint, the planner's margin, the drive, the real tracker.
+  std::optional<double> robot_radius, plan_margin;
+  std::optional<DriveMode> drive;
+  bool real_tracker = false;  ///< replace each scenario's observation by the default (real) tracker
 };
 
 /// Reads the suite file; throws std::runtime_error naming the file and the field.

@@ -61,7 +61,9 @@ class PlanBackend {
 /// The planner library in this process, planning on `world`. Not thread-safe (one Planner).
 class LocalBackend final : public PlanBackend {
  public:
-  LocalBackend(std::shared_ptr<const QNet> qnet, std::shared_ptr<const World> world);
+  /// `lead_qnet`: Lead's leaf value (null: `qnet`).
+  LocalBackend(std::shared_ptr<const QNet> qnet, std::shared_ptr<const World> world,
+               std::shared_ptr<const QNet> lead_qnet = nullptr);
   void plan(const PlanRequest& request, const SearchConfig& config, int expansions, bool use_map,
             PlanResult& out) override;
   std::string describe() const override { return "library"; }

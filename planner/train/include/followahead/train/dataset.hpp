@@ -20,6 +20,7 @@ struct DatasetConfig {
   ObservationKind observation = ObservationKind::RobotFramePoseSinCos;
   std::vector<double> action_turns = SearchConfig{}.action_turns;  ///< radians, psi of eq. 6
   double step_length = SearchConfig{}.step_length;                 ///< metres per step
+  std::vector<double> action_steps;  ///< metres of each action where they differ (empty: step_length)
   double time_step = SearchConfig{}.time_step;                     ///< seconds per step
   double gamma = 0.99;                                             ///< discount of eq. 7
   /// Each episode holds one action for a length drawn from [min, max]. Short on purpose: a tuple's target

@@ -28,6 +28,7 @@ struct EvalConfig {
   double start_ahead = 1.5;    ///< metres: the robot starts this far ahead of the person, facing the same way
   std::vector<double> action_turns = SearchConfig{}.action_turns;
   double step_length = SearchConfig{}.step_length;
+  std::vector<double> action_steps;  ///< metres of each action where they differ (empty: step_length)
   double time_step = SearchConfig{}.time_step;
   void validate() const;
 };

@@ -1,0 +1,276 @@
+// Lead (SearchMethod::Lead) and the pieces it stands on: the local field and the map-aware prediction.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "followahead/io/map_io.hpp"
+#include "followahead/local_field.hpp"
+#include "followahead/map_prediction.hpp"
+#include "followahead/mcts.hpp"
+#include "followahead/reward.hpp"
+#include "planner_fixtures.hpp"
+
+namespace followahead {
+namespace {
+
+SearchConfig leadConfig() {
+  SearchConfig c = SearchConfig::lead();
+  c.robot_radius = 0.25;
+  c.safety_margin = 0.15;
+  return c;
+}
+
+// A constant-velocity prediction from (x, y) along `heading` at `speed`, `steps` steps of 0.5 s.
+std::vector<TimedPose> straightPrediction(double x, double y, double heading, double speed, int steps) {
+  std::vector<TimedPose> p;
+  for (int k = 0; k <= steps; ++k) {
+    const double t = 0.5 * k;
+    p.push_back({t, x + speed * t * std::cos(heading), y + speed * t * std::sin(heading), heading});
+  }
+  return p;
+}
+
+TEST(LocalField, OpenGroundIsStraightAndAWallIsGoneRound) {
+  const OccupancyGrid open = GridBuilder(10, 10, 0, 0).build();
+  LocalField field;
+  LocalField::Config fc;
+  fc.body_radius = 0.25;
+  field.compute(open, {2.0, 5.0}, open.bounds(), fc);
+  const double straight = field.length(7.0, 5.0), diagonal = field.length(6.0, 8.0);
+  EXPECT_NEAR(straight, 5.0, 0.2);
+  EXPECT_GE(diagonal, 5.0 - 0.2);  // an 8-connected grid path is never shorter than the line ...
+  EXPECT_LE(diagonal, 5.0 * 1.09 + 0.2);  // ... and at most about 8 % longer
+  // A wall across x = 4.5 from y = 0 to y = 8: the path goes round its end at y = 8.
+  const OccupancyGrid wall = GridBuilder(10, 10, 0, 0).box(4.4, 0.0, 4.6, 8.0).build();
+  field.compute(wall, {2.0, 5.0}, wall.bounds(), fc);
+  const double round = field.length(7.0, 5.0);
+  const double lower = std::hypot(4.5 - 2.0, 8.25 - 5.0) + std::hypot(7.0 - 4.5, 8.25 - 5.0);
+  EXPECT_GE(round, lower - 0.2);
+  std::vector<Eigen::Vector2d> path;
+  field.path(7.0, 5.0, path);
+  ASSERT_GE(path.size(), 3u);
+  EXPECT_EQ(path.front(), Eigen::Vector2d(2.0, 5.0));
+  EXPECT_EQ(path.back(), Eigen::Vector2d(7.0, 5.0));
+  for (const Eigen::Vector2d& p : path) EXPECT_GE(wall.exactClearance(p.x(), p.y(), 1.0), 0.25 - 1e-9) << p.transpose();
+}
+
+TEST(LocalField, AnEnclosedPlaceIsUnreachable) {
+  const OccupancyGrid boxed = GridBuilder(10, 10, 0, 0)
+                                  .box(6.0, 4.0, 8.0, 4.2)
+                                  .box(6.0, 5.8, 8.0, 6.0)
+                                  .box(6.0, 4.0, 6.2, 6.0)
+                                  .box(7.8, 4.0, 8.0, 6.0)
+                                  .build();
+  LocalField field;
+  LocalField::Config fc;
+  fc.body_radius = 0.25;
+  field.compute(boxed, {2.0, 5.0}, boxed.bounds(), fc);
+  EXPECT_FALSE(field.reachable(7.0, 5.0));
+  EXPECT_TRUE(std::isinf(field.length(7.0, 5.0)));
+  std::vector<Eigen::Vector2d> path{{1, 1}};
+  field.path(7.0, 5.0, path);
+  EXPECT_TRUE(path.empty());
+  EXPECT_TRUE(field.reachable(4.0, 5.0));
+}
+
+TEST(MapPrediction, FreeSpaceAndAStandingPersonKeepTheBasePrediction) {
+  LocalField scratch;
+  std::vector<Hypothesis> h;
+  const std::vector<TimedPose> base = straightPrediction(0, 0, 0.3, 0.5, 12);
+  predictAlongFreeSpace(FreeSpace{}, 0.3, base, scratch, h);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_DOUBLE_EQ(h[0].weight, 1.0);
+  EXPECT_DOUBLE_EQ(h[0].poses.back().x, base.back().x);
+  const OccupancyGrid open = GridBuilder(10, 10, -5, -5).build();
+  predictAlongFreeSpace(open, 0.3, straightPrediction(0, 0, 0.0, 0.0, 12), scratch, h);
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_DOUBLE_EQ(h[0].poses.back().x, 0.0);
+}
+
+TEST(MapPrediction, AWalkIntoACornerTurnsWithTheCorridor) {
+  // An L corridor 1.6 m wide: east along y in [0, 1.6] to x = 5.6, then north along x in [4, 5.6].
+  const OccupancyGrid l = GridBuilder(8, 10, -1, -2)
+                              .box(-1, -2, 7, 0)      // south wall
+                              .box(5.6, -2, 7, 8)     // east wall
+                              .box(-1, 1.6, 4.0, 8)   // the block inside the bend
+                              .build();
+  LocalField scratch;
+  std::vector<Hypothesis> h;
+  const std::vector<TimedPose> base = straightPrediction(2.0, 0.8, 0.0, 0.6, 12);  // would hit the wall at 5.6
+  predictAlongFreeSpace(l, 0.3, base, scratch, h);
+  ASSERT_EQ(h.size(), 1u);
+  // 3.6 m of walking take the person from x = 2 into the bend (its middle is at x = 4.8): into it, not through
+  // the wall (the base prediction ends at x = 5.6, in the wall).
+  const TimedPose& end = h[0].poses.back();
+  EXPECT_GT(end.x, 4.0);
+  EXPECT_LT(end.x, 5.6 - 0.3 + 1e-9) << "the person is predicted into the bend, not through the wall";
+  for (const TimedPose& p : h[0].poses) {
+    EXPECT_GE(l.exactClearance(p.x, p.y, 1.0), 0.2) << p.x << ", " << p.y;
+  }
+  EXPECT_EQ(h[0].poses.size(), base.size());
+  for (std::size_t k = 0; k < base.size(); ++k) EXPECT_DOUBLE_EQ(h[0].poses[k].t, base[k].t);
+  EXPECT_DOUBLE_EQ(h[0].poses[0].x, base[0].x);
+}
+
+TEST(MapPrediction, AWalkIntoATJunctionForksLeftAndRightEvenly) {
+  // A corridor north along x in [-0.8, 0.8] ending in a crossing corridor y in [1.5, 3.1], open both ways.
+  const OccupancyGrid t = GridBuilder(14, 10, -7, -3)
+                              .box(-7, -3, -0.8, 1.5)
+                              .box(0.8, -3, 7, 1.5)
+                              .box(-7, 3.1, 7, 7)
+                              .build();
+  LocalField scratch;
+  std::vector<Hypothesis> h;
+  predictAlongFreeSpace(t, 0.3, straightPrediction(0.0, 0.0, kPi / 2, 0.6, 12), scratch, h);
+  ASSERT_EQ(h.size(), 2u);
+  double sum = 0.0;
+  for (const Hypothesis& x : h) sum += x.weight;
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+  EXPECT_NEAR(h[0].weight, 0.5, 0.15);
+  const double a = h[0].poses.back().x, b = h[1].poses.back().x;
+  EXPECT_GT(std::max(a, b), 1.0);
+  EXPECT_LT(std::min(a, b), -1.0);
+}
+
+TEST(Lead, InFreeSpaceTheGoalIsInFrontOfTheWalker) {
+  Planner planner(steeringNet());
+  const SearchConfig config = leadConfig();
+  const PlanRequest req = walkRequest({1.5, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.5);
+  const PlanResult r = planner.plan(req, FreeSpace{}, config, budget(300));
+  ASSERT_EQ(r.status, PlanStatus::Ok) << r.reason;
+  const TimedPose& now = r.human_prediction[0];
+  const double ahead = r.goal.x - now.x, side = r.goal.y - now.y;
+  EXPECT_GT(ahead, 1.0);
+  EXPECT_LT(ahead, 4.0);
+  EXPECT_LT(std::abs(side), 0.7);
+  EXPECT_EQ(r.path.size(), static_cast<std::size_t>(config.max_depth) + 1);
+  EXPECT_EQ(r.tree[static_cast<std::size_t>(r.goal_node)].depth, config.max_depth);
+}
+
+// Tree layout: siblings contiguous, each node its parent's child, the goal's chain the answer's path.
+void checkLeadTree(const PlanResult& r) {
+  const SearchTree& t = r.tree;
+  ASSERT_GE(t.size(), 2u);
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const Node& n = t[i];
+    ASSERT_GE(n.parent, 0);
+    const Node& p = t[static_cast<std::size_t>(n.parent)];
+    ASSERT_GE(static_cast<std::int32_t>(i), p.first_child);
+    ASSERT_LT(static_cast<std::int32_t>(i), p.first_child + p.child_count);
+    ASSERT_EQ(n.depth, p.depth + 1);
+    if (n.status == NodeStatus::Collision) {
+      EXPECT_EQ(n.child_count, 0);
+    }
+  }
+  std::vector<std::int32_t> chain;
+  t.pathTo(r.goal_node, chain);
+  ASSERT_EQ(chain.size(), r.path.size());
+  for (std::size_t k = 1; k < chain.size(); ++k) {
+    EXPECT_DOUBLE_EQ(t[static_cast<std::size_t>(chain[k])].robot.x, r.path[k].x);
+  }
+}
+
+TEST(Lead, NeverAnAnswerWithoutAGoalForARobotOutOfContactOnARealMap) {
+  const OccupancyGrid map = io::loadMapServerMap(FA_SOURCE_DIR "/examples/maps/aws_small_house.yaml");
+  Planner planner(steeringNet());
+  SearchConfig config = leadConfig();
+  std::mt19937_64 rng(11);
+  const WorldBounds b = map.bounds();
+  std::uniform_real_distribution<double> ux(b.min_x, b.max_x), uy(b.min_y, b.max_y), ua(-kPi, kPi), ud(0.5, 3.0);
+  int planned = 0, tight = 0;
+  PlanResult r;
+  while (planned < 300) {
+    const Pose2D robot{ux(rng), uy(rng), ua(rng)};
+    const double c = map.exactClearance(robot.x, robot.y, 1.0);
+    if (map.cell(map.worldToCell(robot.x, robot.y).x(), map.worldToCell(robot.x, robot.y).y()) != CellState::Free ||
+        c < config.robot_radius)
+      continue;
+    // The person somewhere free nearby, walking a random way.
+    const double d = ud(rng), a = ua(rng);
+    const double px = robot.x + d * std::cos(a), py = robot.y + d * std::sin(a);
+    if (map.exactClearance(px, py, 1.0) < 0.3) continue;
+    ++planned;
+    tight += c < config.robot_radius + config.safety_margin;
+    planner.plan(walkRequest(robot, px, py, ua(rng), 0.5), map, config, budget(300), r);
+    ASSERT_EQ(r.status, PlanStatus::Ok) << robot.x << ", " << robot.y << ": " << r.reason;
+    checkLeadTree(r);
+    // The goal is the robot's own place (wait) or one it can stand on with its margin.
+    const bool waits = std::hypot(r.goal.x - robot.x, r.goal.y - robot.y) < 1e-9;
+    if (!waits) {
+      EXPECT_GE(map.exactClearance(r.goal.x, r.goal.y, 1.0), config.robot_radius + config.safety_margin - 1e-9);
+    }
+  }
+  EXPECT_GT(tight, 10);  // robots inside their margin were among them
+}
+
+TEST(Lead, ARobotFacingAWallOrInsideItsMarginGetsAGoalOut) {
+  const OccupancyGrid map = GridBuilder(8, 6, -4, -3).box(1.0, -3, 4, 3).build();  // a wall face at x = 1
+  Planner planner(steeringNet());
+  const SearchConfig config = leadConfig();
+  // 0.3 m from the wall (inside 0.25 + 0.15), facing it; the person behind, walking towards the wall.
+  const Pose2D robot{1.0 - 0.3, 0.0, 0.0};
+  const PlanResult r = planner.plan(walkRequest(robot, -1.5, 0.0, 0.0, 0.4), map, config, budget(300));
+  ASSERT_EQ(r.status, PlanStatus::Ok) << r.reason;
+  EXPECT_GT(map.exactClearance(r.goal.x, r.goal.y, 2.0), 0.3) << "the goal leads out of the margin";
+  // In contact it is refused as before.
+  const PlanResult touching =
+      planner.plan(walkRequest({1.0 - 0.2, 0.0, 0.0}, -1.5, 0.0, 0.0, 0.4), map, config, budget(300));
+  EXPECT_EQ(touching.status, PlanStatus::NoGoal);
+}
+
+TEST(Lead, APersonBehindAWallIsSoughtWhereTheLineOfSightComesBack) {
+  // A wall from y = -5 to y = -1.2 at x in [0, 0.3]; the robot west of it, the person east walking north.
+  const OccupancyGrid map = GridBuilder(10, 10, -5, -5).box(0.0, -5, 0.3, -1.2).build();
+  Planner planner(steeringNet());
+  const SearchConfig config = leadConfig();
+  const Pose2D robot{-1.5, -2.0, kPi / 2};
+  PlanRequest req = walkRequest(robot, 1.5, -2.0, kPi / 2, 0.4);
+  ASSERT_FALSE(map.lineOfSight(robot, {1.5, -2.0, 0}, SightConfig{}));
+  const PlanResult r = planner.plan(req, map, config, budget(300));
+  ASSERT_EQ(r.status, PlanStatus::Ok) << r.reason;
+  // Within the horizon the robot regains sight of the person's predicted pose.
+  bool seen = false;
+  for (std::size_t k = 1; k < r.path.size(); ++k) {
+    const TimedPose& h = r.human_prediction[k];
+    seen |= map.lineOfSight(r.path[k], {h.x, h.y, h.theta}, SightConfig{});
+  }
+  EXPECT_TRUE(seen);
+  EXPECT_GT(r.goal.y, robot.y) << "it goes north, round the wall's end, not back";
+}
+
+TEST(Lead, EqualInputsGiveEqualAnswersAndAReusedPlannerKeepsItsStorage) {
+  const OccupancyGrid map = io::loadMapServerMap(FA_SOURCE_DIR "/examples/maps/aws_small_house.yaml");
+  for (LeafValue leaf : {LeafValue::Net, LeafValue::Zero, LeafValue::Rollout}) {
+    SearchConfig config = leadConfig();
+    config.leaf = leaf;
+    config.seed = 3;
+    const PlanRequest req = walkRequest({0.0, 0.0, 0.0}, -1.5, 0.0, 0.0, 0.5);
+    Planner a(steeringNet()), b(steeringNet());
+    const PlanResult ra = a.plan(req, map, config, budget(300));
+    PlanResult rb;
+    b.plan(req, map, config, budget(300), rb);
+    const auto* data = rb.tree.nodes().data();
+    b.plan(req, map, config, budget(300), rb);
+    EXPECT_EQ(rb.tree.nodes().data(), data) << toString(leaf);
+    ASSERT_EQ(ra.status, PlanStatus::Ok);
+    EXPECT_EQ(ra.tree.size(), rb.tree.size());
+    EXPECT_DOUBLE_EQ(ra.goal.x, rb.goal.x);
+    EXPECT_DOUBLE_EQ(ra.goal.y, rb.goal.y);
+    EXPECT_DOUBLE_EQ(ra.value, rb.value);
+  }
+}
+
+TEST(Lead, TheNetLeafNeedsANetTheOthersDoNot) {
+  Planner none(nullptr);
+  SearchConfig config = leadConfig();
+  const PlanRequest req = walkRequest({1.5, 0.0, 0.0});
+  EXPECT_EQ(none.plan(req, FreeSpace{}, config, budget(10)).status, PlanStatus::InvalidRequest);
+  config.leaf = LeafValue::Zero;
+  EXPECT_EQ(none.plan(req, FreeSpace{}, config, budget(10)).status, PlanStatus::Ok);
+  config.leaf = LeafValue::Rollout;
+  EXPECT_EQ(none.plan(req, FreeSpace{}, config, budget(10)).status, PlanStatus::Ok);
+}
+
+}  // namespace
+}  // namespace followahead
