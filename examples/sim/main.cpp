@@ -89,6 +89,10 @@ int main(int argc, char** argv) {
   report->add_option("--jobs", jobs, "threads for the seeds of random methods")->capture_default_str();
   report->add_option("--weights-note", weights_note, "a note on the weights put into the report");
   bool report_check = false;
+  bool no_closed_loop = false;
+  std::string closed_loop_suite = (source_dir / "examples/scenarios/real/suite.yaml").string();
+  report->add_option("--closed-loop", closed_loop_suite, "the closed-loop suite of its section")->capture_default_str();
+  report->add_flag("--no-closed-loop", no_closed_loop, "leave the closed-loop section out (the paper's part only)");
   report->add_flag("--check", report_check,
                    "exit with 1 when a check of \"what it must show\" fails (for ctest)");
 
@@ -140,6 +144,8 @@ int main(int argc, char** argv) {
   closed->add_option("--default", closed_default, "the method the checks and the per-walk table are for");
   closed->add_option("--jobs", closed_jobs, "runs at a time")->capture_default_str();
   closed->add_option("--csv", closed_csv, "write one row per run");
+  bool closed_check = false;
+  closed->add_flag("--check", closed_check, "exit with 1 when a gated check fails (for ctest)");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -214,7 +220,7 @@ int main(int argc, char** argv) {
         std::ofstream out(closed_csv);
         out << closedLoopCsv(result);
       }
-      return 0;
+      return closed_check && failed > 0 ? 1 : 0;
     }
     if (*report) {
       auto qnet = loadQNet(weights, false);
@@ -229,7 +235,9 @@ int main(int argc, char** argv) {
       ro.seeds = report_seeds;
       ro.weights_note = weights_note;
       ro.jobs = jobs;
-      const int failed = generateReport(ro, makeFactory(server, qnet), qnet);
+      if (!no_closed_loop) ro.closed_loop_suite = closed_loop_suite;
+      ro.data_dir = defaultDataDir();
+      const int failed = generateReport(ro, makeFactory(server, qnet, loadQNet(lead_weights, false)), qnet);
       std::cout << "wrote " << (fs::path(out_dir) / "REPORT.md").string() << " (" << failed << " check(s) failed)\n";
       return report_check && failed > 0 ? 1 : 0;
     }

@@ -120,6 +120,8 @@ person:
   path: [{straight: 1.0}, {turn_deg: 90}]
 robot:
   start_relative: {ahead: -1.0, left: 1.0, theta_deg: 90}
+  drive: direct
+observation: ideal
 expansions: 60
 )");
   FreeSpace world;
@@ -223,7 +225,7 @@ TEST(SimScenario, SegmentPathsHaveThePaperGeometry) {
 
 TEST(SimScenario, ReplayedTrackIsRigidlyPlaced) {
   const fs::path csv = fs::path(FA_DATA_DIR) / "trajectories/students001.csv";
-  if (!fs::exists(csv)) GTEST_SKIP() << "shared data not present: " << csv;
+  ASSERT_TRUE(fs::exists(csv)) << "the tracks are part of the repository: " << csv;
   const auto tracks = listTracks(csv);
   ASSERT_FALSE(tracks.empty());
   const TrackInfo& t = tracks.front();
@@ -275,7 +277,7 @@ TEST(SimFigure, RainbowRunsFromPurpleToRed) {
 
 TEST(SimClosedLoop, MctsDrlKeepsOffTheWallsAndTheBox) {
   const auto qnet = bundledNet();
-  if (!qnet) GTEST_SKIP() << "no bundled weights yet";
+  ASSERT_TRUE(qnet) << "the bundled weights are part of the repository";
   Scenario sc = loadScenario(kScenarios / "room_straight_obstacle.yaml");
   sc.duration = 12.0;
   auto world = loadWorld(sc);
@@ -293,7 +295,7 @@ TEST(SimClosedLoop, MctsDrlKeepsOffTheWallsAndTheBox) {
 // forever.
 TEST(SimClosedLoop, ARobotFacingAWallTurnsInPlaceUntilItHasAGoal) {
   const auto qnet = bundledNet();
-  if (!qnet) GTEST_SKIP() << "no bundled weights yet";
+  ASSERT_TRUE(qnet) << "the bundled weights are part of the repository";
   const Scenario sc = parse(R"(
 map: maps/l_corridor.yaml
 person:
@@ -302,6 +304,8 @@ person:
   path: [{straight: 0.6}]
 robot:
   start: {x: 0.6, y: 0.7, theta_deg: 0}
+  drive: direct
+observation: ideal
 duration: 5
 )");
   auto world = loadWorld(sc);
@@ -324,7 +328,7 @@ duration: 5
 // line fit's, and its plans' person poses are the scenario's.
 TEST(SimClosedLoop, TheOracleDiagnosticPlansWithTheTrueFuture) {
   const auto qnet = bundledNet();
-  if (!qnet) GTEST_SKIP() << "no bundled weights yet";
+  ASSERT_TRUE(qnet) << "the bundled weights are part of the repository";
   Scenario sc = loadScenario(kScenarios / "free_u_ahead.yaml");
   sc.duration = 20.0;
   auto world = loadWorld(sc);
@@ -356,7 +360,7 @@ TEST(SimClosedLoop, TheOracleDiagnosticPlansWithTheTrueFuture) {
 // the robot, which still meets the box, touches it; drl_masked (the service's drl given the map) does not.
 TEST(SimClosedLoop, ThePapersDrlBaselinePlansWithoutTheMap) {
   const auto qnet = bundledNet();
-  if (!qnet) GTEST_SKIP() << "no bundled weights yet";
+  ASSERT_TRUE(qnet) << "the bundled weights are part of the repository";
   const Scenario sc = loadScenario(kScenarios / "table1_s_obstacles.yaml");
   auto world = loadWorld(sc);
   const MethodSpec blind = method("drl"), drl = method("drl_masked");

@@ -7,10 +7,17 @@
 # (v <= 0.65 m/s, |omega| <= 2 rad/s, 1 m/s^2). Scores use the true poses.
 #
 # The checks below were written before any result of the suite was seen; they are issue #14's "what to deliver 4".
+# `gate` names the ones that fail CI (fa-sim report --check): those the default met when it was chosen, kept as a
+# regression guard. The others are printed as "FAIL (open)" while they fail: issue #14 stays open on them.
+#
+# Methods: the baseline; the paper's three and our variants of them; `lead` (the service's default) and its
+# ablations (the leaf value: net / zero / rollouts; the predictor: the paper's line fit; the map-aware ways);
+# `lead_oracle`, a diagnostic (lead given the person's true future), to show what the prediction costs.
 seeds: 3
 baseline: ahead
-default: mcts_drl
-methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv]
+default: lead
+methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_zero, lead_rollout, lead_linear,
+          lead_no_map_prediction, lead_oracle]
 checks:
   min_share_in_band: 0.85      # the default's time at 1-2 m, pooled over the suite
   max_alpha_mean_deg: 20.0     # the default's mean |alpha|, pooled over the suite
@@ -18,6 +25,7 @@ checks:
   compare_on_maps: [ahead, mcts, drl, drl_masked]
   maps_family: maps
   tracks_family: tracks
+  gate: [contacts, no_goal, tracks_reward, maps_reward]
 # The tracks: from each of the seven ETH/UCY scenes of examples/data/trajectories, the two longest tracks that last
 # at least 20 s, walk 0.30-0.65 m/s on average and never faster than 1.5 m/s between two samples (the robot's top
 # speed is 0.65 m/s), each cut to its first 60 s. SimSuite.TheTracksAreTheRulesPick checks this list against the rule.

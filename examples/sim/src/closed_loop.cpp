@@ -79,6 +79,12 @@ ClosedLoopSpec readClosedLoopSpec(const fs::path& file) {
     if (c["compare_on_maps"]) spec.checks.compare_on_maps = stringList(c["compare_on_maps"], f + ": checks.compare_on_maps");
     spec.checks.maps_family = c["maps_family"].as<std::string>(spec.checks.maps_family);
     spec.checks.tracks_family = c["tracks_family"].as<std::string>(spec.checks.tracks_family);
+    spec.checks.gate = stringList(c["gate"], f + ": checks.gate");
+    for (const std::string& g : spec.checks.gate) {
+      static const char* kNames[] = {"contacts", "band", "alpha", "occlusion", "lost", "no_goal", "tracks_reward", "maps_reward"};
+      if (std::find(std::begin(kNames), std::end(kNames), g) == std::end(kNames))
+        throw std::runtime_error(f + ": checks.gate: unknown check '" + g + "'");
+    }
   }
   for (const auto& g : root["families"]) {
     ClosedLoopFamily fam;
@@ -258,29 +264,30 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
   std::ostringstream md, checks;
   const ClosedLoopChecks& c = spec.checks;
   const std::string& def = spec.default_method;
-  auto check = [&](bool ok, const std::string& text) {
-    failed += !ok;
-    checks << "- " << (ok ? "PASS" : "**FAIL**") << ": " << text << "\n";
+  auto check = [&](const char* name, bool ok, const std::string& text) {
+    const bool gated = std::find(c.gate.begin(), c.gate.end(), name) != c.gate.end();
+    failed += gated && !ok;
+    checks << "- " << (ok ? "PASS" : gated ? "**FAIL**" : "**FAIL (open)**") << ": " << text << "\n";
   };
   if (!def.empty()) {
     const ClosedLoopTotals all = totals(result, "", def);
     const ClosedLoopTotals base_all = totals(result, "", spec.baseline);
-    check(all.contacts == 0, "`" + def + "`: no contact over the suite (" + std::to_string(all.contacts) + ")");
-    check(all.shareInBand() >= c.min_share_in_band,
+    check("contacts", all.contacts == 0, "`" + def + "`: no contact over the suite (" + std::to_string(all.contacts) + ")");
+    check("band", all.shareInBand() >= c.min_share_in_band,
           "`" + def + "`: time at 1-2 m " + fmt("%.1f %%", 100 * all.shareInBand()) + " >= " +
               fmt("%.0f %%", 100 * c.min_share_in_band) + " over the suite");
-    check(all.alphaMean() <= c.max_alpha_mean, "`" + def + "`: mean |alpha| " + fmt("%.1f", all.alphaMean()) +
+    check("alpha", all.alphaMean() <= c.max_alpha_mean, "`" + def + "`: mean |alpha| " + fmt("%.1f", all.alphaMean()) +
                                                    " deg <= " + fmt("%.0f", c.max_alpha_mean) + " deg over the suite");
-    check(all.shareOccluded() <= base_all.shareOccluded(),
+    check("occlusion", all.shareOccluded() <= base_all.shareOccluded(),
           "`" + def + "`: occluded " + fmt("%.1f %%", 100 * all.shareOccluded()) + " <= the baseline's " +
               fmt("%.1f %%", 100 * base_all.shareOccluded()));
-    check(all.lost_keepable == 0, "`" + def + "`: no lost event where a walking robot could have kept up (" +
+    check("lost", all.lost_keepable == 0, "`" + def + "`: no lost event where a walking robot could have kept up (" +
                                       std::to_string(all.lost_keepable) + " of " + std::to_string(all.lost) + ")");
-    check(all.no_goal == 0, "`" + def + "`: no answer without a goal for a robot out of contact (" +
+    check("no_goal", all.no_goal == 0, "`" + def + "`: no answer without a goal for a robot out of contact (" +
                                 std::to_string(all.no_goal) + ")");
     const ClosedLoopTotals tr = totals(result, c.tracks_family, def);
     const ClosedLoopTotals tr_base = totals(result, c.tracks_family, spec.baseline);
-    check(tr.rewardPerStep() >= tr_base.rewardPerStep(),
+    check("tracks_reward", tr.rewardPerStep() >= tr_base.rewardPerStep(),
           "`" + def + "`: reward/step on the tracks " + fmt("%.3f", tr.rewardPerStep()) + " >= the baseline's " +
               fmt("%.3f", tr_base.rewardPerStep()));
     double best = -1e9;
@@ -291,7 +298,7 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
     }
     const double maps = totals(result, c.maps_family, def).rewardPerStep();
     const double need = best >= 0 ? c.maps_reward_factor * best : best / c.maps_reward_factor;
-    check(maps >= need, "`" + def + "`: reward/step on the maps " + fmt("%.3f", maps) + " >= " +
+    check("maps_reward", maps >= need, "`" + def + "`: reward/step on the maps " + fmt("%.3f", maps) + " >= " +
                             fmt("%.2f", c.maps_reward_factor) + " x the best of the baseline, mcts and drl (" +
                             best_name + " " + fmt("%.3f", best) + ")");
   }

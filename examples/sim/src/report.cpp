@@ -13,7 +13,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "followahead/io/weights_io.hpp"
+#include "followahead/sim/closed_loop.hpp"
 #include "followahead/sim/figure.hpp"
+#include "followahead/sim/predictor_bench.hpp"
 
 namespace followahead::sim {
 
@@ -435,6 +437,61 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
     const int c = it->second.collisions();
     failed += c > 0;
     checks << "- " << (c == 0 ? "PASS" : "**FAIL**") << ": " << scenarios.at(file).name << ": mcts_drl contacts = " << c << "\n";
+  }
+
+  // Beyond the paper: the service as a robot uses it (issue #14).
+  if (!opt.closed_loop_suite.empty()) {
+    const ClosedLoopSpec spec = readClosedLoopSpec(opt.closed_loop_suite);
+    std::cerr << "closed-loop suite " << opt.closed_loop_suite.string() << "\n";
+    const ClosedLoopResult result = runClosedLoop(spec, factory, opt.jobs);
+    int closed_failed = 0;
+    const std::string section = closedLoopMarkdown(spec, result, closed_failed);
+    failed += closed_failed;
+    std::ofstream(opt.out_dir / "closed_loop_runs.csv") << closedLoopCsv(result);
+    md << "## Beyond the paper: closed loop on the real maps and real tracks (issue #14)\n\n"
+       << "The suite of `examples/scenarios/real/suite.yaml`, " << spec.seeds << " seeds each (the tracker's noise and "
+       << "the rollouts): the service as a robot uses it. The tracker reports the person at 10 Hz with 0.05 m of "
+          "noise, drops 10 % of its reports, sees nothing through walls or beyond 8 m and gives no heading; the "
+          "bridge plans every 0.5 s with the last 3 s of reports, holds after 2 s without one and hands a goal over "
+          "only when it moved 0.15 m or turned 11.5 deg; the navigation stack plans over the map inflated by the "
+          "footprint + 0.15 m and follows with regulated pure pursuit (v <= 0.65 m/s, |omega| <= 2 rad/s, 1 m/s^2, "
+          "a 1 s collision check). Scores use the true poses. Time-weighted over every scored 0.5 s step; "
+          "\"lost\": farther than 4 m or out of sight for more than 2 s (keepable: the person walked no faster "
+          "than 0.65 m/s over the 5 s before); reversals: the heading turned more than 10 deg one way in a 0.5 s step and more than 10 deg back in the next; "
+          "loops: the heading covered a full turn within 10 s. Every run is in `closed_loop_runs.csv`.\n\n"
+       << section << "\n";
+    // Figures: the default beside the baseline on a few walks (the first seed).
+    const std::vector<std::string> shown{"willow_corridor_t.yaml", "house_kitchen_loop.yaml", "bookstore_shelf_loop.yaml",
+                                         "track_zara01_76.yaml"};
+    for (const std::string& file : shown) {
+      auto it = result.runs.find(file);
+      if (it == result.runs.end() || spec.default_method.empty()) continue;
+      const Scenario sc = loadScenario(opt.closed_loop_suite.parent_path() / file);
+      const auto world = loadWorld(sc);
+      std::vector<cv::Mat> panels;
+      for (const std::string& m : {spec.baseline, spec.default_method}) {
+        FigureOptions fo;
+        fo.title = sc.name + "  [" + m + ", seed 0]";
+        panels.push_back(drawRun(it->second.at(m).front(), *world, fo));
+      }
+      const fs::path png = opt.out_dir / "figures" / ("closed_loop__" + sc.name + ".png");
+      writePng(sideBySide(panels), png);
+      md << "![" << sc.name << "](figures/" << png.filename().string() << ")\n\n";
+    }
+  }
+  if (!opt.data_dir.empty()) {
+    md << "## The person predictor on ETH/UCY (issue #14)\n\n"
+       << "`fa-sim predictors`: every window of every track of the five standard scenes, 8 observed samples at "
+          "2.5 Hz and 12 predicted (4.8 s); ADE / FDE in metres. `cv_last2` is the field's constant-velocity anchor "
+          "(the velocity of the last two samples); `linear` is the paper's line fit over 3 s; `cv` (the service's "
+          "default) and `ctrv` are ours. The second table adds 0.05 m of Gaussian noise to every observed position "
+          "(a tracker), the same draws for every predictor.\n\n";
+    for (double noise : {0.0, 0.05}) {
+      PredictorBenchOptions po;
+      po.noise_std = noise;
+      md << "**Noise " << fmt("%.2f", noise) << " m**\n\n"
+         << predictorTable(benchmarkPredictors(standardScenes(opt.data_dir), benchPredictorNames(), po)) << "\n";
+    }
   }
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

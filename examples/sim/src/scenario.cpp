@@ -244,6 +244,21 @@ std::vector<TrackInfo> listTracks(const fs::path& csv) {
   return out;
 }
 
+std::vector<int> pickTracks(const fs::path& csv, int count, double min_duration, double min_speed, double max_speed,
+                            double max_step_speed) {
+  std::vector<TrackInfo> ok;
+  for (const TrackInfo& t : listTracks(csv))
+    if (t.duration >= min_duration && t.mean_speed >= min_speed && t.mean_speed <= max_speed &&
+        t.max_speed <= max_step_speed)
+      ok.push_back(t);
+  std::sort(ok.begin(), ok.end(), [](const TrackInfo& a, const TrackInfo& b) {
+    return a.duration != b.duration ? a.duration > b.duration : a.id < b.id;
+  });
+  std::vector<int> ids;
+  for (std::size_t i = 0; i < ok.size() && static_cast<int>(i) < count; ++i) ids.push_back(ok[i].id);
+  return ids;
+}
+
 PersonTrajectory trajectoryFromTrack(const fs::path& csv, int track_id, double from, double to,
                                      const Pose2D& place) {
   auto tracks = readTracks(csv);

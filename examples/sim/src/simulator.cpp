@@ -11,6 +11,7 @@
 #include <string>
 
 #include "followahead/reward.hpp"
+#include "followahead/sim/tracker.hpp"
 
 namespace followahead::sim {
 
@@ -173,64 +174,9 @@ void score(StepRecord& s, const World& world) {
   s.occluded = !world.lineOfSight(s.robot, s.person, SightConfig{});
 }
 
-// The person tracker of ObservationSpec. Every report draws the same random numbers whether or not it is
-// delivered, so that one seed gives every method the same noise.
-class Tracker {
- public:
-  Tracker(const ObservationSpec& spec, std::uint64_t seed) : spec_(spec), rng_(seed * 0x9E3779B97F4A7C15ull + 17) {}
+}  // namespace
 
-  void observe(double t, const Pose2D& robot, const PersonTrajectory& person, const World& world) {
-    const double u = uniform_(rng_), nx = normal_(rng_), ny = normal_(rng_), nt = normal_(rng_);
-    const TimedPose p = person.poseAt(t);
-    if (u < spec_.drop_rate) return;
-    if (std::hypot(p.x - robot.x, p.y - robot.y) > spec_.range) return;
-    if (spec_.needs_sight && !world.lineOfSight(robot, toPose(p), SightConfig{})) return;
-    HumanSample h;
-    h.t = t;
-    h.x = p.x + spec_.noise_std * nx;
-    h.y = p.y + spec_.noise_std * ny;
-    if (spec_.heading) h.theta = wrapAngle(p.theta + spec_.heading_noise_std * nt);
-    reports_.push_back(h);
-    while (!reports_.empty() && reports_.front().t < t - spec_.window - 1e-9) reports_.pop_front();
-  }
-
-  /// Reports within the window before `now`, oldest first.
-  void history(double now, std::vector<HumanSample>& out) const {
-    out.clear();
-    for (const HumanSample& h : reports_)
-      if (h.t >= now - spec_.window - 1e-9 && h.t <= now + 1e-9) out.push_back(h);
-  }
-  /// Time of the newest report, -infinity before the first.
-  double lastSeen() const { return reports_.empty() ? -std::numeric_limits<double>::infinity() : reports_.back().t; }
-
- private:
-  ObservationSpec spec_;
-  std::mt19937_64 rng_;
-  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
-  std::normal_distribution<double> normal_{0.0, 1.0};
-  std::deque<HumanSample> reports_;
-};
-
-// The `ahead` baseline: kAheadDistance in front of the newest report along the last second's displacement.
-class AheadBaseline {
- public:
-  explicit AheadBaseline(double initial_heading) : heading_(initial_heading) {}
-  Pose2D goal(const std::vector<HumanSample>& history) {
-    const HumanSample& last = history.back();
-    const HumanSample* before = &history.front();
-    for (const HumanSample& h : history)
-      if (h.t <= last.t - 1.0 + 1e-9) before = &h;
-    const double dx = last.x - before->x, dy = last.y - before->y;
-    if (std::hypot(dx, dy) >= 0.15) heading_ = std::atan2(dy, dx);
-    return {last.x + kAheadDistance * std::cos(heading_), last.y + kAheadDistance * std::sin(heading_), heading_};
-  }
-
- private:
-  double heading_;
-};
-
-// Lost events, smoothness and the no-goal reasons of a finished run.
-void runMetrics(RunResult& run, const Scenario& sc, double top_speed, double tick) {
+void finishMetrics(RunResult& run, const Scenario& sc, double top_speed, double tick) {
   RunMetrics& m = run.metrics;
   // Lost: farther than 4 m, or out of sight for more than 2 s.
   double last_seen = 0.0;
@@ -254,13 +200,13 @@ void runMetrics(RunResult& run, const Scenario& sc, double top_speed, double tic
     }
     lost = now_lost;
   }
-  // Reversals of the direction of travel between consecutive 0.5 s displacements.
+  // Heading reversals: the robot turned one way by more than 10 deg in one 0.5 s step and the other way by more
+  // than 10 deg in the next (a wiggle).
+  constexpr double kTurn = 10.0 * std::numbers::pi / 180.0;
   for (std::size_t k = 2; k < run.steps.size(); ++k) {
-    const Pose2D& a = run.steps[k - 2].robot;
-    const Pose2D& b = run.steps[k - 1].robot;
-    const Pose2D& c = run.steps[k].robot;
-    const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
-    if (std::hypot(ux, uy) >= 0.05 && std::hypot(vx, vy) >= 0.05 && ux * vx + uy * vy < 0.0) ++m.reversals;
+    const double a = wrapAngle(run.steps[k - 1].robot.theta - run.steps[k - 2].robot.theta);
+    const double b = wrapAngle(run.steps[k].robot.theta - run.steps[k - 1].robot.theta);
+    if (std::abs(a) > kTurn && std::abs(b) > kTurn && a * b < 0.0) ++m.reversals;
   }
   // Loops: the unwrapped heading turned a net full turn within 10 s.
   const std::size_t window = static_cast<std::size_t>(std::lround(10.0 / tick));
@@ -268,9 +214,17 @@ void runMetrics(RunResult& run, const Scenario& sc, double top_speed, double tic
   unwrapped.reserve(run.robot_trace.size());
   for (const TimedPose& p : run.robot_trace)
     unwrapped.push_back(unwrapped.empty() ? p.theta : unwrapped.back() + wrapAngle(p.theta - unwrapped.back()));
+  // The unwrapped heading's spread over the last 10 s (monotonic queues of its running maximum and minimum).
   bool looping = false;
-  for (std::size_t i = window; i < unwrapped.size(); ++i) {
-    const bool now = std::abs(unwrapped[i] - unwrapped[i - window]) >= 2.0 * std::numbers::pi;
+  std::deque<std::size_t> hi, lo;
+  for (std::size_t i = 0; i < unwrapped.size(); ++i) {
+    while (!hi.empty() && unwrapped[hi.back()] <= unwrapped[i]) hi.pop_back();
+    while (!lo.empty() && unwrapped[lo.back()] >= unwrapped[i]) lo.pop_back();
+    hi.push_back(i);
+    lo.push_back(i);
+    while (hi.front() + window < i) hi.pop_front();
+    while (lo.front() + window < i) lo.pop_front();
+    const bool now = unwrapped[hi.front()] - unwrapped[lo.front()] >= 2.0 * std::numbers::pi - 1e-9;
     if (now && !looping) ++m.loops;
     looping = now;
   }
@@ -294,8 +248,6 @@ void runMetrics(RunResult& run, const Scenario& sc, double top_speed, double tic
     m.no_goal += why.rfind("no goal", 0) == 0;
   }
 }
-
-}  // namespace
 
 RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend, const MethodSpec& method,
                    const SimOptions& opt) {
@@ -477,7 +429,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   }
   run.metrics = computeMetrics(run.steps, collisions, collision_time);
   run.metrics.contact_ticks = contact_ticks;
-  runMetrics(run, sc, top_speed, h);
+  finishMetrics(run, sc, top_speed, h);
   return run;
 }
 

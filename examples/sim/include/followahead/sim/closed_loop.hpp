@@ -26,6 +26,9 @@ struct ClosedLoopChecks {
   std::vector<std::string> compare_on_maps{"ahead", "mcts", "drl"};
   std::string tracks_family = "tracks";
   std::string maps_family = "maps";
+  /// The checks whose failure fails `fa-sim closed-loop --check` and `fa-sim report --check` (CI): names of
+  /// contacts, band, alpha, occlusion, lost, no_goal, tracks_reward, maps_reward. Every check is reported.
+  std::vector<std::string> gate;
 };
 
 /// The closed-loop suite (examples/scenarios/real/suite.yaml): every method on every walk over `seeds` seeds

@@ -27,6 +27,9 @@ struct ReportOptions {
   int seeds = 20;                        ///< seeds of the random methods (the paper's 20)
   int jobs = 2;                          ///< threads for the seeds of random methods
   std::string weights_note;              ///< added to the report's header (e.g. "weights not final")
+  /// The closed-loop suite (issue #14): its section, runs CSV and figures; empty: left out.
+  std::filesystem::path closed_loop_suite;
+  std::filesystem::path data_dir;        ///< for the predictor benchmark (ETH/UCY); empty: left out
 };
 
 /// Runs the whole suite (examples/scenarios/suite.yaml names the groups), writes REPORT.md, runs.csv, per-run

@@ -99,6 +99,12 @@ struct TrackInfo {
 };
 std::vector<TrackInfo> listTracks(const std::filesystem::path& csv);
 
+/// The closed-loop suite's rule for a scene's tracks to lead: the `count` longest that last at least
+/// `min_duration` s, walk `min_speed`..`max_speed` m/s on average and never faster than `max_step_speed` m/s
+/// between two samples (ties: the lower id). Throws std::invalid_argument for an unreadable file.
+std::vector<int> pickTracks(const std::filesystem::path& csv, int count = 2, double min_duration = 20.0,
+                            double min_speed = 0.3, double max_speed = 0.65, double max_step_speed = 1.5);
+
 /// Where a scenario's map comes from. An empty `file` is obstacle-free space (the paper's Table II setting).
 struct MapSpec {
   std::filesystem::path file;  ///< map_server YAML, absolute after parsing

@@ -131,8 +131,8 @@ struct RunMetrics {
   /// Holds by reason: "no goal: <the planner's reason>", "person lost" (no report for BridgeSpec::hold_after),
   /// "navigation stack: no path to the goal" (the goal was handed over but the stack found no path).
   std::map<std::string, int> hold_reasons;
-  int reversals = 0;               ///< 0.5 s displacements (>= 5 cm each) more than 90 deg from the one before
-  int loops = 0;                   ///< times the heading turned a net 360 deg within 10 s
+  int reversals = 0;               ///< heading reversals: > 10 deg one way in a 0.5 s step, > 10 deg back the next
+  int loops = 0;                   ///< times the heading's range within 10 s reached a full turn
   double jerk_rms = 0.0;           ///< m/s^3, of the forward speed at 20 Hz
   double plan_ms_mean = 0.0, plan_ms_p50 = 0.0, plan_ms_p95 = 0.0, plan_ms_max = 0.0;
 };
@@ -173,8 +173,12 @@ RunResult simulate(const Scenario& scenario, const World& world, PlanBackend* ba
                    const SimOptions& options);
 
 /// Metrics of a list of steps (index 0 skipped) plus the collision figures. Lost events, smoothness and the
-/// no-goal reasons need the run: simulate() fills them.
+/// no-goal reasons need the run: finishMetrics() adds them.
 RunMetrics computeMetrics(const std::vector<StepRecord>& steps, int collisions, double collision_time);
+
+/// Adds to run.metrics what needs the whole run: lost events (and the keepable ones, against `top_speed` m/s),
+/// reversals, loops, jerk (from the traces at `tick` s) and the holds by reason. simulate() calls it.
+void finishMetrics(RunResult& run, const Scenario& scenario, double top_speed, double tick);
 
 /// Earliest time (s, on a 0.05 s grid) at which a robot leaving the scenario's start at `v_max` in a straight
 /// line could stand `lead` metres straight in front of the person, or +infinity if not within the scenario's

@@ -1,0 +1,229 @@
+// The parts of fa-sim that make the closed loop realistic: the navigation-stack model, the tracker, the
+// baseline, the walks planned on maps, the metrics, and the closed-loop suite's definition.
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "followahead/io/map_io.hpp"
+#include "followahead/occupancy_grid.hpp"
+#include "followahead/sim/closed_loop.hpp"
+#include "followahead/sim/nav_stack.hpp"
+#include "followahead/sim/scenario.hpp"
+#include "followahead/sim/simulator.hpp"
+#include "followahead/sim/tracker.hpp"
+
+namespace fs = std::filesystem;
+using namespace followahead;
+using namespace followahead::sim;
+
+namespace {
+
+const fs::path kReal = fs::path(FA_SOURCE_DIR) / "examples/scenarios/real";
+
+// `w` x `h` m at 5 cm, origin (x0, y0), free but for the boxes.
+OccupancyGrid grid(double w, double h, double x0, double y0, const std::vector<std::array<double, 4>>& boxes) {
+  GridInfo info;
+  info.resolution = 0.05;
+  info.width = static_cast<int>(std::lround(w / 0.05));
+  info.height = static_cast<int>(std::lround(h / 0.05));
+  info.origin = {x0, y0, 0.0};
+  std::vector<CellState> cells(static_cast<std::size_t>(info.width * info.height), CellState::Free);
+  for (int cy = 0; cy < info.height; ++cy)
+    for (int cx = 0; cx < info.width; ++cx) {
+      const double x = x0 + (cx + 0.5) * 0.05, y = y0 + (cy + 0.5) * 0.05;
+      for (const auto& b : boxes)
+        if (x >= b[0] && x <= b[2] && y >= b[1] && y <= b[3]) cells[static_cast<std::size_t>(cy * info.width + cx)] = CellState::Occupied;
+    }
+  return OccupancyGrid(info, cells);
+}
+
+}  // namespace
+
+TEST(SimNavStack, DrivesRoundAWallWithinItsLimitsAndStopsAtTheGoal) {
+  // A wall between start and goal, open at its north end.
+  const OccupancyGrid map = grid(8, 8, 0, 0, {{{3.9, 0.0, 4.1, 5.5}}});
+  const NavStackConfig cfg;
+  auto costmap = std::make_shared<NavCostmap>(map, 0.25, cfg);
+  NavStack nav(costmap);
+  Pose2D robot{2.0, 2.0, 0.0};
+  ASSERT_TRUE(nav.setGoal(robot, {6.0, 2.0, 0.0}));
+  UnicycleCommand cmd;
+  const double h = 0.05;
+  double max_v = 0.0;
+  for (int i = 0; i < 40 * 20 && (std::hypot(robot.x - 6.0, robot.y - 2.0) > cfg.xy_goal_tolerance || cmd.v > 1e-9); ++i) {
+    const UnicycleCommand next = nav.command(robot, cmd, h);
+    ASSERT_LE(next.v, cfg.max_speed + 1e-9);
+    ASSERT_LE(std::abs(next.omega), cfg.max_turn_rate + 1e-9);
+    ASSERT_LE(std::abs(next.v - cmd.v), cfg.accel * h + 1e-9);
+    ASSERT_LE(std::abs(next.omega - cmd.omega), cfg.turn_accel * h + 1e-9);
+    cmd = next;
+    robot = integrateUnicycle(robot, cmd, h);
+    ASSERT_GE(map.exactClearance(robot.x, robot.y, 1.0), 0.25) << "at " << robot.x << ", " << robot.y;
+    max_v = std::max(max_v, cmd.v);
+  }
+  EXPECT_LT(std::hypot(robot.x - 6.0, robot.y - 2.0), cfg.xy_goal_tolerance + 0.05);
+  EXPECT_NEAR(max_v, cfg.max_speed, 1e-9);  // it reached its top speed on the way
+  EXPECT_LT(cmd.v, 1e-9);                  // and stands at the goal
+}
+
+TEST(SimNavStack, AGoalInAnObstacleMovesToTheNearestFreeCellAndAnEnclosedOneHasNoPath) {
+  const OccupancyGrid map = grid(8, 8, 0, 0, {{{5.0, 3.0, 6.0, 4.0}}, {{1.0, 6.0, 3.0, 6.1}}, {{1.0, 7.5, 3.0, 7.6}},
+                                              {{1.0, 6.0, 1.1, 7.6}}, {{2.9, 6.0, 3.0, 7.6}}});
+  NavStack nav(std::make_shared<NavCostmap>(map, 0.25, NavStackConfig{}));
+  ASSERT_TRUE(nav.setGoal({1.0, 1.0, 0.0}, {5.5, 3.5, 0.0}));  // inside the box
+  EXPECT_GE(map.exactClearance(nav.goal().x, nav.goal().y, 1.0), 0.25 + 0.15 - 0.08);
+  EXPECT_LE(std::hypot(nav.goal().x - 5.5, nav.goal().y - 3.5), 1.0 + 1e-9);
+  EXPECT_FALSE(nav.setGoal({1.0, 1.0, 0.0}, {2.0, 6.8, 0.0}));  // in the closed room
+  EXPECT_FALSE(nav.active());
+}
+
+TEST(SimTracker, ReportsAreNoisyAtTheirRateDroppedAndHiddenByWalls) {
+  ObservationSpec spec;  // the defaults: 10 Hz, 0.05 m, 10 % dropped, 8 m, line of sight
+  const PersonTrajectory person = trajectoryFromPolyline({{0, 0, 0}, {100, 0, 0}}, {0.5});
+  const FreeSpace open;
+  Tracker tracker(spec, 4);
+  int reports = 0;
+  double sum = 0.0, sum2 = 0.0;
+  std::vector<HumanSample> h;
+  for (int i = 0; i < 2000; ++i) {
+    const double t = i / spec.rate;
+    const Pose2D robot{0.5 * t + 1.5, 0.0, 0.0};
+    tracker.observe(t, robot, person, open);
+    tracker.history(t, h);
+    if (!h.empty() && h.back().t == t) {
+      ++reports;
+      const double e = h.back().y;  // the true y is 0
+      sum += e;
+      sum2 += e * e;
+      EXPECT_FALSE(h.back().theta.has_value());
+    }
+  }
+  EXPECT_NEAR(reports / 2000.0, 0.9, 0.03);
+  EXPECT_NEAR(sum / reports, 0.0, 0.01);
+  EXPECT_NEAR(std::sqrt(sum2 / reports), 0.05, 0.005);
+  // A wall between robot and person: nothing; beyond 8 m: nothing.
+  const OccupancyGrid wall = grid(10, 10, -5, -5, {{{-0.1, -5, 0.1, 5}}});
+  Tracker hidden(spec, 1);
+  const PersonTrajectory standing = trajectoryFromPolyline({{1, 0, 0}, {1.001, 0, 0}}, {0.5});
+  for (int i = 0; i < 100; ++i) {
+    hidden.observe(i / spec.rate, {-1.0, 0.0, 0.0}, standing, wall);
+    hidden.observe(i / spec.rate + 0.01, {-20.0, 0.0, 0.0}, standing, open);
+  }
+  EXPECT_TRUE(std::isinf(hidden.lastSeen()));
+}
+
+TEST(SimBaseline, TheGoalIs15mAheadAlongTheLastSecondsDisplacement) {
+  AheadBaseline ahead(0.0);
+  std::vector<HumanSample> h;
+  for (int i = 0; i <= 30; ++i) h.push_back({0.1 * i, 0.0, 0.05 * i, std::nullopt});  // north at 0.5 m/s
+  const Pose2D g = ahead.goal(h);
+  EXPECT_NEAR(g.x, 0.0, 1e-9);
+  EXPECT_NEAR(g.y, 1.5 + 1.5, 1e-9);
+  EXPECT_NEAR(g.theta, std::numbers::pi / 2, 1e-9);
+  // Standing (less than 0.15 m in the last second): the heading is kept.
+  std::vector<HumanSample> still;
+  for (int i = 0; i <= 30; ++i) still.push_back({0.1 * i, 2.0 + 0.001 * i, 0.0, std::nullopt});
+  const Pose2D s = ahead.goal(still);
+  EXPECT_NEAR(s.theta, std::numbers::pi / 2, 1e-9);
+  EXPECT_NEAR(s.y, 1.5, 1e-9);
+}
+
+TEST(SimMetrics, LostEventsLoopsAndReversalsAreCounted) {
+  // The person walks away at 1 m/s (faster than the robot: not keepable) while the robot turns on the spot a
+  // full turn in 4 s, then wiggles.
+  const Scenario sc = parseScenario(R"(
+map: free
+person: {start: {x: 0, y: 0}, speed: 1.0, path: [{straight: 20}]}
+robot: {start: {x: 1.5, y: 0}}
+)", kReal / "inline.yaml");
+  RunResult run;
+  const double h = 0.05;
+  for (int i = 0; i <= 20 * 12; ++i) {
+    const double t = i * h;
+    const double theta = t < 4.0 ? wrapAngle(2.0 * std::numbers::pi * t / 4.0) : (static_cast<int>(t / 0.5) % 2 ? 0.3 : -0.3);
+    run.robot_trace.push_back({t, 1.5, 0.0, theta});
+    run.speed_trace.push_back(0.0);
+    if (i % 10 == 0) {
+      StepRecord s;
+      s.t = t;
+      s.robot = {1.5, 0.0, theta};
+      const TimedPose p = sc.person.poseAt(t);
+      s.person = {p.x, p.y, p.theta};
+      s.distance = std::abs(p.x - 1.5);
+      run.steps.push_back(s);
+    }
+  }
+  finishMetrics(run, sc, 0.65, h);
+  EXPECT_EQ(run.metrics.lost, 1);           // 4 m away at t = 5.5 s, and it stays so
+  EXPECT_EQ(run.metrics.lost_keepable, 0);  // at 1 m/s a 0.65 m/s robot could not keep up
+  EXPECT_EQ(run.metrics.loops, 1);
+  EXPECT_GE(run.metrics.reversals, 10);     // 0.6 rad one way, then back, every 0.5 s from t = 4 s
+}
+
+TEST(SimRoute, APlannedWalkGoesRoundObstaclesKeepsItsClearanceAndWaits) {
+  const OccupancyGrid map = grid(10, 6, 0, 0, {{{4.8, 0.0, 5.2, 4.0}}});
+  const std::vector<RouteWaypoint> route{{1.0, 1.0, 0.0}, {8.0, 1.0, 2.0}, {8.0, 4.5, 0.0}};
+  const PersonTrajectory walk = trajectoryFromRoute(map, route, 0.5, 0.4);
+  double max_speed = 0.0, min_clearance = 1e9, stood = 0.0;
+  const auto& s = walk.samples();
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    const double v = std::hypot(s[i].x - s[i - 1].x, s[i].y - s[i - 1].y) / (s[i].t - s[i - 1].t);
+    max_speed = std::max(max_speed, v);
+    if (v < 1e-9) stood += s[i].t - s[i - 1].t;
+    min_clearance = std::min(min_clearance, map.exactClearance(s[i].x, s[i].y, 2.0));
+  }
+  EXPECT_LE(max_speed, 0.5 + 1e-9);
+  EXPECT_GE(min_clearance, 0.4 - 0.1);  // the walker rounds corners a little inside the planned clearance
+  EXPECT_NEAR(stood, 2.0, 0.1);
+  // It went round the wall's north end (y > 4), not through it.
+  double max_y_near_wall = 0.0;
+  for (const TimedPose& p : s)
+    if (std::abs(p.x - 5.0) < 0.3) max_y_near_wall = std::max(max_y_near_wall, p.y);
+  EXPECT_GT(max_y_near_wall, 4.0);
+  EXPECT_LT(std::hypot(s.back().x - 8.0, s.back().y - 4.5), 0.15);
+  EXPECT_THROW(trajectoryFromRoute(map, {{1.0, 1.0, 0.0}, {5.0, 2.0, 0.0}}, 0.5, 0.4), std::invalid_argument);
+}
+
+TEST(SimSuite, TheTracksAreTheRulesPick) {
+  const ClosedLoopSpec spec = readClosedLoopSpec(kReal / "suite.yaml");
+  std::set<std::string> picked;
+  for (const char* scene : {"eth", "hotel", "zara01", "zara02", "students001", "students003", "uni_examples"}) {
+    const fs::path csv = fs::path(FA_DATA_DIR) / "trajectories" / (std::string(scene) + ".csv");
+    ASSERT_TRUE(fs::exists(csv)) << csv;
+    for (int id : pickTracks(csv)) picked.insert(std::string(scene) + " " + std::to_string(id));
+  }
+  EXPECT_EQ(picked, std::set<std::string>(spec.track_pick.begin(), spec.track_pick.end()));
+  // Every picked track has its scenario in the tracks family, and the family holds nothing else.
+  std::set<std::string> files;
+  for (const ClosedLoopFamily& f : spec.families)
+    if (f.id == "tracks") files.insert(f.scenarios.begin(), f.scenarios.end());
+  std::set<std::string> expected;
+  for (const std::string& p : picked) {
+    std::string name = "track_" + p + ".yaml";
+    std::replace(name.begin(), name.end(), ' ', '_');
+    expected.insert(name);
+    const YAML::Node n = YAML::LoadFile((kReal / name).string());
+    EXPECT_EQ(n["person"]["path"]["id"].as<int>(), std::stoi(p.substr(p.find(' ') + 1))) << name;
+  }
+  EXPECT_EQ(files, expected);
+}
+
+TEST(SimSuite, EveryWalkLoadsAndKeepsOffItsMap) {
+  const ClosedLoopSpec spec = readClosedLoopSpec(kReal / "suite.yaml");
+  int maps = 0;
+  for (const ClosedLoopFamily& f : spec.families)
+    for (const std::string& file : f.scenarios) {
+      const Scenario sc = loadScenario(kReal / file);
+      checkAgainstWorld(sc, *loadWorld(sc));
+      maps += !sc.map.file.empty();
+      EXPECT_EQ(sc.robot.drive, DriveMode::NavStack) << file;
+      EXPECT_GT(sc.observation.noise_std, 0.0) << file;
+    }
+  EXPECT_GE(maps, 20);
+  EXPECT_FALSE(spec.checks.gate.empty());
+  EXPECT_EQ(spec.methods.front(), spec.baseline);
+}
