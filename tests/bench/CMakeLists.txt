@@ -5,7 +5,7 @@ endif()
 find_package(benchmark REQUIRED)
 
 add_executable(fa_bench_plan plan_bench.cpp)
-target_link_libraries(fa_bench_plan PRIVATE followahead_planner followahead_io benchmark::benchmark)
+target_link_libraries(fa_bench_plan PRIVATE followahead_planner followahead_io followahead_sim benchmark::benchmark)
 target_compile_definitions(fa_bench_plan PRIVATE FA_SOURCE_DIR="${FA_SOURCE_DIR}")
 
 # The server's work around a plan (decode, schema, answer writer), without HTTP.

@@ -6,8 +6,14 @@
 
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+#include <map>
+#include <string>
+
 #include "followahead/io/map_io.hpp"
+#include "followahead/io/weights_io.hpp"
 #include "followahead/mcts.hpp"
+#include "followahead/sim/scenario.hpp"
 
 namespace followahead {
 namespace {
@@ -118,6 +124,80 @@ void BM_PlanMcts_Rollouts(benchmark::State& state) { runPlan(state, SearchMethod
 void budgets(benchmark::internal::Benchmark* b) {
   b->ArgNames({"expansions", "depth"})->Args({100, 6})->Args({364, 6})->Args({2000, 8})->Unit(benchmark::kMicrosecond);
 }
+
+// Lead, the service's default, as the closed-loop suite has it plan: on each bundled map, states taken from the
+// suite's walks of that map (the person every 2.5 s along the walk, observed at 10 Hz for 3 s with 0.05 m of
+// noise; the robot 1.5 m ahead of the person, or 1 m or standing beside it where that is in an obstacle),
+// planned in turn. CPU time per plan, the trained lead net as the leaf value.
+struct LeadStates {
+  std::shared_ptr<const World> world;
+  std::vector<PlanRequest> requests;
+};
+
+const LeadStates& leadStates(const std::string& map) {
+  static std::map<std::string, LeadStates> cache;
+  auto it = cache.find(map);
+  if (it != cache.end()) return it->second;
+  LeadStates st;
+  const std::filesystem::path dir = FA_SOURCE_DIR "/examples/scenarios/real";
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().filename().string().rfind(map, 0) != 0) continue;
+    const sim::Scenario sc = sim::loadScenario(entry.path());
+    if (!st.world) st.world = sim::loadWorld(sc);
+    for (double t = 3.0; t < sc.person.duration(); t += 2.5) {
+      const TimedPose p = sc.person.poseAt(t);
+      PlanRequest req;
+      for (double ahead : {1.5, 1.0, 0.0}) {
+        const double side = ahead == 0.0 ? 1.0 : 0.0;
+        req.robot = {p.x + ahead * std::cos(p.theta) - side * std::sin(p.theta),
+                     p.y + ahead * std::sin(p.theta) + side * std::cos(p.theta), p.theta};
+        if (st.world->exactClearance(req.robot.x, req.robot.y, 0.3) >= 0.3) break;
+      }
+      for (int i = 30; i >= 0; --i) {
+        const TimedPose q = sc.person.poseAt(t - 0.1 * i);
+        req.history.push_back({t - 0.1 * i, q.x + noise(rng), q.y + noise(rng), std::nullopt});
+      }
+      req.now = t;
+      st.requests.push_back(req);
+    }
+  }
+  return cache.emplace(map, std::move(st)).first->second;
+}
+
+void BM_PlanLead(benchmark::State& state, const std::string& map) {
+  static const auto net = std::make_shared<const QNet>(io::readWeightsFile(FA_SOURCE_DIR "/models/qnet-lead.json"));
+  const LeadStates& st = leadStates(map);
+  if (st.requests.empty()) {
+    state.SkipWithError("no walks on this map");
+    return;
+  }
+  SearchConfig config = SearchConfig::lead();
+  config.robot_radius = 0.25;
+  config.safety_margin = 0.15;
+  StopCondition stop;
+  Planner planner(nullptr, net);
+  PlanResult result;
+  for (const PlanRequest& r : st.requests) planner.plan(r, *st.world, config, stop, result);  // warm
+  std::size_t i = 0;
+  double nodes = 0, plans = 0;
+  for (auto _ : state) {
+    planner.plan(st.requests[i], *st.world, config, stop, result);
+    benchmark::DoNotOptimize(result.goal);
+    nodes += result.stats.nodes;
+    plans += 1;
+    i = (i + 1) % st.requests.size();
+  }
+  state.counters["states"] = static_cast<double>(st.requests.size());
+  state.counters["nodes"] = plans > 0 ? nodes / plans : 0;
+}
+
+BENCHMARK_CAPTURE(BM_PlanLead, willow_garage, std::string("willow"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, aws_small_house, std::string("house"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, aws_bookstore, std::string("bookstore"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse, std::string("warehouse"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world, std::string("tb3"))->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_PlanMctsDrl_64x64)->Apply(budgets);
 BENCHMARK(BM_PlanMctsDrl_16)->Apply(budgets);

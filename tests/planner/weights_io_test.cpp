@@ -165,6 +165,24 @@ TEST(WeightsJson, ErrorsCarryAJsonPointer) {
   }
 }
 
+TEST(WeightsJson, ActionStepsRoundTripAndAreChecked) {
+  const std::string base = edited("", "");
+  const std::size_t at = base.find("\"step_length\"");
+  ASSERT_NE(at, std::string::npos);
+  std::string with = base;
+  with.insert(at, "\"action_steps\": [0.3, 0.15, 0],\n  ");
+  const QNetWeights w = parseWeightsJson(with);
+  EXPECT_EQ(w.action_steps, (std::vector<double>{0.3, 0.15, 0.0}));
+  EXPECT_EQ(parseWeightsJson(weightsToJson(w)).action_steps, w.action_steps);
+  EXPECT_TRUE(parseWeightsJson(base).action_steps.empty());  // optional
+  std::string two = base;
+  two.insert(at, "\"action_steps\": [0.3, 0.15],\n  ");
+  EXPECT_NE(parseError(two).find("/action_steps: has 2 entries"), std::string::npos) << parseError(two);
+  std::string negative = base;
+  negative.insert(at, "\"action_steps\": [0.3, -0.1, 0],\n  ");
+  EXPECT_NE(parseError(negative).find("/action_steps/1: must be >= 0"), std::string::npos) << parseError(negative);
+}
+
 TEST(Sha256, KnownVectors) {
   EXPECT_EQ(sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");

@@ -121,6 +121,16 @@ TEST_F(FaTrainCli, TinyRunWritesWeightsCurveAndPlot) {
   EXPECT_EQ(fileCount(), 3);
 }
 
+TEST_F(FaTrainCli, TheLeadActionSetIsWrittenWithItsSteps) {
+  expectFailure("--out " + out_ + kTiny + " --actions all", "--actions");
+  const CliRun r = run("--out " + out_ + kTiny + " --no-curve --actions lead");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const followahead::QNetWeights w = followahead::io::readWeightsFile(out_);
+  ASSERT_EQ(w.action_turns.size(), 7u);
+  EXPECT_EQ(w.action_steps, (std::vector<double>{0.3, 0.3, 0.3, 0.15, 0.0, 0.0, 0.0}));
+  EXPECT_EQ(w.layers.back().bias.size(), 7);
+}
+
 TEST_F(FaTrainCli, NoCurveAndHelp) {
   const CliRun r = run("--out " + out_ + kTiny + " --no-curve --hidden 16");
   ASSERT_EQ(r.exit_code, 0) << r.output;
