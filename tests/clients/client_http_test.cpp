@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <mutex>
 #include <thread>
 
 #include <httplib.h>
@@ -275,6 +276,43 @@ TEST(ClientHttp, InvalidRequestsAreRefusedWithoutSending) {
   bad = {};
   bad.base_url = "127.0.0.1:8080";
   EXPECT_THROW(Client{bad}, std::invalid_argument);
+}
+
+TEST(ClientHttp, SendsTheBearerTokenOnEveryRequestWhenSet) {
+  ScriptedServer s;
+  std::vector<std::string> seen;
+  std::mutex m;
+  auto record = [&](const httplib::Request& req) {
+    std::lock_guard l(m);
+    seen.push_back(req.has_header("Authorization") ? req.get_header_value("Authorization") : "<none>");
+  };
+  s.http().Post("/v1/plan", [&](const httplib::Request& req, httplib::Response& res) {
+    record(req);
+    res.set_content(kOkAnswer, "application/json");
+  });
+  s.http().Put(R"(/v1/maps/(\w+))", [&](const httplib::Request& req, httplib::Response& res) {
+    record(req);
+    res.status = 201;
+    res.set_content(R"({"id":"m","kind":"grid","resolution":0.5,"width":1,"height":1,"origin":{"x":0,"y":0,"theta":0},
+                        "bytes":10,"version":1,"loaded":true})",
+                    "application/json");
+  });
+  auto c = config(s.url());
+  c.bearer_token = "s3cret-token";
+  Client with(c);
+  ASSERT_TRUE(with.plan(request()));
+  OccupancyGridMap map;
+  map.resolution = 0.5;
+  map.width = map.height = 1;
+  map.data = {0};
+  ASSERT_TRUE(with.putMap("m", map));
+  Client without(config(s.url()));
+  ASSERT_TRUE(without.plan(request()));
+  std::lock_guard l(m);
+  EXPECT_EQ(seen, (std::vector<std::string>{"Bearer s3cret-token", "Bearer s3cret-token", "<none>"}));
+
+  c.bearer_token = "two\r\nX-Injected: 1";
+  EXPECT_THROW(Client{c}, std::invalid_argument);
 }
 
 TEST(ClientJson, AnswerParserNamesTheBadField) {

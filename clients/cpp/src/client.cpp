@@ -79,6 +79,10 @@ void ClientConfig::validate() const {
   positive(backoff_max, "backoff_max");
   if (!(max_retry_after >= 0.0)) throw std::invalid_argument("ClientConfig.max_retry_after must be >= 0");
   if (max_attempts < 1) throw std::invalid_argument("ClientConfig.max_attempts must be >= 1");
+  // A token is one header value: a line break would start another header (or end the request's headers).
+  if (bearer_token.find_first_of("\r\n") != std::string::npos) {
+    throw std::invalid_argument("ClientConfig.bearer_token must not contain a line break");
+  }
   if (base_url.rfind("http://", 0) != 0 && base_url.rfind("https://", 0) != 0) {
     throw std::invalid_argument("ClientConfig.base_url must start with http:// or https://: '" + base_url + "'");
   }
@@ -98,7 +102,9 @@ struct Client::Impl {
     http.set_keep_alive(true);
     http.set_tcp_nodelay(true);
     http.set_write_timeout(micros(config.write_timeout));
-    http.set_default_headers({{"User-Agent", config.user_agent}, {"Accept", "application/json"}});
+    httplib::Headers headers{{"User-Agent", config.user_agent}, {"Accept", "application/json"}};
+    if (!config.bearer_token.empty()) headers.emplace("Authorization", "Bearer " + config.bearer_token);
+    http.set_default_headers(std::move(headers));
   }
 
   double jitteredBackoff(int retry) {

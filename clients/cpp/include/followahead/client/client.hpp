@@ -22,6 +22,7 @@ struct ClientConfig {
   double max_retry_after = 5.0;   ///< s: a 503's Retry-After above this (or above the deadline) is not waited
   std::uint64_t seed = 0;         ///< seeds the backoff jitter (full jitter in [backoff/2, backoff])
   std::string user_agent = "followahead-client/0.1";
+  std::string bearer_token;       ///< sent as "Authorization: Bearer <token>" on every request when not empty
   void validate() const;          ///< throws std::invalid_argument
 };
 
