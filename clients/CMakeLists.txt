@@ -8,7 +8,9 @@ target_include_directories(followahead_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(followahead_client PUBLIC nlohmann_json::nlohmann_json PRIVATE PkgConfig::HTTPLIB Threads::Threads)
 
 # The bridge's logic and its NDJSON/UDP adapters, free of ROS so the unit tests need none.
-add_library(followahead_bridge bridge/src/bridge_core.cpp bridge/src/messages.cpp bridge/src/stream_adapters.cpp)
+add_library(followahead_bridge bridge/src/bridge_core.cpp bridge/src/map_sync.cpp bridge/src/messages.cpp
+                              bridge/src/settings.cpp
+                              bridge/src/stream_adapters.cpp)
 target_include_directories(followahead_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bridge/include)
 target_link_libraries(followahead_bridge PUBLIC followahead_client)
 

@@ -3,6 +3,12 @@
 // tests run the real fa-server.
 #include <gtest/gtest.h>
 
+// GCC 12 at -O3 warns that a copied std::optional<std::string> (BridgeConfig::track_id) "may be used
+// uninitialized" (a false positive of its inliner, GCC bug 105562).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 #include <cmath>
 #include <numbers>
 
@@ -84,7 +90,7 @@ TEST(BridgeCore, WaitsUntilThePersonIsCloseEnough) {
   EXPECT_EQ(h.calls, 0);
   EXPECT_FALSE(out.goal);
   ASSERT_TRUE(out.state);
-  EXPECT_EQ(out.state->text(), "waiting: person too far");
+  EXPECT_EQ(out.state->text(), "waiting: person too far (1 in view)");
 
   h.odom(0.2);
   h.person(0.2, -2.1);  // 2.1 m < 2.2 m
@@ -362,14 +368,14 @@ TEST(BridgeCore, LocksOnTheNearestPersonAndKeepsThem) {
 
 TEST(BridgeCore, FollowsOnlyTheConfiguredTrack) {
   BridgeConfig c;
-  c.track_id = "7";
+  c.track_id.emplace("7");
   Harness h(c);
   for (int i = 0; i <= 5; ++i) {
     const double t = 0.1 * i;
     h.odom(t);
     EXPECT_EQ(h.core.addPerson({t, -0.5, 0.0, 0.0, "3", ""}, t).status, InputStatus::Ignored);
   }
-  EXPECT_EQ(h.tick(0.5).state->text(), "waiting: no person in view");
+  EXPECT_EQ(h.tick(0.5).state->text(), "waiting: no person in view (track 7, 1 other in view)");
   for (int i = 6; i <= 8; ++i) {
     const double t = 0.1 * i;
     h.odom(t);
@@ -399,6 +405,337 @@ TEST(BridgeCore, ReleasesTheLockAfterThePersonIsLostLong) {
   EXPECT_EQ(h.core.lockedTrack(), std::optional<std::string>("b"));
 }
 
+// Two people without ids (a PoseArray): A walks +x along y = 0 from behind the robot, B walks -y across A's
+// path and meets A at (0.25, 0) at t = 2.5. The array's order changes every message.
+struct TwoWalkers {
+  static client::Pose a(double t) { return {-1.0 + 0.5 * t, 0.0, 0.0}; }
+  static client::Pose b(double t) { return {0.25, 1.25 - 0.5 * t, -std::numbers::pi / 2}; }
+  static bridge::PeopleInput at(double t) {
+    bridge::PeopleInput in;
+    in.stamp = t;
+    const auto pa = a(t), pb = b(t);
+    bridge::PersonDetection da{pa.x, pa.y, pa.theta}, db{pb.x, pb.y, pb.theta};
+    const bool swap = static_cast<int>(std::lround(t * 10)) % 2 == 1;
+    in.people = swap ? std::vector<bridge::PersonDetection>{db, da} : std::vector<bridge::PersonDetection>{da, db};
+    return in;
+  }
+};
+
+TEST(BridgeCore, APoseArrayFollowsTheLockedPersonThroughACrossing) {
+  Harness h;
+  std::string a_id;
+  for (int i = 0; i <= 50; ++i) {
+    const double t = 0.1 * i;
+    h.odom(t);
+    const auto in = TwoWalkers::at(t);
+    const auto r = h.core.addPeople(in, t);
+    ASSERT_NE(r.result.status, InputStatus::Refused) << r.result.why;
+    ASSERT_EQ(r.track_ids.size(), 2u);
+    const std::size_t ia = in.people[0].y == 0.0 && in.people[0].x == TwoWalkers::a(t).x ? 0 : 1;
+    if (i == 0) a_id = r.track_ids[ia];
+    if (h.core.lockedTrack()) {
+      ASSERT_TRUE(r.followed) << "t=" << t;
+      EXPECT_EQ(*r.followed, ia) << "t=" << t << ": the followed track took B's detection";
+      EXPECT_LT(r.followed_offset, 0.2) << "t=" << t;
+    }
+    if (i % 5 == 0) h.tick(t);
+  }
+  ASSERT_EQ(h.core.lockedTrack(), std::optional<std::string>(a_id)) << "A was nearer at the start";
+  for (const auto& s : h.last_request->history) EXPECT_DOUBLE_EQ(s.y, 0.0) << "a sample of B in A's history, t=" << s.t;
+  EXPECT_EQ(h.core.state().target, a_id);
+  EXPECT_EQ(h.core.state().others, 1);
+  EXPECT_EQ(h.core.state().text(), "following (track " + a_id + ", 1 other in view)");
+  ASSERT_EQ(h.core.others().size(), 1u);
+  EXPECT_NEAR(h.core.others()[0].last.y, TwoWalkers::b(5.0).y, 1e-12) << "B is kept per tick for the request";
+}
+
+TEST(BridgeCore, APoseArrayWithoutTheFollowedPersonIsOcclusion) {
+  Harness h;
+  for (int i = 0; i <= 10; ++i) {
+    const double t = 0.1 * i;
+    h.odom(t);
+    h.core.addPeople(TwoWalkers::at(t), t);
+  }
+  ASSERT_TRUE(h.tick(1.0).goal);
+  const std::string followed = *h.core.lockedTrack();
+  // Only someone far away from then on: a new track, not the followed one.
+  bridge::PeopleResult r;
+  for (int i = 11; i <= 30; ++i) {
+    const double t = 0.1 * i;
+    h.odom(t);
+    r = h.core.addPeople({t, {{5.0, 5.0, {}}}, ""}, t);
+    EXPECT_EQ(r.result.status, InputStatus::Ignored);
+    EXPECT_FALSE(r.followed);
+  }
+  EXPECT_NE(r.track_ids[0], followed);
+  auto out = h.tick(3.0);
+  EXPECT_EQ(h.core.state().text(), "holding: person lost (track " + followed + ", 1 other in view)");
+  EXPECT_EQ(h.core.lockedTrack(), std::optional<std::string>(followed));
+}
+
+TEST(BridgeCore, ATargetCanBePickedByIdOrPointAndReleased) {
+  Harness h;
+  for (int i = 0; i <= 10; ++i) {
+    const double t = 0.1 * i;
+    h.odom(t);
+    h.person(t, -1.0 + 0.05 * i, 0.0, "near");
+    h.person(t, -1.5, 1.0, "other");
+  }
+  ASSERT_TRUE(h.tick(1.0).goal);
+  ASSERT_EQ(h.core.lockedTrack(), std::optional<std::string>("near"));
+  EXPECT_EQ(h.core.selectTarget("other", 1.0).status, InputStatus::Accepted);
+  for (int i = 11; i <= 15; ++i) {
+    const double t = 0.1 * i;
+    h.odom(t);
+    h.person(t, -0.5, 0.0, "near");
+    h.person(t, -1.5, 1.0 + 0.01 * i, "other");
+  }
+  auto out = h.tick(1.5);
+  ASSERT_TRUE(out.hold) << "a base following the old target is stopped";
+  EXPECT_EQ(*out.hold, "target changed");
+  ASSERT_TRUE(out.goal) << "the new target is within the start distance: followed at once";
+  EXPECT_EQ(h.core.state().text(), "following (track other, 1 other in view)");
+  EXPECT_GT(h.last_request->history.back().y, 1.0);
+
+  // A point picks the nearest person within the gate; a point far from everyone is refused.
+  EXPECT_EQ(h.core.selectTargetNear(4.0, 4.0, 1.5).status, InputStatus::Refused);
+  EXPECT_EQ(h.core.lockedTrack(), std::optional<std::string>("other"));
+  EXPECT_EQ(h.core.selectTargetNear(-0.3, 0.2, 1.5).status, InputStatus::Accepted);
+  EXPECT_EQ(h.core.lockedTrack(), std::optional<std::string>("near"));
+  // A picked target stays picked when lost (it is never released by lock_release) ...
+  double t = 1.6;
+  for (; t < 8.0; t += 0.1) {
+    h.odom(t);
+    h.person(t, -1.5, 1.0, "other");
+    h.tick(t);
+  }
+  EXPECT_EQ(h.core.lockedTrack(), std::optional<std::string>("near"));
+  EXPECT_EQ(h.core.state().text(), "holding: person lost (track near, 1 other in view)");
+  // ... until released: then the nearest person in view is locked on.
+  h.core.releaseTarget();
+  for (int i = 0; i < 3; ++i, t += 0.1) {
+    h.odom(t);
+    h.person(t, -1.5, 1.0, "other");
+  }
+  h.tick(t - 0.1);
+  EXPECT_EQ(h.core.lockedTrack(), std::optional<std::string>("other"));
+}
+
+TEST(BridgeCore, RefusedInputsSayWhyInTheState) {
+  BridgeConfig c;
+  c.robot_pose_name = "transform map -> base_link";
+  Harness h(c);
+  h.core.refuseRobotPose("no transform map -> base_link", "\"base_link\" passed to lookupTransform does not exist", 0.0);
+  EXPECT_EQ(h.tick(0.0).state->text(), "waiting: no transform map -> base_link");
+  h.walk(0.1, 1.0);
+  ASSERT_TRUE(h.tick(1.0).goal);
+  // The transform stops at 1.0: each tick's lookup gives the same, ageing stamp.
+  h.person(1.3, -0.35);
+  auto r = h.core.addOdom({1.0, {0, 0, 0}, "map"}, 1.6);
+  EXPECT_EQ(r.reason, "transform map -> base_link stale");
+  auto out = h.tick(1.6);
+  ASSERT_TRUE(out.hold);
+  EXPECT_EQ(h.core.state().text(), "holding: transform map -> base_link stale");
+  EXPECT_NE(out.detail.find("0.60 s old"), std::string::npos) << out.detail;
+  h.walk(1.7, 2.2);
+  ASSERT_TRUE(h.tick(2.2).goal);
+
+  // Person poses that cannot be transformed: the state names the transform, not just "person lost".
+  // (1.8 s: past the 1.5 s of riding on the last prediction.)
+  for (double t = 2.3; t <= 4.0 + 1e-9; t += 0.1) {
+    h.odom(t);
+    h.core.refusePerson("no transform camera -> map", "frame camera does not exist", t);
+  }
+  h.tick(4.0);
+  EXPECT_EQ(h.core.state().text(), "holding: no transform camera -> map");
+  // A foreign frame and a non-finite pose from the core's own checks.
+  r = h.core.addPerson({4.0, 0, 0, {}, "", "camera"}, 4.0);
+  EXPECT_EQ(r.reason, "person pose in frame 'camera', not 'map'");
+  h.odom(4.1);
+  h.core.addPeople({4.1, {{0.0, NAN, {}}}, ""}, 4.1);
+  h.tick(4.1);
+  EXPECT_EQ(h.core.state().text(), "holding: person pose not finite");
+  // Good poses again: the refusal no longer explains anything.
+  h.walk(4.2, 5.0, -3.0);
+  ASSERT_TRUE(h.tick(5.0).goal);
+  EXPECT_EQ(h.core.state().text(), "following");
+}
+
+TEST(BridgeCore, AClockJumpBackForgetsTheTimedInputs) {
+  Harness h;
+  h.walk(0.0, 10.0, -5.5);
+  ASSERT_TRUE(h.tick(10.0).goal);
+  h.core.resetTime();
+  h.walk(0.0, 1.0);  // the same bag again, from its start
+  auto out = h.tick(1.0);
+  ASSERT_TRUE(out.hold) << "a following base is stopped";
+  EXPECT_EQ(*out.hold, "clock jumped back");
+  EXPECT_TRUE(out.goal) << "the person is close: the start rule lets it follow at once";
+  EXPECT_LE(h.last_request->history.back().t, 1.0);
+  EXPECT_GE(h.last_request->history.front().t, 0.0);
+}
+
+// The robot's map: uploaded once per change, planned on only once the service has it.
+struct MapHarness : Harness {
+  std::vector<std::pair<std::string, client::OccupancyGridMap>> puts;
+  std::vector<client::Result<client::MapInfo>> put_answers;  // popped front; empty = success
+  std::int64_t version = 0;
+  static BridgeConfig config() {
+    BridgeConfig c;
+    c.map_id = "robot";
+    c.upload_map = true;
+    return c;
+  }
+  MapHarness() : Harness(config()) {}
+  static bridge::MapInput map(std::int8_t cell = 0) {
+    bridge::MapInput m;
+    m.grid.resolution = 0.5;
+    m.grid.width = 4;
+    m.grid.height = 2;
+    m.grid.data.assign(8, cell);
+    m.frame = "map";
+    return m;
+  }
+  bridge::TickOutput tickMap(double now, std::optional<std::int64_t> answer_version = {}) {
+    return core.tick(
+        now,
+        [&](const client::PlanRequest& r) -> client::Result<client::PlanAnswer> {
+          ++calls;
+          last_request = r;
+          auto a = answerFor(r);
+          a.map = client::MapRef{"robot", answer_version.value_or(version)};
+          return a;
+        },
+        {},
+        [&](const std::string& id, const client::OccupancyGridMap& g) -> client::Result<client::MapInfo> {
+          puts.emplace_back(id, g);
+          if (!put_answers.empty()) {
+            auto a = put_answers.front();
+            put_answers.erase(put_answers.begin());
+            if (!a) return a;
+          }
+          client::MapInfo info;
+          info.id = id;
+          info.version = ++version;
+          return info;
+        });
+  }
+};
+
+client::Error problem(int status) {
+  client::Error e = error(client::ErrorKind::Problem);
+  e.status = status;
+  return e;
+}
+
+TEST(BridgeCore, UploadsTheRobotsMapOncePerChangeAndPlansOnIt) {
+  MapHarness h;
+  h.walk(0.0, 1.0);
+  EXPECT_EQ(h.tickMap(1.0).state->text(), "waiting: no map (1 in view)");
+  EXPECT_EQ(h.calls, 0);
+  ASSERT_EQ(h.core.addMap(MapHarness::map(), 1.0).status, InputStatus::Accepted);
+  h.walk(1.1, 1.5);
+  auto out = h.tickMap(1.5);
+  ASSERT_EQ(h.puts.size(), 1u);
+  EXPECT_EQ(h.puts[0].first, "robot");
+  ASSERT_TRUE(out.map_event);
+  EXPECT_NE(out.map_event->find("version 1"), std::string::npos) << *out.map_event;
+  ASSERT_TRUE(out.goal);
+  EXPECT_EQ(h.last_request->map_id, std::optional<std::string>("robot"));
+
+  // The same map again (a latched topic re-sent): no upload.
+  EXPECT_EQ(h.core.addMap(MapHarness::map(), 1.5).status, InputStatus::Ignored);
+  h.walk(1.6, 2.0);
+  h.tickMap(2.0);
+  EXPECT_EQ(h.puts.size(), 1u);
+  // A changed map: uploaded before the next plan, which must come back on the new version.
+  EXPECT_EQ(h.core.addMap(MapHarness::map(100), 2.0).status, InputStatus::Accepted);
+  h.walk(2.1, 2.5);
+  h.tickMap(2.5);
+  ASSERT_EQ(h.puts.size(), 2u);
+  EXPECT_EQ(h.puts[1].second.data[0], 100);
+  EXPECT_EQ(h.core.mapSync()->version(), std::optional<std::int64_t>(2));
+  EXPECT_EQ(h.core.state().text(), "following");
+}
+
+TEST(BridgeCore, RetriesAMapUploadWithBackoffWhileTheServiceIsDown) {
+  MapHarness h;
+  h.core.addMap(MapHarness::map(), 0.0);
+  for (int i = 0; i < 5; ++i) h.put_answers.push_back(error(client::ErrorKind::Connection));
+  std::vector<double> tried_at;
+  for (double t = 0.0; t <= 12.0 + 1e-9; t += 0.5) {
+    h.odom(t);
+    const auto before = h.puts.size();
+    h.tickMap(t);
+    if (h.puts.size() > before) tried_at.push_back(t);
+  }
+  // Waits 0.5, 1, 2, 4, 8 s after the failures at 0, 0.5, 1.5, 3.5, 7.5: the 6th try (a success) is at 15.5.
+  EXPECT_EQ(tried_at, (std::vector<double>{0.0, 0.5, 1.5, 3.5, 7.5})) << "exponential backoff";
+  EXPECT_EQ(h.core.state().text(), "waiting: service unreachable");
+  EXPECT_EQ(h.calls, 0) << "never a plan without the robot's map";
+  for (double t = 12.5; t <= 16.0 + 1e-9; t += 0.5) {
+    h.odom(t);
+    h.tickMap(t);
+  }
+  EXPECT_EQ(h.puts.size(), 6u);
+  EXPECT_EQ(h.core.mapSync()->status(), bridge::MapSync::Status::Uploaded);
+}
+
+TEST(BridgeCore, AMapTheServiceRefusesIsNeverPlannedOnNorSentAgain) {
+  MapHarness h;
+  h.walk(0.0, 1.0);
+  h.core.addMap(MapHarness::map(), 1.0);
+  h.put_answers.push_back(problem(413));
+  auto out = h.tickMap(1.0);
+  EXPECT_EQ(h.core.state().text(), "waiting: map too large for the service (1 in view)");
+  EXPECT_FALSE(out.goal);
+  EXPECT_EQ(h.core.addMap(MapHarness::map(), 1.0).status, InputStatus::Ignored) << "the same map: not resent";
+  for (double t = 1.5; t <= 5.0; t += 0.5) {
+    h.walk(t - 0.4, t);
+    EXPECT_FALSE(h.tickMap(t).goal);
+  }
+  EXPECT_EQ(h.puts.size(), 1u);
+  EXPECT_EQ(h.calls, 0);
+  // A malformed map is refused here, never sent.
+  auto bad = MapHarness::map();
+  bad.grid.data.pop_back();
+  EXPECT_EQ(h.core.addMap(bad, 5.0).reason, "map malformed");
+  auto foreign = MapHarness::map(50);
+  foreign.frame = "odom";
+  EXPECT_EQ(h.core.addMap(foreign, 5.0).reason, "map in frame 'odom', not 'map'");
+  h.walk(5.1, 5.5);
+  h.tickMap(5.5);
+  EXPECT_EQ(h.core.state().text(), "waiting: map in frame 'odom', not 'map' (1 in view)");
+  EXPECT_EQ(h.puts.size(), 1u);
+  // A different, good map goes up.
+  h.core.addMap(MapHarness::map(100), 5.5);
+  h.walk(5.6, 6.0);
+  EXPECT_TRUE(h.tickMap(6.0).goal);
+  EXPECT_EQ(h.puts.size(), 2u);
+}
+
+TEST(BridgeCore, AMapLostOrReplacedOnTheServiceIsUploadedAgain) {
+  MapHarness h;
+  h.core.addMap(MapHarness::map(), 0.0);
+  h.walk(0.0, 1.0);
+  ASSERT_TRUE(h.tickMap(1.0).goal);
+  // Someone else put another map under our id: the answer (version 5) is not planned on the robot's map.
+  h.walk(1.1, 1.5);
+  auto out = h.tickMap(1.5, 5);
+  EXPECT_FALSE(out.goal);
+  EXPECT_EQ(h.core.state().text(), "holding: map replaced on the service");
+  h.walk(1.6, 2.0);
+  EXPECT_TRUE(h.tickMap(2.0).goal);
+  EXPECT_EQ(h.puts.size(), 2u);
+  // A new server without the map answers 404: uploaded again at the next tick.
+  h.walk(2.1, 2.5);
+  out = h.core.tick(2.5, [](const client::PlanRequest&) -> client::Result<client::PlanAnswer> { return problem(404); });
+  EXPECT_EQ(h.core.state().text(), "holding: map not on the service");
+  h.walk(2.6, 3.0);
+  EXPECT_TRUE(h.tickMap(3.0).goal);
+  EXPECT_EQ(h.puts.size(), 3u);
+}
+
 TEST(BridgeCore, ConfigValidation) {
   BridgeConfig c;
   c.period = 0;
@@ -408,6 +745,11 @@ TEST(BridgeCore, ConfigValidation) {
   EXPECT_THROW(BridgeCore{c}, std::invalid_argument);
   c = {};
   c.goal_min_move = -1;
+  EXPECT_THROW(BridgeCore{c}, std::invalid_argument);
+  c = {};
+  c.upload_map = true;  // needs a map id
+  EXPECT_THROW(BridgeCore{c}, std::invalid_argument);
+  c.map_id = "not a valid id";
   EXPECT_THROW(BridgeCore{c}, std::invalid_argument);
   EXPECT_NO_THROW(BridgeCore{BridgeConfig{}});
 }

@@ -37,6 +37,68 @@ bool readFrame(const json& j, std::string& frame, std::string& why) {
   return true;
 }
 
+// An optional finite number: absent or null leaves `out` unset.
+bool readOptionalNumber(const json& j, const char* key, std::optional<double>& out, std::string& why) {
+  auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return true;
+  double v = 0;
+  if (!readNumber(j, key, v, why)) return false;
+  out = v;
+  return true;
+}
+
+Input parsePeople(const json& j) {
+  PeopleInput p;
+  std::string why;
+  if (!readNumber(j, "t", p.stamp, why) || !readFrame(j, p.frame, why)) return ParseError{"people: " + why};
+  auto poses = j.find("poses");
+  if (poses == j.end() || !poses->is_array()) return ParseError{"people: missing \"poses\" (an array)"};
+  for (std::size_t i = 0; i < poses->size(); ++i) {
+    const json& e = (*poses)[i];
+    PersonDetection d;
+    if (!e.is_object() || !readNumber(e, "x", d.x, why) || !readNumber(e, "y", d.y, why) ||
+        !readOptionalNumber(e, "theta", d.theta, why)) {
+      return ParseError{"people: poses/" + std::to_string(i) + ": " + (why.empty() ? "not an object" : why)};
+    }
+    p.people.push_back(d);
+  }
+  return p;
+}
+
+Input parseMap(const json& j) {
+  MapInput m;
+  std::string why;
+  auto& g = m.grid;
+  double w = 0, h = 0;
+  if (!readNumber(j, "resolution", g.resolution, why) || !readNumber(j, "width", w, why) ||
+      !readNumber(j, "height", h, why) || !readFrame(j, m.frame, why)) {
+    return ParseError{"map: " + why};
+  }
+  std::optional<double> t;
+  if (!readOptionalNumber(j, "t", t, why)) return ParseError{"map: " + why};
+  m.stamp = t.value_or(0.0);
+  if (w != std::floor(w) || h != std::floor(h) || w < 1 || h < 1 || w > 1e5 || h > 1e5) {
+    return ParseError{"map: \"width\" and \"height\" must be integers in 1..100000"};
+  }
+  g.width = static_cast<int>(w);
+  g.height = static_cast<int>(h);
+  auto origin = j.find("origin");
+  if (origin == j.end() || !origin->is_object() || !readNumber(*origin, "x", g.origin.x, why) ||
+      !readNumber(*origin, "y", g.origin.y, why) || !readNumber(*origin, "theta", g.origin.theta, why)) {
+    return ParseError{"map: origin: " + (why.empty() ? "missing (an object with x, y, theta)" : why)};
+  }
+  auto data = j.find("data");
+  if (data == j.end() || !data->is_array()) return ParseError{"map: missing \"data\" (an array)"};
+  g.data.reserve(data->size());
+  for (const auto& v : *data) {
+    if (!v.is_number_integer() || v.get<long long>() < -1 || v.get<long long>() > 100) {
+      return ParseError{"map: data: every cell is an integer in -1..100"};
+    }
+    g.data.push_back(static_cast<std::int8_t>(v.get<int>()));
+  }
+  return m;
+}
+
 }  // namespace
 
 Input parseInput(std::string_view text) {
@@ -78,6 +140,25 @@ Input parseInput(std::string_view text) {
     }
     return p;
   }
+  if (type == "people") return parsePeople(j);
+  if (type == "map") return parseMap(j);
+  if (type == "target") {
+    TargetInput t;
+    if (auto id = j.find("id"); id != j.end() && !id->is_null()) {
+      if (id->is_string()) {
+        t.id = id->get<std::string>();
+      } else if (id->is_number_integer()) {
+        t.id = std::to_string(id->get<long long>());
+      } else {
+        return ParseError{"target: \"id\" is not a string or an integer"};
+      }
+    }
+    if (!readOptionalNumber(j, "x", t.x, why) || !readOptionalNumber(j, "y", t.y, why)) {
+      return ParseError{"target: " + why};
+    }
+    if (t.x.has_value() != t.y.has_value()) return ParseError{"target: a point needs both \"x\" and \"y\""};
+    return t;
+  }
   if (type == "sync") {
     auto id = j.find("id");
     return SyncInput{id == j.end() ? json(nullptr) : *id};
@@ -96,7 +177,13 @@ std::string holdJson(double t, const std::string& reason) {
 }
 
 std::string stateJson(double t, const State& s) {
-  return json{{"type", "state"}, {"t", t}, {"state", toString(s.mode)}, {"reason", s.reason}, {"text", s.text()}}
+  return json{{"type", "state"},
+              {"t", t},
+              {"state", toString(s.mode)},
+              {"reason", s.reason},
+              {"target", s.target.empty() ? json(nullptr) : json(s.target)},
+              {"others", s.others},
+              {"text", s.text()}}
       .dump();
 }
 

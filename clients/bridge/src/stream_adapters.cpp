@@ -18,7 +18,9 @@
 namespace followahead::bridge {
 namespace {
 
-constexpr std::size_t kMaxLine = 1 << 20;
+// A robot's map travels as one line (the PUT body's JSON, about 2-4 bytes a cell): 16 MiB is a map of 4-8
+// million cells, more than fa-server takes by default (--max-body-kb 4096).
+constexpr std::size_t kMaxLine = 16u << 20;
 
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
@@ -93,12 +95,19 @@ void emitOutput(const TickOutput& out, double t, const LineSink& sink, std::ostr
     if (!out.detail.empty()) log << " (" << out.detail << ')';
     log << std::endl;
   }
+  if (out.map_event) log << "fa-bridge: t=" << std::fixed << std::setprecision(2) << t << " " << *out.map_event << std::endl;
   if (out.hold) sink(holdJson(t, *out.hold));
   if (out.goal) sink(goalJson(*out.goal));
 }
 
-LineProcessor::LineProcessor(BridgeCore& core, PlanFunction plan, ClockMode mode, LineSink sink, std::ostream& log)
-    : core_(core), plan_(std::move(plan)), clock_(mode), sink_(std::move(sink)), log_(log) {}
+LineProcessor::LineProcessor(BridgeCore& core, PlanFunction plan, ClockMode mode, LineSink sink, std::ostream& log,
+                             PutMapFunction put_map)
+    : core_(core),
+      plan_(std::move(plan)),
+      put_map_(std::move(put_map)),
+      clock_(mode),
+      sink_(std::move(sink)),
+      log_(log) {}
 
 void LineProcessor::processLine(const std::string& raw) {
   ++line_no_;
@@ -119,13 +128,40 @@ void LineProcessor::processLine(const std::string& raw) {
     sink_(syncJson(*s));
     return;
   }
-  const double stamp = std::holds_alternative<OdomInput>(in) ? std::get<OdomInput>(in).stamp
-                                                             : std::get<PersonInput>(in).stamp;
+  // Maps and target picks carry no time of their own that matters: they take effect at the clock's now.
+  if (auto* m = std::get_if<MapInput>(&in)) {
+    const InputResult r = core_.addMap(std::move(*m), clock_.now());
+    if (r.status == InputStatus::Refused) report(r.why);
+    if (r.status == InputStatus::Ignored) log_ << "fa-bridge: map line " << line_no_ << ": " << r.why << std::endl;
+    return;
+  }
+  if (auto* t = std::get_if<TargetInput>(&in)) {
+    const InputResult r = t->x ? core_.selectTargetNear(*t->x, *t->y, clock_.now())
+                               : core_.selectTarget(t->id, clock_.now());
+    if (r.status == InputStatus::Refused) report(r.why);
+    log_ << "fa-bridge: " << r.why << std::endl;
+    return;
+  }
+  const double stamp = std::visit(
+      [](const auto& v) -> double {
+        if constexpr (requires { v.stamp; }) {
+          return v.stamp;
+        } else {
+          return 0.0;
+        }
+      },
+      in);
   if (clock_.mode() == ClockMode::Stamps && clock_.started() && stamp > clock_.now()) tickIfDue();
   clock_.observe(stamp);
   const double now = clock_.now();
-  const InputResult r = std::holds_alternative<OdomInput>(in) ? core_.addOdom(std::get<OdomInput>(in), now)
-                                                              : core_.addPerson(std::get<PersonInput>(in), now);
+  InputResult r;
+  if (auto* o = std::get_if<OdomInput>(&in)) {
+    r = core_.addOdom(*o, now);
+  } else if (auto* p = std::get_if<PersonInput>(&in)) {
+    r = core_.addPerson(*p, now);
+  } else if (auto* ps = std::get_if<PeopleInput>(&in)) {
+    r = core_.addPeople(*ps, now).result;
+  }
   if (r.status == InputStatus::Refused) report(r.why);
 }
 
@@ -148,18 +184,18 @@ double LineProcessor::secondsToNextTick() const {
 void LineProcessor::runTick(double now) {
   std::function<double()> after;
   if (clock_.mode() == ClockMode::Live) after = [this] { return clock_.now(); };
-  emitOutput(core_.tick(now, plan_, after), now, sink_, log_);
+  emitOutput(core_.tick(now, plan_, after, put_map_), now, sink_, log_);
 }
 
 int runNdjson(BridgeCore& core, const PlanFunction& plan, ClockMode mode, int in_fd, std::ostream& out,
-              std::ostream& log, const std::atomic<bool>& stop) {
+              std::ostream& log, const std::atomic<bool>& stop, const PutMapFunction& put_map) {
   LineSink sink = [&out](const std::string& line) { out << line << '\n' << std::flush; };
-  LineProcessor proc(core, plan, mode, sink, log);
+  LineProcessor proc(core, plan, mode, sink, log, put_map);
   LineSplitter splitter;
   auto on_line = [&](const std::string& l) { proc.processLine(l); };
   auto on_too_long = [&] {
-    sink(errorJson(proc.lineNumber() + 1, "line longer than 1 MiB"));
-    log << "fa-bridge: an input line longer than 1 MiB was skipped" << std::endl;
+    sink(errorJson(proc.lineNumber() + 1, "line longer than 16 MiB"));
+    log << "fa-bridge: an input line longer than 16 MiB was skipped" << std::endl;
   };
   char buf[65536];
   while (!stop.load()) {
@@ -187,7 +223,7 @@ int runNdjson(BridgeCore& core, const PlanFunction& plan, ClockMode mode, int in
 }
 
 int runUdp(BridgeCore& core, const PlanFunction& plan, const UdpOptions& options, std::ostream& log,
-           const std::atomic<bool>& stop) {
+           const std::atomic<bool>& stop, const PutMapFunction& put_map) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
   if (fd < 0) {
     log << "fa-bridge: socket: " << std::strerror(errno) << std::endl;
@@ -220,7 +256,7 @@ int runUdp(BridgeCore& core, const PlanFunction& plan, const UdpOptions& options
     if (!peer) return;  // nobody to tell yet
     ::sendto(fd, line.data(), line.size(), 0, reinterpret_cast<const sockaddr*>(&*peer), sizeof *peer);
   };
-  LineProcessor proc(core, plan, ClockMode::Live, sink, log);
+  LineProcessor proc(core, plan, ClockMode::Live, sink, log, put_map);
   log << "fa-bridge: listening on udp " << options.listen_host << ':' << options.listen_port << std::endl;
   std::string buf(65536, '\0');
   while (!stop.load()) {

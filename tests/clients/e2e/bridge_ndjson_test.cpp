@@ -130,7 +130,7 @@ TEST_F(BridgeNdjson, StaysAheadSurvivesAServerRestartAndSkipsMalformedLines) {
                            {"theta", robot.theta}}.dump());
     if (std::abs(t - kGarbage) < 1e-9) {
       const std::string lines[] = {"this is not json", R"({"type":"odom"})", R"({"type":"person","t":"x"})",
-                                   R"({"type":"warp","t":10})", "[]", std::string(1100000, 'x'),
+                                   R"({"type":"warp","t":10})", "[]", std::string((16u << 20) + 100, 'x'),
                                    json{{"type", "odom"}, {"t", t - 2.0}, {"x", 0}, {"y", 0}, {"theta", 0}}.dump()};
       for (const auto& l : lines) bridge_.writeLine(l);
       garbage_lines = static_cast<int>(std::size(lines));
@@ -202,7 +202,7 @@ TEST_F(BridgeNdjson, StaysAheadSurvivesAServerRestartAndSkipsMalformedLines) {
   ASSERT_EQ(errors.size(), static_cast<std::size_t>(garbage_lines)) << "every malformed line reported once";
   EXPECT_EQ(errors[0]["message"], "not valid JSON");
   EXPECT_EQ(errors[1]["message"], "odom: missing \"t\"");
-  EXPECT_EQ(errors[5]["message"], "line longer than 1 MiB");
+  EXPECT_EQ(errors[5]["message"], "line longer than 16 MiB");
   EXPECT_NE(errors[6]["message"].get<std::string>().find("s old"), std::string::npos) << errors[6];
   EXPECT_TRUE(bridge_.running());
 

@@ -49,7 +49,8 @@ void emitOutput(const TickOutput& out, double t, const LineSink& sink, std::ostr
 /// (Stamps mode). Malformed and refused lines produce an error line. Shared by both adapters.
 class LineProcessor {
  public:
-  LineProcessor(BridgeCore& core, PlanFunction plan, ClockMode mode, LineSink sink, std::ostream& log);
+  LineProcessor(BridgeCore& core, PlanFunction plan, ClockMode mode, LineSink sink, std::ostream& log,
+                PutMapFunction put_map = {});
   void processLine(const std::string& line);
   /// Runs the tick when one is due at the clock's current time.
   void tickIfDue();
@@ -63,6 +64,7 @@ class LineProcessor {
 
   BridgeCore& core_;
   PlanFunction plan_;
+  PutMapFunction put_map_;
   StampClock clock_;
   LineSink sink_;
   std::ostream& log_;
@@ -73,9 +75,10 @@ class LineProcessor {
 };
 
 /// NDJSON over a file descriptor (stdin), outputs to `out` (stdout), logs to `log` (stderr). Returns at end of
-/// input or when `stop` becomes true. Lines longer than 1 MiB are reported and skipped.
+/// input or when `stop` becomes true. Lines longer than 16 MiB are reported and skipped. `put_map` uploads the
+/// map lines' maps (BridgeConfig::upload_map).
 int runNdjson(BridgeCore& core, const PlanFunction& plan, ClockMode mode, int in_fd, std::ostream& out,
-              std::ostream& log, const std::atomic<bool>& stop);
+              std::ostream& log, const std::atomic<bool>& stop, const PutMapFunction& put_map = {});
 
 struct UdpOptions {
   std::string listen_host = "127.0.0.1";
@@ -87,6 +90,6 @@ struct UdpOptions {
 /// The same messages as UDP datagrams (one JSON object, or several newline-separated, per datagram). Always
 /// ClockMode::Live. Returns 0 when `stop` becomes true, 1 when the socket cannot be set up.
 int runUdp(BridgeCore& core, const PlanFunction& plan, const UdpOptions& options, std::ostream& log,
-           const std::atomic<bool>& stop);
+           const std::atomic<bool>& stop, const PutMapFunction& put_map = {});
 
 }  // namespace followahead::bridge

@@ -1,0 +1,90 @@
+// The one table of fa-bridge settings: names for the command line and the ROS parameters, the checks that
+// turn settings into a run's configuration, and the token file.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "followahead/bridge/settings.hpp"
+
+namespace {
+
+using namespace followahead::bridge;
+
+TEST(Settings, EveryFlagHasAUniqueParameterName) {
+  BridgeSettings s;
+  std::set<std::string> keys;
+  for (const auto& row : settingTable(s)) {
+    const std::string key = row.key();
+    EXPECT_TRUE(keys.insert(key).second) << "twice: " << key;
+    EXPECT_EQ(key.find('-'), std::string::npos) << key;
+    EXPECT_FALSE(row.help.empty()) << key;
+  }
+  // The old flags are kept as aliases; the parameters take the canonical names.
+  EXPECT_TRUE(keys.count("robot_pose_timeout"));
+  EXPECT_TRUE(keys.count("map_id"));
+  EXPECT_TRUE(keys.count("person_heading"));
+  EXPECT_TRUE(keys.count("tree_topic"));
+  for (const char* k : {"period", "server", "map_frame", "base_frame", "robot_radius", "safety_margin",
+                        "person_timeout", "call_deadline", "write_token_file", "upload_map"}) {
+    EXPECT_TRUE(keys.count(k)) << k;
+  }
+}
+
+TEST(Settings, TheRosAdapterUploadsTheMapAndDrawsTheWholeTreeByDefault) {
+  BridgeSettings s;
+  s.adapter = "ros";
+  applyAdapterDefaults(s, {});
+  EXPECT_TRUE(s.upload_map);
+  EXPECT_EQ(s.tree, "full");
+  BridgeSettings given;
+  given.adapter = "ros";
+  applyAdapterDefaults(given, {"upload_map"});
+  EXPECT_FALSE(given.upload_map) << "--no-upload-map on the command line wins";
+  BridgeSettings ndjson;
+  applyAdapterDefaults(ndjson, {});
+  EXPECT_FALSE(ndjson.upload_map);
+  EXPECT_EQ(makeSetup(ndjson).core.options.tree, std::optional<std::string>("path"));
+}
+
+TEST(Settings, MakeSetupChecksAndDerives) {
+  BridgeSettings s;
+  s.goal_min_turn_deg = 90.0;
+  s.track_id = "7";
+  s.robot_radius = 0.25;
+  auto setup = makeSetup(s);
+  EXPECT_NEAR(setup.core.goal_min_turn, 1.5707963267948966, 1e-12);
+  EXPECT_EQ(setup.core.track_id, std::optional<std::string>("7"));
+  EXPECT_EQ(setup.core.options.robot_radius, std::optional<double>(0.25));
+  EXPECT_FALSE(setup.core.options.safety_margin);
+  EXPECT_TRUE(setup.client.bearer_token.empty());
+
+  auto bad = [](auto change) {
+    BridgeSettings b;
+    change(b);
+    return [b] { makeSetup(b); };
+  };
+  EXPECT_THROW(bad([](BridgeSettings& b) { b.upload_map = true; })(), std::invalid_argument);
+  EXPECT_THROW(bad([](BridgeSettings& b) { b.method = "astar"; })(), std::invalid_argument);
+  EXPECT_THROW(bad([](BridgeSettings& b) { b.ros.robot_pose = "gps"; })(), std::invalid_argument);
+  EXPECT_THROW(bad([](BridgeSettings& b) { b.person_tf = "1,2"; })(), std::invalid_argument);
+  EXPECT_THROW(bad([](BridgeSettings& b) { b.core.period = 0; })(), std::invalid_argument);
+  EXPECT_THROW(bad([](BridgeSettings& b) { b.server = "127.0.0.1:8080"; })(), std::invalid_argument);
+  EXPECT_THROW(bad([](BridgeSettings& b) { b.write_token_file = "/nonexistent/token"; })(), std::invalid_argument);
+}
+
+TEST(Settings, TheTokenFileIsReadWithoutItsNewline) {
+  const auto path = std::filesystem::temp_directory_path() / ("fa-token-" + std::to_string(::getpid()));
+  std::ofstream(path) << "  abc.DEF-123\n";
+  BridgeSettings s;
+  s.write_token_file = path.string();
+  EXPECT_EQ(makeSetup(s).client.bearer_token, "abc.DEF-123");
+  std::ofstream(path) << "\n\n";
+  EXPECT_THROW(readTokenFile(path.string()), std::invalid_argument) << "an empty token file is a mistake";
+  std::ofstream(path) << "one\ntwo\n";
+  EXPECT_THROW(readTokenFile(path.string()), std::invalid_argument);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
