@@ -19,10 +19,14 @@ target_link_libraries(fa-bridge PRIVATE followahead_bridge CLI11::CLI11)
 
 set(FA_BRIDGE_ROS OFF PARENT_SCOPE)
 if(NOT FA_ROS STREQUAL "OFF")
+  # tf2_ros / tf2_geometry_msgs: the robot pose is the transform map -> base_link, person poses are
+  # transformed from their sensor's frame (Debian: libtf2-ros-dev, libtf2-geometry-msgs-dev).
+  set(FA_ROS_MODULES roscpp std_msgs geometry_msgs nav_msgs visualization_msgs actionlib_msgs tf2_ros
+                     tf2_geometry_msgs)
   if(FA_ROS STREQUAL "ON")
-    pkg_check_modules(ROS REQUIRED IMPORTED_TARGET GLOBAL roscpp std_msgs geometry_msgs nav_msgs visualization_msgs)
+    pkg_check_modules(ROS REQUIRED IMPORTED_TARGET GLOBAL ${FA_ROS_MODULES})
   else()
-    pkg_check_modules(ROS IMPORTED_TARGET GLOBAL roscpp std_msgs geometry_msgs nav_msgs visualization_msgs)
+    pkg_check_modules(ROS IMPORTED_TARGET GLOBAL ${FA_ROS_MODULES})
   endif()
   if(ROS_FOUND)
     add_library(followahead_bridge_ros bridge/src/ros_adapter.cpp)

@@ -1,19 +1,33 @@
+// The ROS 1 node: tf2 for the robot and person poses, the tracker's PoseStamped / PoseArray, the robot's /map,
+// goals to move_base, the state and the search tree for rviz. The rules are BridgeCore's (ROS-free); this file
+// only turns messages into its inputs and its outputs into messages.
 #include "followahead/bridge/ros_adapter.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <thread>
+#include <type_traits>
 #include <unordered_map>
 
 #include <actionlib_msgs/GoalID.h>
+#include <geometry_msgs/PointStamped.h>
+#include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
+#include <tf2/exceptions.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include "followahead/bridge/stream_adapters.hpp"
+#include "followahead/bridge/bridge_core.hpp"
+#include "followahead/bridge/wait_queue.hpp"
+#include "followahead/client/client.hpp"
 
 namespace followahead::bridge {
 namespace {
@@ -47,36 +61,41 @@ std_msgs::ColorRGBA colour(float r, float g, float b, float a = 1.0f) {
 }
 
 visualization_msgs::Marker marker(const std::string& frame, const ros::Time& stamp, const std::string& ns, int type,
-                                  const std_msgs::ColorRGBA& c) {
+                                  const std_msgs::ColorRGBA& c, double lifetime, int id = 0) {
   visualization_msgs::Marker m;
   m.header.frame_id = frame;
   m.header.stamp = stamp;
   m.ns = ns;
-  m.id = 0;
+  m.id = id;
   m.type = type;
   m.action = visualization_msgs::Marker::ADD;
   m.pose.orientation.w = 1.0;
   m.scale.x = 0.02;
   m.color = c;
+  m.lifetime = ros::Duration(lifetime);
   return m;
 }
 
-}  // namespace
-
-/// The search tree as the paper's Fig. 1: edges to collision children red, to occluded children blue, the rest
-/// grey; the chosen path and the goal green; the person's prediction yellow.
-visualization_msgs::MarkerArray treeMarkers(const client::PlanAnswer& a, const std::string& frame,
-                                            const ros::Time& stamp) {
+visualization_msgs::MarkerArray deleteAll(const std::string& frame, const ros::Time& stamp) {
   visualization_msgs::MarkerArray out;
   visualization_msgs::Marker clear;
   clear.header.frame_id = frame;
   clear.header.stamp = stamp;
   clear.action = visualization_msgs::Marker::DELETEALL;
   out.markers.push_back(clear);
+  return out;
+}
 
-  auto ok = marker(frame, stamp, "edges_ok", visualization_msgs::Marker::LINE_LIST, colour(0.6f, 0.6f, 0.6f, 0.6f));
-  auto collision = marker(frame, stamp, "edges_collision", visualization_msgs::Marker::LINE_LIST, colour(1, 0, 0));
-  auto occluded = marker(frame, stamp, "edges_occluded", visualization_msgs::Marker::LINE_LIST, colour(0, 0, 1));
+/// The search tree as the paper's Fig. 1: edges to collision children red, to occluded children blue, the rest
+/// grey; the chosen path and the goal green; the person's prediction yellow; the robot's footprint. Every
+/// marker lives `lifetime` s, so a tree that is not renewed (a hold, a dead node) vanishes from rviz.
+visualization_msgs::MarkerArray treeMarkers(const client::PlanAnswer& a, const std::string& frame,
+                                            const ros::Time& stamp, double lifetime, double robot_radius) {
+  visualization_msgs::MarkerArray out = deleteAll(frame, stamp);
+  using visualization_msgs::Marker;
+  auto ok = marker(frame, stamp, "edges_ok", Marker::LINE_LIST, colour(0.6f, 0.6f, 0.6f, 0.6f), lifetime);
+  auto collision = marker(frame, stamp, "edges_collision", Marker::LINE_LIST, colour(1, 0, 0), lifetime);
+  auto occluded = marker(frame, stamp, "edges_occluded", Marker::LINE_LIST, colour(0, 0, 1), lifetime);
   std::unordered_map<int, const client::TreeNode*> by_id;
   for (const auto& n : a.tree) by_id[n.id] = &n;
   for (const auto& n : a.tree) {
@@ -91,20 +110,27 @@ visualization_msgs::MarkerArray treeMarkers(const client::PlanAnswer& a, const s
   for (auto* m : {&ok, &collision, &occluded}) {
     if (!m->points.empty()) out.markers.push_back(*m);
   }
+  if (!a.path.empty()) {
+    auto robot = marker(frame, stamp, "robot", Marker::CYLINDER, colour(0.2f, 0.4f, 1.0f, 0.5f), lifetime);
+    robot.pose.position = point(a.path.front().x, a.path.front().y, 0.01);
+    robot.scale.x = robot.scale.y = 2.0 * robot_radius;
+    robot.scale.z = 0.02;
+    out.markers.push_back(robot);
+  }
   if (a.path.size() >= 2) {
-    auto path = marker(frame, stamp, "path", visualization_msgs::Marker::LINE_STRIP, colour(0, 0.8f, 0));
+    auto path = marker(frame, stamp, "path", Marker::LINE_STRIP, colour(0, 0.8f, 0), lifetime);
     path.scale.x = 0.04;
     for (const auto& p : a.path) path.points.push_back(point(p.x, p.y, 0.06));
     out.markers.push_back(path);
   }
   if (a.human_prediction.size() >= 2) {
-    auto pred = marker(frame, stamp, "human_prediction", visualization_msgs::Marker::LINE_STRIP, colour(1, 0.8f, 0));
+    auto pred = marker(frame, stamp, "human_prediction", Marker::LINE_STRIP, colour(1, 0.8f, 0), lifetime);
     pred.scale.x = 0.03;
     for (const auto& p : a.human_prediction) pred.points.push_back(point(p.x, p.y, 0.06));
     out.markers.push_back(pred);
   }
   if (a.goal) {
-    auto goal = marker(frame, stamp, "goal", visualization_msgs::Marker::ARROW, colour(0, 1, 0));
+    auto goal = marker(frame, stamp, "goal", Marker::ARROW, colour(0, 1, 0), lifetime);
     goal.pose.position = point(a.goal->x, a.goal->y, 0.1);
     goal.pose.orientation = quaternionOf(a.goal->theta);
     goal.scale.x = 0.4;
@@ -115,112 +141,510 @@ visualization_msgs::MarkerArray treeMarkers(const client::PlanAnswer& a, const s
   return out;
 }
 
-int runRos(BridgeCore& core, client::Client& client, RosOptions o, int argc, char** argv, std::ostream& log,
-           const std::atomic<bool>& stop) {
-  ros::init(argc, argv, o.node_name);
-  ros::NodeHandle nh;
-  ros::NodeHandle pnh("~");
-  pnh.param("odom_topic", o.odom_topic, o.odom_topic);
-  pnh.param("person_topic", o.person_topic, o.person_topic);
-  pnh.param("goal_topic", o.goal_topic, o.goal_topic);
-  pnh.param("cancel_topic", o.cancel_topic, o.cancel_topic);
-  pnh.param("markers_topic", o.markers_topic, o.markers_topic);
-  pnh.param("state_topic", o.state_topic, o.state_topic);
-  const std::string frame = core.config().map_frame;
-
-  std::mutex mutex;  // guards core; never held during the HTTP call
-  auto pub_goal = nh.advertise<geometry_msgs::PoseStamped>(o.goal_topic, 10);
-  auto pub_markers = nh.advertise<visualization_msgs::MarkerArray>(o.markers_topic, 2);
-  auto pub_state = nh.advertise<std_msgs::String>(o.state_topic, 10, /*latch=*/true);
-  ros::Publisher pub_cancel;
-  if (!o.cancel_topic.empty()) pub_cancel = nh.advertise<actionlib_msgs::GoalID>(o.cancel_topic, 10);
-
-  auto report = [&](const InputResult& r, const char* what) {
-    if (r.status == InputStatus::Refused) ROS_WARN_THROTTLE(2.0, "fa_bridge: %s refused: %s", what, r.why.c_str());
+/// Who is followed: a green column and label for the followed person, grey ones for the others in view.
+visualization_msgs::MarkerArray peopleMarkers(const BridgeCore& core, const std::string& frame,
+                                              const ros::Time& stamp, double lifetime) {
+  visualization_msgs::MarkerArray out = deleteAll(frame, stamp);
+  using visualization_msgs::Marker;
+  int id = 0;
+  auto add = [&](const client::HumanSample& s, const std::string& label, const std_msgs::ColorRGBA& c) {
+    auto body = marker(frame, stamp, "people", Marker::CYLINDER, c, lifetime, id++);
+    body.pose.position = point(s.x, s.y, 0.85);
+    body.scale.x = body.scale.y = 0.35;
+    body.scale.z = 1.7;
+    out.markers.push_back(body);
+    auto text = marker(frame, stamp, "labels", Marker::TEXT_VIEW_FACING, colour(1, 1, 1), lifetime, id++);
+    text.pose.position = point(s.x, s.y, 1.95);
+    text.scale.z = 0.25;
+    text.text = label;
+    out.markers.push_back(text);
   };
-  auto odom_sub = nh.subscribe<nav_msgs::Odometry>(o.odom_topic, 20, [&](const nav_msgs::OdometryConstPtr& m) {
-    if (m->header.stamp.isZero()) {
-      ROS_WARN_THROTTLE(2.0, "fa_bridge: odometry with a zero stamp refused (stamps must be explicit)");
+  if (auto followed = core.followedPerson(); followed && core.state().mode != Mode::Waiting) {
+    const auto track = core.lockedTrack().value_or("");
+    add(*followed, track.empty() ? "followed" : "followed (" + track + ")", colour(0.1f, 0.9f, 0.2f, 0.6f));
+  }
+  for (const auto& o : core.others()) add(o.last, o.id.empty() ? "person" : o.id, colour(0.6f, 0.6f, 0.6f, 0.5f));
+  return out;
+}
+
+// --- parameters -----------------------------------------------------------------------------------------
+
+bool fromXmlRpc(const XmlRpc::XmlRpcValue& v, double& out) {
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return out = static_cast<double>(v), true;
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return out = static_cast<int>(v), true;
+  return false;
+}
+bool fromXmlRpc(const XmlRpc::XmlRpcValue& v, int& out) {
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeInt) return false;
+  out = static_cast<int>(v);
+  return true;
+}
+bool fromXmlRpc(const XmlRpc::XmlRpcValue& v, std::int64_t& out) {
+  int i = 0;
+  if (!fromXmlRpc(v, i)) return false;
+  out = i;
+  return true;
+}
+bool fromXmlRpc(const XmlRpc::XmlRpcValue& v, bool& out) {
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeBoolean) return false;
+  out = static_cast<bool>(v);
+  return true;
+}
+bool fromXmlRpc(const XmlRpc::XmlRpcValue& v, std::string& out) {
+  // A track id written as a number in YAML (track_id: 7) is still an id.
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeString) return out = static_cast<std::string>(v), true;
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return out = std::to_string(static_cast<int>(v)), true;
+  return false;
+}
+
+template <class T>
+const char* typeName() {
+  if constexpr (std::is_same_v<T, bool>) return "a boolean";
+  else if constexpr (std::is_same_v<T, std::string>) return "a string";
+  else if constexpr (std::is_same_v<T, double>) return "a number";
+  else return "an integer";
+}
+
+/// Fills every setting not given on the command line from the node's private parameter of the same name.
+/// Throws std::invalid_argument for a parameter of the wrong type.
+void readParameters(const ros::NodeHandle& pnh, BridgeSettings& s, const std::set<std::string>& explicit_keys) {
+  std::set<std::string> known;
+  for (auto& row : settingTable(s)) {
+    const std::string key = row.key();
+    known.insert(key);
+    if (row.scope == Setting::Scope::Streams || explicit_keys.count(key) || !pnh.hasParam(key)) continue;
+    XmlRpc::XmlRpcValue v;
+    pnh.getParam(key, v);
+    std::visit(
+        [&](auto* field) {
+          using T = std::remove_pointer_t<decltype(field)>;
+          if (!fromXmlRpc(v, *field)) {
+            throw std::invalid_argument("parameter " + pnh.resolveName(key) + " must be " + typeName<T>());
+          }
+        },
+        row.value);
+  }
+  // A misspelt parameter would otherwise be silently ignored.
+  std::vector<std::string> names;
+  ros::param::getParamNames(names);
+  const std::string prefix = pnh.getNamespace() + "/";
+  for (const auto& n : names) {
+    if (n.rfind(prefix, 0) != 0) continue;
+    const std::string key = n.substr(prefix.size());
+    if (!known.count(key)) ROS_WARN("fa_bridge: unknown parameter %s (ignored)", n.c_str());
+  }
+}
+
+/// The default map id: the node's full name, e.g. /robot1/fa_bridge -> robot1.fa_bridge (one per robot).
+std::string mapIdFromNodeName(const std::string& node) {
+  std::string id;
+  for (char c : node) {
+    if (c == '/') {
+      if (!id.empty()) id += '.';
+    } else {
+      id += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' ? c : '_';
+    }
+  }
+  return id.empty() ? "fa_bridge" : id.substr(0, 64);
+}
+
+// --- the node ---------------------------------------------------------------------------------------------
+
+/// One person message waiting for its transform: a PoseStamped (one pose) or a PoseArray.
+struct PersonMessage {
+  std_msgs::Header header;
+  std::vector<geometry_msgs::Pose> poses;
+  bool array = false;
+};
+
+class RosNode {
+ public:
+  RosNode(BridgeSettings s, BridgeSetup setup, std::ostream& log)
+      : s_(std::move(s)),
+        setup_(std::move(setup)),
+        core_(setup_.core),
+        client_(setup_.client),
+        log_(log),
+        map_frame_(setup_.core.map_frame),
+        tf_(ros::Duration(30.0)),
+        listener_(tf_, nh_),
+        waiting_(64) {}
+
+  int run(const std::atomic<bool>& stop);
+
+ private:
+  void onOdom(const nav_msgs::OdometryConstPtr& m);
+  void onPerson(PersonMessage msg);
+  void onMap(const nav_msgs::OccupancyGridConstPtr& m);
+  void onSelectTarget(const std_msgs::StringConstPtr& m);
+  void onSelectPoint(const geometry_msgs::PointStampedConstPtr& m);
+  void retryWaiting(double now);
+  // Tries to feed a person message to the core: Done (fed or refused) or Wait (its transform is not there yet).
+  WaitQueue<PersonMessage>::Try feedPerson(const PersonMessage& msg, double now, std::string& reason,
+                                           std::string& detail);
+  void lookUpRobotPose(double now);
+  void tick(double now);
+  std::string transformName(const std::string& from) const { return "transform " + from + " -> " + map_frame_; }
+
+  BridgeSettings s_;
+  BridgeSetup setup_;
+  BridgeCore core_;
+  client::Client client_;
+  std::ostream& log_;
+  std::string map_frame_;
+  ros::NodeHandle nh_;
+  tf2_ros::Buffer tf_;
+  tf2_ros::TransformListener listener_;
+  std::mutex mutex_;  // guards core_ and waiting_; never held during an HTTP call
+  WaitQueue<PersonMessage> waiting_;
+  ros::Publisher pub_goal_, pub_cancel_, pub_tree_, pub_people_, pub_state_;
+  std::vector<ros::Subscriber> subs_;
+  std::uint64_t answers_seen_ = 0;
+};
+
+void RosNode::onOdom(const nav_msgs::OdometryConstPtr& m) {
+  const double now = ros::Time::now().toSec();
+  std::lock_guard lock(mutex_);
+  if (m->header.stamp.isZero()) {
+    core_.refuseRobotPose("odometry without a stamp", "odometry with a zero stamp (stamps must be explicit)", now);
+    return;
+  }
+  OdomInput in{m->header.stamp.toSec(),
+               {m->pose.pose.position.x, m->pose.pose.position.y, yawOf(m->pose.pose.orientation)},
+               m->header.frame_id};
+  const auto r = core_.addOdom(in, now);
+  if (r.status == InputStatus::Refused) ROS_WARN_THROTTLE(2.0, "fa_bridge: odometry refused: %s", r.why.c_str());
+}
+
+WaitQueue<PersonMessage>::Try RosNode::feedPerson(const PersonMessage& msg, double now, std::string& reason,
+                                                  std::string& detail) {
+  using Try = WaitQueue<PersonMessage>::Try;
+  const std::string& frame = msg.header.frame_id;
+  auto refuse = [&](const std::string& why_reason, const std::string& why) {
+    core_.refusePerson(why_reason, why, now);
+    ROS_WARN_THROTTLE(2.0, "fa_bridge: person pose refused: %s", why.c_str());
+    return Try::Done;
+  };
+  if (msg.header.stamp.isZero()) return refuse("person pose without a stamp", "a zero stamp (stamps must be explicit)");
+  if (frame.empty()) return refuse("person pose without a frame_id", "an empty frame_id");
+  geometry_msgs::TransformStamped tf;
+  if (frame == map_frame_) {
+    tf.transform.rotation.w = 1.0;
+  } else {
+    try {
+      tf = tf_.lookupTransform(map_frame_, frame, msg.header.stamp);
+    } catch (const tf2::ExtrapolationException& e) {
+      // Either tf has not caught up with the pose's stamp yet (wait a little), or the pose is older than tf's
+      // history.
+      ros::Time newest;
+      try {
+        newest = tf_.lookupTransform(map_frame_, frame, ros::Time(0)).header.stamp;
+      } catch (const tf2::TransformException&) {
+      }
+      if (!newest.isZero() && msg.header.stamp < newest) {
+        return refuse("person pose stale", std::string("older than tf's history: ") + e.what());
+      }
+      reason = transformName(frame) + " stale";
+      detail = e.what();
+      return Try::Wait;
+    } catch (const tf2::TransformException& e) {
+      return refuse("no " + transformName(frame), e.what());
+    }
+  }
+  const double stamp = msg.header.stamp.toSec();
+  auto toMap = [&](const geometry_msgs::Pose& p, double& x, double& y, std::optional<double>& theta) {
+    const auto& q = p.orientation;
+    // An all-zero quaternion is how many trackers say "no heading".
+    const bool heading = q.x != 0.0 || q.y != 0.0 || q.z != 0.0 || q.w != 0.0;
+    geometry_msgs::Pose out;
+    geometry_msgs::Pose in = p;
+    if (!heading) in.orientation.w = 1.0;
+    tf2::doTransform(in, out, tf);
+    x = out.position.x;
+    y = out.position.y;
+    if (heading) theta = yawOf(out.orientation);
+  };
+  if (!msg.array) {
+    PersonInput in;
+    in.stamp = stamp;
+    toMap(msg.poses.front(), in.x, in.y, in.theta);
+    const auto r = core_.addPerson(in, now);
+    if (r.status == InputStatus::Refused) ROS_WARN_THROTTLE(2.0, "fa_bridge: person pose refused: %s", r.why.c_str());
+    return Try::Done;
+  }
+  PeopleInput in;
+  in.stamp = stamp;
+  for (const auto& p : msg.poses) {
+    PersonDetection d;
+    toMap(p, d.x, d.y, d.theta);
+    in.people.push_back(d);
+  }
+  const auto r = core_.addPeople(in, now);
+  if (r.result.status == InputStatus::Refused) {
+    ROS_WARN_THROTTLE(2.0, "fa_bridge: people refused: %s", r.result.why.c_str());
+  } else {
+    ROS_DEBUG("fa_bridge: people: %s", r.result.why.c_str());
+  }
+  return Try::Done;
+}
+
+void RosNode::onPerson(PersonMessage msg) {
+  const double now = ros::Time::now().toSec();
+  std::lock_guard lock(mutex_);
+  std::string reason, detail;
+  if (feedPerson(msg, now, reason, detail) == WaitQueue<PersonMessage>::Try::Wait) {
+    waiting_.push(std::move(msg), now + s_.ros.transform_wait, reason, detail,
+                  [&](PersonMessage&, const std::string& r, const std::string& d) { core_.refusePerson(r, d, now); });
+  }
+}
+
+void RosNode::retryWaiting(double now) {
+  if (waiting_.size() == 0) return;
+  waiting_.retry(
+      now, [&](PersonMessage& m, std::string& reason, std::string& detail) { return feedPerson(m, now, reason, detail); },
+      [&](PersonMessage&, const std::string& reason, const std::string& detail) {
+        core_.refusePerson(reason, detail, now);
+        ROS_WARN_THROTTLE(2.0, "fa_bridge: person pose refused: %s (%s)", reason.c_str(), detail.c_str());
+      });
+}
+
+void RosNode::onMap(const nav_msgs::OccupancyGridConstPtr& m) {
+  MapInput in;
+  in.frame = m->header.frame_id;
+  in.stamp = m->header.stamp.toSec();
+  in.load_time = m->info.map_load_time.toSec();
+  auto& g = in.grid;
+  g.resolution = m->info.resolution;
+  g.width = static_cast<int>(std::min<std::uint32_t>(m->info.width, 1u << 30));
+  g.height = static_cast<int>(std::min<std::uint32_t>(m->info.height, 1u << 30));
+  g.origin = {m->info.origin.position.x, m->info.origin.position.y, yawOf(m->info.origin.orientation)};
+  g.data = m->data;
+  const double now = ros::Time::now().toSec();
+  std::lock_guard lock(mutex_);
+  const auto r = core_.addMap(std::move(in), now);
+  if (r.status == InputStatus::Refused) {
+    ROS_ERROR("fa_bridge: map refused: %s (%s)", r.reason.c_str(), r.why.c_str());
+  } else if (r.status == InputStatus::Ignored) {
+    ROS_INFO("fa_bridge: map on %s: %s", s_.ros.map_topic.c_str(), r.why.c_str());
+  } else {
+    ROS_INFO("fa_bridge: new map on %s (%u x %u at %.3f m, map_load_time %.3f): uploading as '%s'",
+             s_.ros.map_topic.c_str(), m->info.width, m->info.height, m->info.resolution,
+             m->info.map_load_time.toSec(), core_.mapSync()->id().c_str());
+  }
+}
+
+void RosNode::onSelectTarget(const std_msgs::StringConstPtr& m) {
+  std::lock_guard lock(mutex_);
+  const auto r = core_.selectTarget(m->data, ros::Time::now().toSec());
+  ROS_INFO("fa_bridge: %s", r.why.c_str());
+}
+
+void RosNode::onSelectPoint(const geometry_msgs::PointStampedConstPtr& m) {
+  geometry_msgs::PointStamped p = *m;
+  if (p.header.frame_id != map_frame_) {
+    try {
+      p = tf_.transform(p, map_frame_, ros::Duration(0.1));
+    } catch (const tf2::TransformException& e) {
+      ROS_WARN("fa_bridge: target point refused: no transform %s -> %s: %s", m->header.frame_id.c_str(),
+               map_frame_.c_str(), e.what());
       return;
     }
-    OdomInput in{m->header.stamp.toSec(), {m->pose.pose.position.x, m->pose.pose.position.y,
-                                           yawOf(m->pose.pose.orientation)}, m->header.frame_id};
-    std::lock_guard lock(mutex);
-    report(core.addOdom(in, ros::Time::now().toSec()), "odometry");
-  });
-  auto person_sub =
-      nh.subscribe<geometry_msgs::PoseStamped>(o.person_topic, 20, [&](const geometry_msgs::PoseStampedConstPtr& m) {
-        if (m->header.stamp.isZero()) {
-          ROS_WARN_THROTTLE(2.0, "fa_bridge: person pose with a zero stamp refused (stamps must be explicit)");
-          return;
-        }
-        const auto& q = m->pose.orientation;
-        PersonInput in;
-        in.stamp = m->header.stamp.toSec();
-        in.x = m->pose.position.x;
-        in.y = m->pose.position.y;
-        // An all-zero quaternion is how many trackers say "no heading".
-        if (q.x != 0.0 || q.y != 0.0 || q.z != 0.0 || q.w != 0.0) in.theta = yawOf(q);
-        in.frame = m->header.frame_id;
-        std::lock_guard lock(mutex);
-        report(core.addPerson(in, ros::Time::now().toSec()), "person pose");
-      });
+  }
+  std::lock_guard lock(mutex_);
+  const auto r = core_.selectTargetNear(p.point.x, p.point.y, ros::Time::now().toSec());
+  if (r.status == InputStatus::Refused) {
+    ROS_WARN("fa_bridge: target point refused: %s", r.why.c_str());
+  } else {
+    ROS_INFO("fa_bridge: %s", r.why.c_str());
+  }
+}
 
-  auto publishState = [&](const State& s) {
-    std_msgs::String msg;
-    msg.data = s.text();
-    pub_state.publish(msg);
+void RosNode::lookUpRobotPose(double now) {
+  const std::string& base = s_.ros.base_frame;
+  try {
+    // The newest time at which the whole chain (map -> odom -> base_link) is known.
+    const auto t = tf_.lookupTransform(map_frame_, base, ros::Time(0));
+    // A chain of static transforms only has stamp 0: it holds at any time.
+    const double stamp = t.header.stamp.isZero() ? now : t.header.stamp.toSec();
+    const auto& r = t.transform.rotation;
+    geometry_msgs::Quaternion q;
+    q.x = r.x, q.y = r.y, q.z = r.z, q.w = r.w;
+    const auto res = core_.addOdom({stamp, {t.transform.translation.x, t.transform.translation.y, yawOf(q)}, map_frame_},
+                                   now);
+    if (res.status == InputStatus::Refused) ROS_WARN_THROTTLE(2.0, "fa_bridge: robot pose refused: %s", res.why.c_str());
+  } catch (const tf2::TransformException& e) {
+    core_.refuseRobotPose("no transform " + map_frame_ + " -> " + base, e.what(), now);
+    ROS_WARN_THROTTLE(2.0, "fa_bridge: no robot pose: %s", e.what());
+  }
+}
+
+void RosNode::tick(double now) {
+  std::unique_lock lock(mutex_);
+  retryWaiting(now);
+  if (s_.ros.robot_pose == "tf") lookUpRobotPose(now);
+  const std::uint64_t before = answers_seen_;
+  PlanFunction plan = [&](const client::PlanRequest& r) {
+    lock.unlock();
+    client::CallOptions call;
+    call.deadline = setup_.core.call_deadline;
+    auto res = client_.plan(r, call);
+    lock.lock();
+    if (res) ++answers_seen_;
+    return res;
   };
-  publishState(core.state());
+  PutMapFunction put = [&](const std::string& id, const client::OccupancyGridMap& g) {
+    lock.unlock();
+    client::CallOptions call;
+    call.deadline = setup_.map_upload_timeout;
+    auto res = client_.putMap(id, g, call);
+    lock.lock();
+    return res;
+  };
+  TickOutput out = core_.tick(now, plan, [] { return ros::Time::now().toSec(); }, put);
+  std::optional<client::PlanAnswer> answer;
+  if (answers_seen_ != before && core_.lastAnswer()) answer = *core_.lastAnswer();
+  const ros::Time stamp(now);
+  const double lifetime = s_.ros.marker_lifetime;
+  pub_people_.publish(peopleMarkers(core_, map_frame_, stamp, lifetime));
+  lock.unlock();
+
+  if (out.map_event) ROS_INFO("fa_bridge: %s", out.map_event->c_str());
+  if (out.state) {
+    std_msgs::String msg;
+    msg.data = out.state->text();
+    pub_state_.publish(msg);
+    log_ << "fa-bridge: state: " << out.state->text() << (out.detail.empty() ? "" : " (" + out.detail + ")")
+         << std::endl;
+  }
+  if (out.hold) {
+    if (pub_cancel_) pub_cancel_.publish(actionlib_msgs::GoalID{});
+    pub_tree_.publish(deleteAll(map_frame_, stamp));  // a held robot has no plan to show
+  }
+  if (out.goal) {
+    geometry_msgs::PoseStamped g;
+    g.header.frame_id = out.goal->frame;
+    g.header.stamp = ros::Time(out.goal->stamp);
+    g.header.seq = static_cast<std::uint32_t>(out.goal->seq);
+    g.pose.position = point(out.goal->pose.x, out.goal->pose.y, 0.0);
+    g.pose.orientation = quaternionOf(out.goal->pose.theta);
+    pub_goal_.publish(g);
+  }
+  if (answer && !out.hold) {
+    pub_tree_.publish(treeMarkers(*answer, map_frame_, stamp, lifetime,
+                                  setup_.core.options.robot_radius.value_or(0.3)));
+  }
+}
+
+int RosNode::run(const std::atomic<bool>& stop) {
+  const auto& r = s_.ros;
+  pub_goal_ = nh_.advertise<geometry_msgs::PoseStamped>(r.goal_topic, 10);
+  pub_tree_ = nh_.advertise<visualization_msgs::MarkerArray>(r.tree_topic, 2);
+  pub_people_ = nh_.advertise<visualization_msgs::MarkerArray>(r.people_markers_topic, 2);
+  pub_state_ = nh_.advertise<std_msgs::String>(r.state_topic, 10, /*latch=*/true);
+  if (!r.cancel_topic.empty()) pub_cancel_ = nh_.advertise<actionlib_msgs::GoalID>(r.cancel_topic, 10);
+  if (r.robot_pose == "odom") {
+    subs_.push_back(nh_.subscribe<nav_msgs::Odometry>(r.odom_topic, 20, &RosNode::onOdom, this));
+  }
+  if (!r.person_topic.empty()) {
+    subs_.push_back(nh_.subscribe<geometry_msgs::PoseStamped>(
+        r.person_topic, 20, [this](const geometry_msgs::PoseStampedConstPtr& m) {
+          onPerson(PersonMessage{m->header, {m->pose}, false});
+        }));
+  }
+  if (!r.people_topic.empty()) {
+    subs_.push_back(nh_.subscribe<geometry_msgs::PoseArray>(
+        r.people_topic, 20,
+        [this](const geometry_msgs::PoseArrayConstPtr& m) { onPerson(PersonMessage{m->header, m->poses, true}); }));
+  }
+  if (setup_.core.upload_map && !r.map_topic.empty()) {
+    subs_.push_back(nh_.subscribe<nav_msgs::OccupancyGrid>(r.map_topic, 2, &RosNode::onMap, this));
+  }
+  if (!r.select_target_topic.empty()) {
+    subs_.push_back(nh_.subscribe<std_msgs::String>(r.select_target_topic, 5, &RosNode::onSelectTarget, this));
+  }
+  if (!r.select_target_point_topic.empty()) {
+    subs_.push_back(
+        nh_.subscribe<geometry_msgs::PointStamped>(r.select_target_point_topic, 5, &RosNode::onSelectPoint, this));
+  }
+  {
+    std_msgs::String msg;
+    msg.data = core_.state().text();
+    pub_state_.publish(msg);
+  }
   ros::AsyncSpinner spinner(1);
   spinner.start();
-  log << "fa-bridge: ROS node " << ros::this_node::getName() << ": " << o.odom_topic << " + " << o.person_topic
-      << " -> " << o.goal_topic << ", tree on " << o.markers_topic << std::endl;
+  auto resolved = [&](const std::string& t) { return t.empty() ? std::string("(off)") : nh_.resolveName(t); };
+  log_ << "fa-bridge: ROS node " << ros::this_node::getName() << ": robot pose "
+       << (r.robot_pose == "tf" ? "tf " + map_frame_ + " -> " + r.base_frame : "odometry on " + resolved(r.odom_topic))
+       << ", people on " << resolved(r.person_topic) << " + " << resolved(r.people_topic) << ", map "
+       << (setup_.core.upload_map ? resolved(r.map_topic) + " uploaded as '" + *setup_.core.map_id + "'"
+                                  : setup_.core.map_id ? "'" + *setup_.core.map_id + "' on the service"
+                                                       : std::string("none (free space)"))
+       << " -> goals on " << resolved(r.goal_topic) << ", state on " << resolved(r.state_topic) << ", tree on "
+       << resolved(r.tree_topic) << ", server " << s_.server << (ros::Time::isSimTime() ? " (sim time)" : "")
+       << std::endl;
 
-  const double period = core.config().period;
-  const double deadline = core.config().call_deadline;
-  auto next = std::chrono::steady_clock::now();
-  std::uint64_t answers_seen = 0;
+  // The loop runs on ROS time: under /use_sim_time it follows /clock (a bag played faster or paused).
+  const double period = setup_.core.period;
+  bool waiting_for_clock_logged = false;
+  double next = -1.0;
+  double last_now = -1.0;
   while (ros::ok() && !stop.load()) {
-    std::this_thread::sleep_until(next);
-    next += std::chrono::microseconds(static_cast<std::int64_t>(period * 1e6));
-    std::unique_lock lock(mutex);
-    PlanFunction plan = [&](const client::PlanRequest& r) {
-      lock.unlock();
-      client::CallOptions call;
-      call.deadline = deadline;
-      auto res = client.plan(r, call);
-      lock.lock();
-      if (res) ++answers_seen;
-      return res;
-    };
-    const std::uint64_t before = answers_seen;
-    const double now = ros::Time::now().toSec();
-    TickOutput out = core.tick(now, plan, [] { return ros::Time::now().toSec(); });
-    std::optional<client::PlanAnswer> answer;
-    if (answers_seen != before && core.lastAnswer()) answer = *core.lastAnswer();
-    lock.unlock();
-
-    if (out.state) {
-      publishState(*out.state);
-      log << "fa-bridge: state: " << out.state->text() << (out.detail.empty() ? "" : " (" + out.detail + ")")
-          << std::endl;
+    const ros::Time t = ros::Time::now();
+    if (t.isZero()) {
+      if (!waiting_for_clock_logged) log_ << "fa-bridge: waiting for /clock (use_sim_time)" << std::endl;
+      waiting_for_clock_logged = true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      continue;
     }
-    if (out.hold && pub_cancel) pub_cancel.publish(actionlib_msgs::GoalID{});
-    if (out.goal) {
-      geometry_msgs::PoseStamped g;
-      g.header.frame_id = out.goal->frame;
-      g.header.stamp = ros::Time(out.goal->stamp);
-      g.header.seq = static_cast<std::uint32_t>(out.goal->seq);
-      g.pose.position = point(out.goal->pose.x, out.goal->pose.y, 0.0);
-      g.pose.orientation = quaternionOf(out.goal->pose.theta);
-      pub_goal.publish(g);
+    const double now = t.toSec();
+    if (last_now >= 0.0 && now < last_now - 1e-6) {
+      // A bag played again: everything stamped is from another timeline (tf's listener clears its buffer too).
+      ROS_WARN("fa_bridge: ROS time jumped back from %.3f to %.3f: starting over", last_now, now);
+      std::lock_guard lock(mutex_);
+      core_.resetTime();
+      waiting_.clear();
+      next = -1.0;
     }
-    if (answer) pub_markers.publish(treeMarkers(*answer, frame, ros::Time(now)));
+    last_now = now;
+    if (next >= 0.0 && now < next) {
+      {
+        std::lock_guard lock(mutex_);
+        retryWaiting(now);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      continue;
+    }
+    next = next < 0.0 ? now + period : next + period;
+    if (next <= now) next = now + period;  // fell behind (a slow call, a jump forward): no burst of ticks
+    tick(now);
   }
   spinner.stop();
   ros::shutdown();
   return 0;
+}
+
+}  // namespace
+
+int runRos(BridgeSettings settings, const std::set<std::string>& explicit_keys, int argc, char** argv,
+           std::ostream& log, const std::atomic<bool>& stop) {
+  ros::init(argc, argv, settings.ros.node_name);
+  ros::NodeHandle pnh("~");
+  try {
+    readParameters(pnh, settings, explicit_keys);
+    if (settings.upload_map && settings.map_id.empty()) settings.map_id = mapIdFromNodeName(ros::this_node::getName());
+    BridgeSetup setup = makeSetup(settings);
+    if (settings.ros.robot_pose == "tf") {
+      setup.core.robot_pose_name = "transform " + setup.core.map_frame + " -> " + settings.ros.base_frame;
+    }
+    RosNode node(std::move(settings), std::move(setup), log);
+    return node.run(stop);
+  } catch (const std::invalid_argument& e) {
+    log << "fa-bridge: " << e.what() << std::endl;
+    ROS_FATAL("fa_bridge: %s", e.what());
+    ros::shutdown();
+    return 2;
+  }
 }
 
 }  // namespace followahead::bridge

@@ -222,7 +222,7 @@ TEST_F(BridgeNdjson, WaitsForAFarPersonAndHoldsOnStaleOdometry) {
     bridge_.writeLine(json{{"type", "odom"}, {"t", t}, {"x", 0}, {"y", 0}, {"theta", 0}}.dump());
   }
   auto out = sync();
-  EXPECT_TRUE(std::any_of(out.begin(), out.end(), [](const json& j) { return j["text"] == "waiting: person too far"; }));
+  EXPECT_TRUE(std::any_of(out.begin(), out.end(), [](const json& j) { return j["text"] == "waiting: person too far (1 in view)"; }));
   for (const auto& j : out) EXPECT_NE(j["type"], "goal");
   // Close enough now; then odometry stops while the person keeps coming.
   for (int k = 11; k <= 30; ++k) {
