@@ -13,7 +13,9 @@ core=(build-essential cmake ninja-build pkg-config git ca-certificates curl
   libgtest-dev libgmock-dev libbenchmark-dev)
 extra=(clang-14 libclang-rt-14-dev wrk python3 jq
   libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
-  python3-rosmaster
+  libactionlib-msgs-dev libtf2-ros-dev libtf2-geometry-msgs-dev tf2-tools
+  python3-rosmaster python3-roslaunch python3-rostopic python3-rosbag python3-tf2-ros python3-tf2-msgs
+  python3-geometry-msgs python3-nav-msgs python3-std-msgs python3-yaml
   chromium
   podman runc mmdebstrap uidmap python3-jsonschema)
 

@@ -167,12 +167,17 @@ class Server {
  public:
   explicit Server(std::filesystem::path dir) : dir_(std::move(dir)), weights_(testWeights(dir_)) {}
 
-  void start(int port = 0) {
+  /// `maps`: the maps folder (default: the example maps; a test that uploads maps gives its own temp folder);
+  /// `extra`: more fa-server flags (limits).
+  void start(int port = 0, const std::string& maps = {}, const std::vector<std::string>& extra = {}) {
     port_ = port ? port : freePort();
     const std::string bin = std::string(FA_BINARY_DIR) + "/server/fa-server";
-    child_.start({bin, "--host", "127.0.0.1", "--port", std::to_string(port_), "--weights", weights_.string(),
-                  "--maps", std::string(FA_SOURCE_DIR) + "/examples/maps", "--threads", "1", "--log-level", "warn"},
-                 dir_ / "server.err");
+    std::vector<std::string> argv = {bin, "--host", "127.0.0.1", "--port", std::to_string(port_), "--weights",
+                                     weights_.string(), "--maps",
+                                     maps.empty() ? std::string(FA_SOURCE_DIR) + "/examples/maps" : maps,
+                                     "--threads", "1", "--log-level", "warn"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    child_.start(argv, dir_ / "server.err");
     followahead::client::ClientConfig c;
     c.base_url = url();
     c.max_attempts = 1;

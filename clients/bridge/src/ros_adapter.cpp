@@ -285,6 +285,24 @@ class RosNode {
   void lookUpRobotPose(double now);
   void tick(double now);
   std::string transformName(const std::string& from) const { return "transform " + from + " -> " + map_frame_; }
+  // Topic names starting with "~" are the node's private ones (NodeHandle methods refuse "~" names).
+  ros::NodeHandle& handleFor(const std::string& topic) { return topic.rfind('~', 0) == 0 ? pnh_ : nh_; }
+  static std::string bare(const std::string& topic) {
+    if (topic.rfind("~/", 0) == 0) return topic.substr(2);
+    return topic.rfind('~', 0) == 0 ? topic.substr(1) : topic;
+  }
+  template <class M>
+  ros::Publisher advertise(const std::string& topic, int queue, bool latch = false) {
+    return handleFor(topic).advertise<M>(bare(topic), queue, latch);
+  }
+  template <class M, class F>
+  void subscribe(const std::string& topic, int queue, F&& callback) {
+    if (topic.empty()) return;
+    subs_.push_back(handleFor(topic).subscribe<M>(bare(topic), queue, std::forward<F>(callback)));
+  }
+  std::string resolved(const std::string& topic) {
+    return topic.empty() ? std::string("(off)") : handleFor(topic).resolveName(bare(topic));
+  }
 
   BridgeSettings s_;
   BridgeSetup setup_;
@@ -293,6 +311,7 @@ class RosNode {
   std::ostream& log_;
   std::string map_frame_;
   ros::NodeHandle nh_;
+  ros::NodeHandle pnh_{"~"};
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_;
   std::mutex mutex_;  // guards core_ and waiting_; never held during an HTTP call
@@ -424,12 +443,15 @@ void RosNode::onMap(const nav_msgs::OccupancyGridConstPtr& m) {
   const auto r = core_.addMap(std::move(in), now);
   if (r.status == InputStatus::Refused) {
     ROS_ERROR("fa_bridge: map refused: %s (%s)", r.reason.c_str(), r.why.c_str());
+    log_ << "fa-bridge: map refused: " << r.reason << " (" << r.why << ")" << std::endl;
   } else if (r.status == InputStatus::Ignored) {
     ROS_INFO("fa_bridge: map on %s: %s", s_.ros.map_topic.c_str(), r.why.c_str());
+    log_ << "fa-bridge: map: " << r.why << std::endl;
   } else {
     ROS_INFO("fa_bridge: new map on %s (%u x %u at %.3f m, map_load_time %.3f): uploading as '%s'",
              s_.ros.map_topic.c_str(), m->info.width, m->info.height, m->info.resolution,
              m->info.map_load_time.toSec(), core_.mapSync()->id().c_str());
+    log_ << "fa-bridge: new map (" << m->info.width << " x " << m->info.height << "): uploading" << std::endl;
   }
 }
 
@@ -508,7 +530,10 @@ void RosNode::tick(double now) {
   pub_people_.publish(peopleMarkers(core_, map_frame_, stamp, lifetime));
   lock.unlock();
 
-  if (out.map_event) ROS_INFO("fa_bridge: %s", out.map_event->c_str());
+  if (out.map_event) {
+    ROS_INFO("fa_bridge: %s", out.map_event->c_str());
+    log_ << "fa-bridge: " << *out.map_event << std::endl;
+  }
   if (out.state) {
     std_msgs::String msg;
     msg.data = out.state->text();
@@ -537,35 +562,27 @@ void RosNode::tick(double now) {
 
 int RosNode::run(const std::atomic<bool>& stop) {
   const auto& r = s_.ros;
-  pub_goal_ = nh_.advertise<geometry_msgs::PoseStamped>(r.goal_topic, 10);
-  pub_tree_ = nh_.advertise<visualization_msgs::MarkerArray>(r.tree_topic, 2);
-  pub_people_ = nh_.advertise<visualization_msgs::MarkerArray>(r.people_markers_topic, 2);
-  pub_state_ = nh_.advertise<std_msgs::String>(r.state_topic, 10, /*latch=*/true);
-  if (!r.cancel_topic.empty()) pub_cancel_ = nh_.advertise<actionlib_msgs::GoalID>(r.cancel_topic, 10);
+  pub_goal_ = advertise<geometry_msgs::PoseStamped>(r.goal_topic, 10);
+  pub_tree_ = advertise<visualization_msgs::MarkerArray>(r.tree_topic, 2);
+  pub_people_ = advertise<visualization_msgs::MarkerArray>(r.people_markers_topic, 2);
+  pub_state_ = advertise<std_msgs::String>(r.state_topic, 10, /*latch=*/true);
+  if (!r.cancel_topic.empty()) pub_cancel_ = advertise<actionlib_msgs::GoalID>(r.cancel_topic, 10);
   if (r.robot_pose == "odom") {
-    subs_.push_back(nh_.subscribe<nav_msgs::Odometry>(r.odom_topic, 20, &RosNode::onOdom, this));
+    subscribe<nav_msgs::Odometry>(r.odom_topic, 20, [this](const nav_msgs::OdometryConstPtr& m) { onOdom(m); });
   }
-  if (!r.person_topic.empty()) {
-    subs_.push_back(nh_.subscribe<geometry_msgs::PoseStamped>(
-        r.person_topic, 20, [this](const geometry_msgs::PoseStampedConstPtr& m) {
-          onPerson(PersonMessage{m->header, {m->pose}, false});
-        }));
+  subscribe<geometry_msgs::PoseStamped>(r.person_topic, 20, [this](const geometry_msgs::PoseStampedConstPtr& m) {
+    onPerson(PersonMessage{m->header, {m->pose}, false});
+  });
+  subscribe<geometry_msgs::PoseArray>(r.people_topic, 20, [this](const geometry_msgs::PoseArrayConstPtr& m) {
+    onPerson(PersonMessage{m->header, m->poses, true});
+  });
+  if (setup_.core.upload_map) {
+    subscribe<nav_msgs::OccupancyGrid>(r.map_topic, 2, [this](const nav_msgs::OccupancyGridConstPtr& m) { onMap(m); });
   }
-  if (!r.people_topic.empty()) {
-    subs_.push_back(nh_.subscribe<geometry_msgs::PoseArray>(
-        r.people_topic, 20,
-        [this](const geometry_msgs::PoseArrayConstPtr& m) { onPerson(PersonMessage{m->header, m->poses, true}); }));
-  }
-  if (setup_.core.upload_map && !r.map_topic.empty()) {
-    subs_.push_back(nh_.subscribe<nav_msgs::OccupancyGrid>(r.map_topic, 2, &RosNode::onMap, this));
-  }
-  if (!r.select_target_topic.empty()) {
-    subs_.push_back(nh_.subscribe<std_msgs::String>(r.select_target_topic, 5, &RosNode::onSelectTarget, this));
-  }
-  if (!r.select_target_point_topic.empty()) {
-    subs_.push_back(
-        nh_.subscribe<geometry_msgs::PointStamped>(r.select_target_point_topic, 5, &RosNode::onSelectPoint, this));
-  }
+  subscribe<std_msgs::String>(r.select_target_topic, 5,
+                              [this](const std_msgs::StringConstPtr& m) { onSelectTarget(m); });
+  subscribe<geometry_msgs::PointStamped>(r.select_target_point_topic, 5,
+                                         [this](const geometry_msgs::PointStampedConstPtr& m) { onSelectPoint(m); });
   {
     std_msgs::String msg;
     msg.data = core_.state().text();
@@ -573,7 +590,6 @@ int RosNode::run(const std::atomic<bool>& stop) {
   }
   ros::AsyncSpinner spinner(1);
   spinner.start();
-  auto resolved = [&](const std::string& t) { return t.empty() ? std::string("(off)") : nh_.resolveName(t); };
   log_ << "fa-bridge: ROS node " << ros::this_node::getName() << ": robot pose "
        << (r.robot_pose == "tf" ? "tf " + map_frame_ + " -> " + r.base_frame : "odometry on " + resolved(r.odom_topic))
        << ", people on " << resolved(r.person_topic) << " + " << resolved(r.people_topic) << ", map "

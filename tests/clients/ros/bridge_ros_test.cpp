@@ -1,174 +1,331 @@
-// The ROS 1 node end to end: a real rosmaster on a free loopback port (ROS_HOME and ROS_LOG_DIR in a temp dir,
-// ROS_IP=127.0.0.1), the real fa-server, `fa-bridge --adapter ros`, and this test as the robot: it publishes
-// /odom and /person_pose near the walls of the turtlebot3_world map and expects a PoseStamped on
-// /move_base_simple/goal within a deadline and the search tree as a MarkerArray (collision edges red,
-// occlusion edges blue, the goal green).
-#include <gtest/gtest.h>
-
-#include <atomic>
-#include <cmath>
-#include <mutex>
-
-#include <geometry_msgs/PoseStamped.h>
+// fa-bridge's ROS node with the real parts: a real rosmaster, real tf (this driver's tf2 broadcaster for the
+// amcl-style map -> odom and odometry's odom -> base_link, static_transform_publisher processes for the
+// sensors), a latched /map, the real fa-server on a loopback port. Goals are checked in the map frame against
+// numbers computed here from the transforms, and against the service asked directly.
+#include <geometry_msgs/PointStamped.h>
+#include <geometry_msgs/PoseArray.h>
 #include <nav_msgs/Odometry.h>
-#include <ros/ros.h>
-#include <std_msgs/String.h>
-#include <visualization_msgs/MarkerArray.h>
 
-#include "../process.hpp"
+#include "followahead/client/client.hpp"
 #include "map_spot.hpp"
+#include "ros_rig.hpp"
 
 namespace {
 
-using namespace std::chrono_literals;
+using namespace fa_ros_test;
+namespace fc = followahead::client;
 
-geometry_msgs::Quaternion yawQuat(double yaw) {
-  geometry_msgs::Quaternion q;
-  q.z = std::sin(yaw / 2);
-  q.w = std::cos(yaw / 2);
-  return q;
-}
+const auto* const g_env = ::testing::AddGlobalTestEnvironment(new RosEnvironment);
 
-TEST(BridgeRos, PublishesAGoalAndTheTreeFromOdometryAndAPersonPose) {
-  const auto dir = fa_test::tempDir("bridge-ros");
-  const int master_port = fa_test::freePort();
-  const std::string master_uri = "http://127.0.0.1:" + std::to_string(master_port);
-  ::setenv("ROS_HOME", dir.c_str(), 1);
-  ::setenv("ROS_LOG_DIR", (dir / "log").c_str(), 1);
-  ::setenv("ROS_MASTER_URI", master_uri.c_str(), 1);
-  ::setenv("ROS_IP", "127.0.0.1", 1);
-  ::unsetenv("ROS_HOSTNAME");
+// The robot's frames: amcl's map -> odom, odometry's odom -> base_link (the base stands still), a camera
+// on a mast looking backwards (yaw pi) and a laser turned by 90 degrees.
+const Pose2 kMapToOdom{1.0, 0.5, 0.3};
+const Pose2 kOdomToBase{0.8, -0.2, 0.4};
+const Pose2 kBaseToCamera{-0.1, 0.0, M_PI};
+const Pose2 kBaseToLaser{0.2, 0.0, M_PI / 2};
+const Pose2 kRobot = kMapToOdom * kOdomToBase;  // the map-frame robot pose the bridge must plan from
 
-  const std::string map_yaml = std::string(FA_SOURCE_DIR) + "/examples/maps/turtlebot3_world.yaml";
-  const fa_test::Spot robot = fa_test::spotNearAWall(map_yaml);
-
-  fa_test::Child master;
-  master.start({"/usr/bin/rosmaster", "--core", "-p", std::to_string(master_port)}, dir / "master.err");
-  fa_test::Server server(dir);
-  server.start();
-  fa_test::Child bridge;
-  std::vector<std::string> bridge_argv = {std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "ros",
-                                          "--server", server.url(), "--map", "turtlebot3_world", "--expansions", "300"};
-  bridge.start(bridge_argv, dir / "bridge.err");
-
-  int argc = 1;
-  char name[] = "bridge_ros_test";
-  char* argv[] = {name, nullptr};
-  ros::init(argc, argv, "fa_bridge_test_driver", ros::init_options::NoSigintHandler);
-  const auto until_master = std::chrono::steady_clock::now() + 10s;
-  while (!ros::master::check()) {
-    ASSERT_LT(std::chrono::steady_clock::now(), until_master) << "rosmaster did not come up: "
-                                                              << fa_test::readFile(dir / "master.err");
-    std::this_thread::sleep_for(50ms);
-  }
-  ros::NodeHandle nh;
-  std::mutex m;
-  std::optional<geometry_msgs::PoseStamped> goal;
-  std::optional<visualization_msgs::MarkerArray> markers;
-  std::vector<std::string> states;
-  auto odom_pub = nh.advertise<nav_msgs::Odometry>("/odom", 10);
-  auto person_pub = nh.advertise<geometry_msgs::PoseStamped>("/person_pose", 10);
-  auto goal_sub = nh.subscribe<geometry_msgs::PoseStamped>("/move_base_simple/goal", 10,
-                                                           [&](const geometry_msgs::PoseStampedConstPtr& g) {
-                                                             std::lock_guard l(m);
-                                                             if (!goal) goal = *g;
-                                                           });
-  auto markers_sub = nh.subscribe<visualization_msgs::MarkerArray>(
-      "/fa_bridge/tree", 10, [&](const visualization_msgs::MarkerArrayConstPtr& a) {
-        std::lock_guard l(m);
-        if (!markers) markers = *a;
-      });
-  auto state_sub = nh.subscribe<std_msgs::String>("/fa_bridge/state", 10, [&](const std_msgs::StringConstPtr& s) {
-    std::lock_guard l(m);
-    states.push_back(s->data);
-  });
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto deadline = t0 + 15s;
-  while (std::chrono::steady_clock::now() < deadline &&
-         (odom_pub.getNumSubscribers() == 0 || person_pub.getNumSubscribers() == 0 ||
-          goal_sub.getNumPublishers() == 0 || markers_sub.getNumPublishers() == 0)) {
-    ASSERT_TRUE(bridge.running()) << fa_test::readFile(dir / "bridge.err");
-    std::this_thread::sleep_for(20ms);
-  }
-  ASSERT_GT(odom_pub.getNumSubscribers(), 0u) << "fa-bridge never subscribed: " << fa_test::readFile(dir / "bridge.err");
-
-  // The person walks toward the robot's back at 0.3 m/s, published at 20 Hz; the robot stands.
-  const double c = std::cos(robot.theta), s = std::sin(robot.theta);
-  const auto walk_start = std::chrono::steady_clock::now();
-  bool done = false;
-  while (!done && std::chrono::steady_clock::now() < deadline) {
-    const double walked = 0.3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - walk_start).count();
+// Publishes what a running robot publishes every 50 ms: tf (map -> odom future-dated by amcl's
+// transform_tolerance of 0.1 s, odom -> base_link now) and odometry in the odom frame.
+struct Robot {
+  Rig& rig;
+  ros::Publisher odom = rig.nh().advertise<nav_msgs::Odometry>("odom", 10);
+  bool base_tf = true;
+  void step() {
     const ros::Time now = ros::Time::now();
+    rig.sendTransform(rig.frame("map"), rig.frame("odom"), kMapToOdom, now + ros::Duration(0.1));
+    if (!base_tf) return;
+    rig.sendTransform(rig.frame("odom"), rig.frame("base_link"), kOdomToBase, now);
     nav_msgs::Odometry o;
     o.header.stamp = now;
-    o.header.frame_id = "map";
-    o.pose.pose.position.x = robot.x;
-    o.pose.pose.position.y = robot.y;
-    o.pose.pose.orientation = yawQuat(robot.theta);
-    odom_pub.publish(o);
-    geometry_msgs::PoseStamped p;
-    p.header.stamp = now;
-    p.header.frame_id = "map";
-    const double back = std::max(0.9, 1.2 - walked);
-    p.pose.position.x = robot.x - back * c;
-    p.pose.position.y = robot.y - back * s;
-    p.pose.orientation = yawQuat(robot.theta);
-    person_pub.publish(p);
-    std::this_thread::sleep_for(50ms);
-    std::lock_guard l(m);
-    done = goal && markers;
+    o.header.frame_id = rig.frame("odom");
+    o.child_frame_id = rig.frame("base_link");
+    o.pose.pose.position.x = kOdomToBase.x;
+    o.pose.pose.position.y = kOdomToBase.y;
+    o.pose.pose.orientation = yawQuat(kOdomToBase.yaw);
+    odom.publish(o);
   }
-  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - walk_start).count();
-  spinner.stop();
+};
 
-  bridge.stop(SIGINT);
-  server.stop();
-  master.stop(SIGTERM);
-  ros::shutdown();
+geometry_msgs::Pose poseOf(const Pose2& p, double z = 0.0) {
+  geometry_msgs::Pose g;
+  g.position.x = p.x;
+  g.position.y = p.y;
+  g.position.z = z;
+  g.orientation = yawQuat(p.yaw);
+  return g;
+}
 
-  std::lock_guard l(m);
-  ASSERT_TRUE(goal) << "no goal on /move_base_simple/goal within the deadline; fa-bridge said:\n"
-                    << fa_test::readFile(dir / "bridge.err");
-  std::cout << "first goal after " << took << " s of publishing\n";
-  EXPECT_EQ(goal->header.frame_id, "map");
-  EXPECT_FALSE(goal->header.stamp.isZero());
-  EXPECT_TRUE(std::isfinite(goal->pose.position.x) && std::isfinite(goal->pose.position.y));
-  EXPECT_LT(std::hypot(goal->pose.position.x - robot.x, goal->pose.position.y - robot.y), 2.0)
-      << "a goal at most 6 steps of 0.3 m away";
-  EXPECT_NEAR(std::hypot(goal->pose.orientation.z, goal->pose.orientation.w), 1.0, 1e-9);
-  EXPECT_GT(fa_test::clearanceAt(map_yaml, goal->pose.position.x, goal->pose.position.y), 0.25) << "the goal is collision-free";
+// The service asked directly, with the poses the bridge should have sent: a standing person (any history
+// length gives the same prediction) on the uploaded map, with the bridge's options.
+fc::Pose expectedGoal(Rig& rig, const std::string& map_id, const Pose2& person, int expansions) {
+  fc::ClientConfig c;
+  c.base_url = rig.server().url();
+  fc::Client client(c);
+  fc::PlanRequest r;
+  r.robot = {kRobot.x, kRobot.y, kRobot.yaw};
+  r.history = {{100.0, person.x, person.y, person.yaw}, {100.5, person.x, person.y, person.yaw}};
+  r.map_id = map_id;
+  r.options.expansions = expansions;
+  r.options.tree = "full";
+  auto a = client.plan(r);
+  EXPECT_TRUE(a) << a.error().message();
+  EXPECT_TRUE(a->ok) << a->reason;
+  return a->goal.value_or(fc::Pose{});
+}
 
-  ASSERT_TRUE(markers);
-  bool red = false, blue = false, green_goal = false, grey = false;
-  for (const auto& mk : markers->markers) {
-    if (mk.action == visualization_msgs::Marker::DELETEALL) continue;
-    EXPECT_EQ(mk.header.frame_id, "map");
-    if (mk.ns == "edges_collision") {
-      red = mk.type == visualization_msgs::Marker::LINE_LIST && mk.color.r == 1 && mk.color.g == 0 && mk.color.b == 0 &&
-            !mk.points.empty();
-    } else if (mk.ns == "edges_occluded") {
-      blue = mk.color.b == 1 && mk.color.r == 0 && mk.color.g == 0 && !mk.points.empty();
-    } else if (mk.ns == "edges_ok") {
-      grey = mk.points.size() >= 2;
-    } else if (mk.ns == "goal") {
-      green_goal = mk.color.g == 1 && mk.color.r == 0 && mk.color.b == 0;
-      EXPECT_NEAR(mk.pose.position.x, goal->pose.position.x, 1e-9);
+TEST(BridgeRos, TfRobotPoseAndACameraFramePersonGiveTheExpectedGoalOnTheRobotsMap) {
+  Rig rig("t1");
+  rig.staticTransform(rig.frame("base_link"), rig.frame("camera"), kBaseToCamera.x, kBaseToCamera.y, 1.2,
+                      kBaseToCamera.yaw);
+  ros::Publisher map_pub = rig.nh().advertise<nav_msgs::OccupancyGrid>("map", 1, /*latch=*/true);
+  map_pub.publish(roomMap(rig.frame("map")));
+  ros::Publisher person_pub = rig.nh().advertise<geometry_msgs::PoseStamped>("person_pose", 10);
+  rig.start({{"map_id", "t1_robot_map"}, {"expansions", "300"}});
+  Robot robot{rig};
+  rig.waitConnected({&person_pub, &map_pub});
+
+  // The person stands 1.3 m behind the robot (in front of the backward camera), facing the robot's way.
+  const Pose2 in_camera{1.3, 0.1, M_PI};
+  const Pose2 person = kRobot * kBaseToCamera * in_camera;
+  ASSERT_TRUE(rig.runUntil(
+      [&] {
+        robot.step();
+        geometry_msgs::PoseStamped p;
+        p.header.stamp = ros::Time::now();
+        p.header.frame_id = rig.frame("camera");
+        p.pose = poseOf(in_camera, -0.3);
+        person_pub.publish(p);
+      },
+      [](const Seen& s) { return !s.goals.empty() && !s.trees.empty(); }, 20s))
+      << "no goal; state '" << rig.state() << "'\n" << rig.bridgeLog();
+
+  const Seen seen = rig.seen();
+  const auto& g = seen.goals.front();
+  EXPECT_EQ(g.header.frame_id, "t1_map");
+  const fc::Pose want = expectedGoal(rig, "t1_robot_map", person, 300);
+  EXPECT_NEAR(g.pose.position.x, want.x, 1e-5);
+  EXPECT_NEAR(g.pose.position.y, want.y, 1e-5);
+  EXPECT_NEAR(yawOf(g.pose.orientation), want.theta, 1e-5);
+  EXPECT_LT(std::hypot(g.pose.position.x - kRobot.x, g.pose.position.y - kRobot.y), 6 * 0.3 + 1e-6);
+  EXPECT_EQ(rig.state(), "following");
+
+  // The tree is rooted at the map-frame robot pose composed from tf, and the prediction starts at the person.
+  bool root = false, prediction = false;
+  for (const auto& m : seen.trees.front().markers) {
+    if (m.action == visualization_msgs::Marker::DELETEALL) continue;
+    EXPECT_EQ(m.header.frame_id, "t1_map");
+    EXPECT_GT(m.lifetime.toSec(), 0.0) << m.ns << ": a marker without a lifetime never clears";
+    if (m.ns == "robot") {
+      root = true;
+      EXPECT_NEAR(m.pose.position.x, kRobot.x, 1e-6);
+      EXPECT_NEAR(m.pose.position.y, kRobot.y, 1e-6);
+    }
+    if (m.ns == "human_prediction") {
+      prediction = true;
+      EXPECT_NEAR(m.points.front().x, person.x, 1e-5);
+      EXPECT_NEAR(m.points.front().y, person.y, 1e-5);
     }
   }
-  EXPECT_TRUE(grey) << "tree edges";
-  EXPECT_TRUE(red) << "collision edges in red (the robot faces a wall)";
-  EXPECT_TRUE(green_goal);
-  bool any_occluded = false;
-  for (const auto& mk : markers->markers) any_occluded = any_occluded || mk.ns == "edges_occluded";
-  if (any_occluded) {
-    EXPECT_TRUE(blue) << "occlusion edges in blue";
+  EXPECT_TRUE(root && prediction);
+
+  // The robot's map is on the service, uploaded once.
+  fc::ClientConfig c;
+  c.base_url = rig.server().url();
+  fc::Client client(c);
+  auto info = client.getMap("t1_robot_map");
+  ASSERT_TRUE(info) << info.error().message();
+  EXPECT_EQ(info->width, 240);
+  EXPECT_EQ(info->version, 1);
+  EXPECT_NE(rig.bridgeLog().find("uploaded: version 1"), std::string::npos) << rig.bridgeLog();
+
+  // The map re-sent unchanged (a latched topic seen again) is not uploaded again; a changed one is.
+  map_pub.publish(roomMap(rig.frame("map")));
+  auto changed = roomMap(rig.frame("map"));
+  changed.data[120 * 240 + 120] = 100;  // a cell in the middle of the room
+  rig.runUntil([&] { robot.step(); }, [](const Seen&) { return false; }, 500ms);
+  EXPECT_EQ(client.getMap("t1_robot_map")->version, 1);
+  map_pub.publish(changed);
+  EXPECT_TRUE(rig.runUntil([&] { robot.step(); },
+                           [&](const Seen&) { return client.getMap("t1_robot_map")->version == 2; }, 5s));
+}
+
+TEST(BridgeRos, APoseArrayOfTwoPeopleFollowsTheNearestAndATargetCanBePicked) {
+  Rig rig("t2");
+  rig.staticTransform(rig.frame("base_link"), rig.frame("laser"), kBaseToLaser.x, kBaseToLaser.y, 0.3,
+                      kBaseToLaser.yaw);
+  ros::Publisher people_pub = rig.nh().advertise<geometry_msgs::PoseArray>("people", 10);
+  ros::Publisher pick_pub = rig.nh().advertise<std_msgs::String>("fa_bridge/select_target", 1);
+  ros::Publisher point_pub = rig.nh().advertise<geometry_msgs::PointStamped>("fa_bridge/select_target_point", 1);
+  rig.start({{"upload_map", "false"}, {"expansions", "100"}});
+  Robot robot{rig};
+  rig.waitConnected({&people_pub, &pick_pub, &point_pub});
+
+  // Near: 1.2 m behind the robot; far: 3 m to its left. The array is in the laser's frame, its order alternates.
+  const Pose2 near_map = kRobot * Pose2{-1.2, 0.0, 0.0};
+  const Pose2 far_map = kRobot * Pose2{0.0, 3.0, 0.0};
+  const Pose2 laser = kRobot * kBaseToLaser;
+  int n = 0;
+  auto step = [&] {
+    robot.step();
+    geometry_msgs::PoseArray a;
+    a.header.stamp = ros::Time::now();
+    a.header.frame_id = rig.frame("laser");
+    geometry_msgs::Pose pn = poseOf(laser.inverse() * near_map), pf = poseOf(laser.inverse() * far_map);
+    pn.orientation = pf.orientation = geometry_msgs::Quaternion{};  // a laser tracker gives no heading
+    a.poses = ++n % 2 ? std::vector<geometry_msgs::Pose>{pn, pf} : std::vector<geometry_msgs::Pose>{pf, pn};
+    people_pub.publish(a);
+  };
+  auto state_has = [](const std::string& text) {
+    return [text](const Seen& s) { return !s.states.empty() && s.states.back().find(text) != std::string::npos; };
+  };
+  ASSERT_TRUE(rig.runUntil(step, [](const Seen& s) { return !s.goals.empty(); }, 20s))
+      << "state '" << rig.state() << "'\n" << rig.bridgeLog();
+  const std::string st = rig.state();
+  ASSERT_EQ(st.rfind("following (track p", 0), 0u) << st;
+  EXPECT_NE(st.find(", 1 other in view)"), std::string::npos) << st;
+  const std::string near_id = st.substr(std::string("following (track ").size(), 2);
+
+  // The people markers say who is followed, at the near person's map-frame position.
+  ASSERT_TRUE(rig.runUntil(step, [](const Seen& s) { return s.people.size() >= 2; }, 5s));
+  bool labelled = false;
+  for (const auto& m : rig.seen().people.back().markers) {
+    if (m.ns == "labels" && m.text == "followed (" + near_id + ")") {
+      labelled = true;
+      EXPECT_NEAR(m.pose.position.x, near_map.x, 1e-5);
+      EXPECT_NEAR(m.pose.position.y, near_map.y, 1e-5);
+    }
   }
-  EXPECT_FALSE(states.empty());
-  EXPECT_TRUE(std::find(states.begin(), states.end(), "following") != states.end());
-  std::filesystem::remove_all(dir);
+  EXPECT_TRUE(labelled);
+
+  // rviz's Publish Point near the far person: that one is the target now, too far to start (waiting), and
+  // move_base is told to stop.
+  const int cancels = rig.seen().cancels;
+  geometry_msgs::PointStamped click;
+  click.header.frame_id = rig.frame("map");
+  click.point.x = far_map.x + 0.2;
+  click.point.y = far_map.y;
+  point_pub.publish(click);
+  ASSERT_TRUE(rig.runUntil(step, state_has("waiting: person too far (track p"), 5s)) << rig.state();
+  EXPECT_EQ(rig.state().find(near_id), std::string::npos) << rig.state();
+  EXPECT_GT(rig.seen().cancels, cancels);
+  // An empty id releases the pick: the nearest is followed again.
+  std_msgs::String release;
+  pick_pub.publish(release);
+  ASSERT_TRUE(rig.runUntil(step, state_has("following (track " + near_id), 5s)) << rig.state();
+  // Picking by id works too.
+  std_msgs::String pick;
+  pick.data = near_id;
+  pick_pub.publish(pick);
+  EXPECT_TRUE(rig.runUntil(step, state_has("following (track " + near_id), 5s)) << rig.state();
+  EXPECT_TRUE(rig.bridgeRunning());
+}
+
+TEST(BridgeRos, BadInputIsRefusedOnTheStateTopicAndNeverGivesAGoal) {
+  Rig rig("t3");
+  rig.staticTransform(rig.frame("base_link"), rig.frame("camera"), kBaseToCamera.x, kBaseToCamera.y, 1.2,
+                      kBaseToCamera.yaw);
+  ros::Publisher map_pub = rig.nh().advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+  ros::Publisher person_pub = rig.nh().advertise<geometry_msgs::PoseStamped>("person_pose", 10);
+  // A service that takes request bodies of 64 KB at most: a 200 x 200 map (about 80 KB of JSON) is too large.
+  rig.start({{"map_id", "t3_map"}, {"expansions", "100"}}, {}, {"--max-body-kb", "64"});
+  Robot robot{rig};
+  rig.waitConnected({&person_pub, &map_pub});
+  auto state_is = [](const std::string& text) {
+    return [text](const Seen& s) { return !s.states.empty() && s.states.back() == text; };
+  };
+  std::string person_frame = rig.frame("camera");
+  double person_x = 1.3;
+  auto person = [&] {
+    geometry_msgs::PoseStamped p;
+    p.header.stamp = ros::Time::now();
+    p.header.frame_id = person_frame;
+    p.pose = poseOf({person_x, 0.1, M_PI});
+    person_pub.publish(p);
+  };
+
+  // No tf at all.
+  ASSERT_TRUE(rig.runUntil(person, state_is("waiting: no transform t3_map -> t3_base_link"), 5s)) << rig.state();
+  // tf, but no map yet; then a map too large for the service.
+  ASSERT_TRUE(rig.runUntil([&] { robot.step(); person(); }, state_is("waiting: no map (1 in view)"), 5s))
+      << rig.state();
+  map_pub.publish(roomMap(rig.frame("map"), 200));
+  ASSERT_TRUE(rig.runUntil([&] { robot.step(); person(); },
+                           state_is("waiting: map too large for the service (1 in view)"), 5s))
+      << rig.state() << "\n" << rig.bridgeLog();
+  // Person poses that cannot be used (NaN, then an unknown frame), and a map that fits. The good poses seen
+  // so far age out first (person_timeout 1 s), so nothing is left to plan on.
+  person_x = std::nan("");
+  rig.runUntil([&] { robot.step(); person(); }, [](const Seen&) { return false; }, 1200ms);
+  map_pub.publish(roomMap(rig.frame("map"), 100, 0.1));
+  ASSERT_TRUE(rig.runUntil([&] { robot.step(); person(); }, state_is("waiting: person pose not finite"), 5s))
+      << rig.state();
+  person_x = 1.3;
+  person_frame = "nowhere";
+  ASSERT_TRUE(rig.runUntil([&] { robot.step(); person(); }, state_is("waiting: no transform nowhere -> t3_map"), 5s))
+      << rig.state();
+  // The odometry stops: the newest map -> base_link transform ages past its limit.
+  robot.base_tf = false;
+  ASSERT_TRUE(rig.runUntil([&] { robot.step(); person(); }, state_is("waiting: transform t3_map -> t3_base_link stale"),
+                           5s))
+      << rig.state();
+  EXPECT_TRUE(rig.seen().goals.empty()) << "a goal from bad input";
+  // Everything right again: the node is alive and follows.
+  robot.base_tf = true;
+  person_frame = rig.frame("camera");
+  ASSERT_TRUE(rig.runUntil([&] { robot.step(); person(); }, [](const Seen& s) { return !s.goals.empty(); }, 10s))
+      << rig.state() << "\n" << rig.bridgeLog();
+  EXPECT_TRUE(rig.bridgeRunning());
+}
+
+TEST(BridgeRos, MapFrameOdometryStillWorksAndDrawsTheTree) {
+  // robot_pose:=odom (odometry already in the map frame, e.g. a global EKF) and a map kept on the service.
+  Rig rig("t4");
+  const std::string map_yaml = std::string(FA_SOURCE_DIR) + "/examples/maps/turtlebot3_world.yaml";
+  const fa_test::Spot spot = fa_test::spotNearAWall(map_yaml);
+  ros::Publisher odom_pub = rig.nh().advertise<nav_msgs::Odometry>("odom", 10);
+  ros::Publisher person_pub = rig.nh().advertise<geometry_msgs::PoseStamped>("person_pose", 10);
+  rig.start({{"robot_pose", "odom"}, {"upload_map", "false"}, {"map_frame", "map"}},
+            {"--map", "turtlebot3_world", "--expansions", "300"});
+  std::filesystem::copy(std::string(FA_SOURCE_DIR) + "/examples/maps/turtlebot3_world.yaml", rig.dir() / "maps");
+  std::filesystem::copy(std::string(FA_SOURCE_DIR) + "/examples/maps/turtlebot3_world.pgm", rig.dir() / "maps");
+  rig.waitConnected({&odom_pub, &person_pub});
+  const double c = std::cos(spot.theta), s = std::sin(spot.theta);
+  ASSERT_TRUE(rig.runUntil(
+      [&] {
+        const ros::Time now = ros::Time::now();
+        nav_msgs::Odometry o;
+        o.header.stamp = now;
+        o.header.frame_id = "map";
+        o.pose.pose = poseOf({spot.x, spot.y, spot.theta});
+        odom_pub.publish(o);
+        geometry_msgs::PoseStamped p;
+        p.header.stamp = now;
+        p.header.frame_id = "map";
+        p.pose = poseOf({spot.x - 1.1 * c, spot.y - 1.1 * s, spot.theta});
+        person_pub.publish(p);
+      },
+      [](const Seen& seen) { return !seen.goals.empty() && !seen.trees.empty(); }, 20s))
+      << rig.state() << "\n" << rig.bridgeLog();
+  const Seen seen = rig.seen();
+  EXPECT_EQ(seen.goals.front().header.frame_id, "map");
+  EXPECT_GT(fa_test::clearanceAt(map_yaml, seen.goals.front().pose.position.x, seen.goals.front().pose.position.y),
+            0.25);
+  bool red = false, green = false;
+  for (const auto& m : seen.trees.front().markers) {
+    if (m.ns == "edges_collision") red = m.color.r == 1 && m.color.g == 0 && !m.points.empty();
+    if (m.ns == "goal") green = m.color.g == 1 && m.color.r == 0;
+  }
+  EXPECT_TRUE(red) << "collision edges in red (the robot faces a wall)";
+  EXPECT_TRUE(green);
+  // A hold clears the tree: the service goes away, and a DELETEALL follows at once.
+  const std::size_t trees = seen.trees.size();
+  rig.server().kill();
+  ASSERT_TRUE(rig.runUntil({}, [](const Seen& s) { return !s.states.empty() && s.states.back() == "holding: service unreachable"; }, 5s));
+  ASSERT_TRUE(rig.runUntil({}, [&](const Seen& s) { return s.trees.size() > trees; }, 2s));
+  const auto last = rig.seen().trees.back();
+  ASSERT_EQ(last.markers.size(), 1u);
+  EXPECT_EQ(last.markers[0].action, visualization_msgs::Marker::DELETEALL);
 }
 
 }  // namespace
