@@ -16,6 +16,7 @@ target_link_libraries(followahead_bridge PUBLIC followahead_client)
 
 add_executable(fa-bridge bridge/src/main.cpp)
 target_link_libraries(fa-bridge PRIVATE followahead_bridge CLI11::CLI11)
+install(TARGETS fa-bridge RUNTIME DESTINATION bin)
 
 set(FA_BRIDGE_ROS OFF PARENT_SCOPE)
 if(NOT FA_ROS STREQUAL "OFF")
@@ -37,6 +38,26 @@ if(NOT FA_ROS STREQUAL "OFF")
     target_link_libraries(fa-bridge PRIVATE followahead_bridge_ros)
     target_compile_definitions(fa-bridge PRIVATE FA_BRIDGE_HAVE_ROS=1)
     set(FA_BRIDGE_ROS ON PARENT_SCOPE)
+
+    # A ROS package folder in the build tree (what catkin's devel space would be): with
+    # ROS_PACKAGE_PATH=<build>/ros, roslaunch and rosrun find fa_bridge, its launch, parameter and rviz files,
+    # the node and the bag tool.
+    set(pkg ${CMAKE_BINARY_DIR}/ros/fa_bridge)
+    file(MAKE_DIRECTORY ${pkg}/bin)
+    foreach(item package.xml launch config rviz)
+      file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/bridge/ros/${item} ${pkg}/${item} SYMBOLIC)
+    endforeach()
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/bridge/tools/fa-bag-to-ndjson ${pkg}/bin/fa-bag-to-ndjson SYMBOLIC)
+    add_custom_command(TARGET fa-bridge POST_BUILD
+                       COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:fa-bridge> ${pkg}/bin/fa-bridge)
+    # Installed like a Debian ROS package: <prefix>/share/fa_bridge (found by rospack under /usr, or with
+    # ROS_PACKAGE_PATH=<prefix>/share), the node linked into it.
+    install(PROGRAMS bridge/tools/fa-bag-to-ndjson DESTINATION bin)
+    install(FILES bridge/ros/package.xml DESTINATION share/fa_bridge)
+    install(DIRECTORY bridge/ros/launch bridge/ros/config bridge/ros/rviz DESTINATION share/fa_bridge)
+    install(CODE "file(MAKE_DIRECTORY \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/share/fa_bridge/bin)
+                  file(CREATE_LINK ../../../bin/fa-bridge \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/share/fa_bridge/bin/fa-bridge SYMBOLIC)
+                  file(CREATE_LINK ../../../bin/fa-bag-to-ndjson \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/share/fa_bridge/bin/fa-bag-to-ndjson SYMBOLIC)")
     message(STATUS "fa-bridge: ROS 1 adapter enabled (roscpp ${ROS_roscpp_VERSION})")
   else()
     message(STATUS "fa-bridge: roscpp not found, building without the ROS 1 adapter")

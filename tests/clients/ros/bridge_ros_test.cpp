@@ -2,7 +2,10 @@
 // amcl-style map -> odom and odometry's odom -> base_link, static_transform_publisher processes for the
 // sensors), a latched /map, the real fa-server on a loopback port. Goals are checked in the map frame against
 // numbers computed here from the transforms, and against the service asked directly.
+#include <fstream>
+
 #include <geometry_msgs/PointStamped.h>
+#include <nlohmann/json.hpp>
 #include <geometry_msgs/PoseArray.h>
 #include <nav_msgs/Odometry.h>
 
@@ -326,6 +329,136 @@ TEST(BridgeRos, MapFrameOdometryStillWorksAndDrawsTheTree) {
   const auto last = rig.seen().trees.back();
   ASSERT_EQ(last.markers.size(), 1u);
   EXPECT_EQ(last.markers[0].action, visualization_msgs::Marker::DELETEALL);
+}
+
+// Same robot as the bag below: tf for the robot, a person behind it in the camera's frame, the latched map.
+void publishRobotWithAPerson(Rig& rig, Robot& robot, ros::Publisher& person_pub) {
+  robot.step();
+  geometry_msgs::PoseStamped p;
+  p.header.stamp = ros::Time::now();
+  p.header.frame_id = rig.frame("camera");
+  p.pose = poseOf({1.3, 0.1, M_PI}, -0.3);
+  person_pub.publish(p);
+}
+
+TEST(BridgeRos, TheLaunchFileStartsTheNodeWithTheParameterFile) {
+  // The shipped launch file and parameter YAML (frames map / base_link, the map from "map"), the node's map
+  // id and the tracker's topic given as launch arguments.
+  Rig rig("t5");
+  Robot robot{rig};
+  ros::Publisher map_pub = rig.nh().advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+  auto map = roomMap("map");
+  map_pub.publish(map);
+  ros::Publisher person_pub = rig.nh().advertise<geometry_msgs::PoseStamped>("tracker/person", 10);
+  rig.launch({"fa_bridge", "fa_bridge.launch", "server:=$SERVER", "map_id:=t5_launched", "person_pose:=tracker/person"});
+  rig.waitConnected({&person_pub, &map_pub});
+  // The file's frames are map and base_link; this test's robot publishes t5_* frames, so first: no transform.
+  ASSERT_TRUE(rig.runUntil([&] { publishRobotWithAPerson(rig, robot, person_pub); },
+                           [](const Seen& s) {
+                             return !s.states.empty() && s.states.back() == "waiting: no transform map -> base_link";
+                           },
+                           10s))
+      << rig.state() << "\n" << rig.bridgeLog();
+  // The same transforms under the file's frame names.
+  ros::Time last;
+  ASSERT_TRUE(rig.runUntil(
+      [&] {
+        const ros::Time now = ros::Time::now();
+        rig.sendTransform("map", "odom", kMapToOdom, now + ros::Duration(0.1));
+        rig.sendTransform("odom", "base_link", kOdomToBase, now);
+        rig.sendTransform("base_link", "t5_camera", kBaseToCamera, now);
+        geometry_msgs::PoseStamped p;
+        p.header.stamp = now;
+        p.header.frame_id = "t5_camera";
+        p.pose = poseOf({1.3, 0.1, M_PI});
+        person_pub.publish(p);
+      },
+      [](const Seen& s) { return !s.goals.empty(); }, 15s))
+      << rig.state() << "\n" << rig.bridgeLog();
+  EXPECT_EQ(rig.seen().goals.front().header.frame_id, "map");
+  fc::ClientConfig c;
+  c.base_url = rig.server().url();
+  EXPECT_TRUE(fc::Client(c).getMap("t5_launched")) << "the map id launch argument reached the node";
+}
+
+TEST(BridgeRos, ABagReplaysThroughTheToolWithoutRosAndThroughRosbagPlay) {
+  Rig rig("t6");
+  const auto bag = rig.dir() / "robot.bag";
+  fa_test::Child make;
+  make.start({"/usr/bin/python3", std::string(FA_SOURCE_DIR) + "/tests/clients/ros/make_bag.py", bag.string(), "t6",
+              "6"},
+             rig.dir() / "make_bag.err");
+  auto status = make.stop(SIGCONT, 30s);
+  ASSERT_TRUE(status && WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << fa_test::readFile(rig.dir() / "make_bag.err");
+
+  // 1. The bag as NDJSON, no ROS: the tool resolves tf offline.
+  const auto ndjson = rig.dir() / "robot.ndjson";
+  fa_test::Child tool;
+  tool.start({std::string(FA_SOURCE_DIR) + "/clients/bridge/tools/fa-bag-to-ndjson", bag.string(), "--namespace",
+              "/t6", "--map-frame", "t6_map", "--base-frame", "t6_base_link", "-o", ndjson.string()},
+             rig.dir() / "tool.err");
+  status = tool.stop(SIGCONT, 30s);
+  const std::string tool_log = fa_test::readFile(rig.dir() / "tool.err");
+  ASSERT_TRUE(status && WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << tool_log;
+  EXPECT_NE(tool_log.find("1 map"), std::string::npos) << tool_log;
+  std::vector<nlohmann::json> lines;
+  {
+    std::ifstream in(ndjson);
+    for (std::string l; std::getline(in, l);) lines.push_back(nlohmann::json::parse(l));
+  }
+  ASSERT_GT(lines.size(), 300u);
+  const Pose2 person = kRobot * kBaseToCamera * Pose2{1.3, 0.1, M_PI};
+  for (const auto& j : lines) {
+    if (j["type"] == "odom") {
+      EXPECT_NEAR(j["x"].get<double>(), kRobot.x, 1e-9);
+      EXPECT_NEAR(j["y"].get<double>(), kRobot.y, 1e-9);
+      EXPECT_NEAR(j["theta"].get<double>(), kRobot.yaw, 1e-9);
+    } else if (j["type"] == "person") {
+      EXPECT_NEAR(j["x"].get<double>(), person.x, 1e-9);
+      EXPECT_NEAR(j["y"].get<double>(), person.y, 1e-9);
+    }
+  }
+  rig.start({{"map_id", "t6_played"}, {"expansions", "300"}});  // the server, and the ROS node for step 2
+  fa_test::Child replay;
+  replay.start({std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "ndjson", "--server",
+                rig.server().url(), "--map-frame", "t6_map", "--upload-map", "--map-id", "t6_replayed",
+                "--expansions", "300", "--tree", "full"},
+               rig.dir() / "replay.err", /*pipes=*/true);
+  for (const auto& j : lines) replay.writeLine(j.dump());
+  replay.writeLine(R"({"type":"sync","id":"end"})");
+  std::vector<nlohmann::json> replayed_goals;
+  std::string last_state;
+  for (;;) {
+    auto l = replay.readLine(20s);
+    ASSERT_TRUE(l) << "no sync from the NDJSON bridge: " << fa_test::readFile(rig.dir() / "replay.err");
+    auto j = nlohmann::json::parse(*l);
+    if (j["type"] == "goal") replayed_goals.push_back(j);
+    if (j["type"] == "state") last_state = j["text"];
+    if (j["type"] == "sync") break;
+  }
+  ASSERT_FALSE(replayed_goals.empty()) << last_state << "\n" << fa_test::readFile(rig.dir() / "replay.err");
+  EXPECT_EQ(last_state, "following (1 other in view)");
+  const fc::Pose want = expectedGoal(rig, "t6_replayed", person, 300);
+  EXPECT_NEAR(replayed_goals[0]["x"].get<double>(), want.x, 1e-5);
+  EXPECT_NEAR(replayed_goals[0]["y"].get<double>(), want.y, 1e-5);
+
+  // 2. The same bag through rosbag play, the node on ROS time (/use_sim_time, /clock from the bag).
+  rig.stopBridge();
+  ros::param::set("/use_sim_time", true);
+  rig.start({{"map_id", "t6_played"}, {"expansions", "300"}});
+  ros::Duration(1.0).sleep();  // wall time here: this driver started without sim time
+  fa_test::Child play;
+  play.start({"/usr/bin/rosbag", "play", "--clock", "-q", bag.string()}, rig.dir() / "play.err");
+  const bool goal = rig.runUntil({}, [](const Seen& s) { return !s.goals.empty(); }, 15s);
+  play.stop(SIGINT);
+  ros::param::del("/use_sim_time");
+  ASSERT_TRUE(goal) << rig.state() << "\n" << rig.bridgeLog() << fa_test::readFile(rig.dir() / "play.err");
+  const auto g = rig.seen().goals.front();
+  EXPECT_NEAR(g.pose.position.x, want.x, 1e-5);
+  EXPECT_NEAR(g.pose.position.y, want.y, 1e-5);
+  EXPECT_GE(g.header.stamp.toSec(), 1000.0) << "stamped in the bag's time";
+  EXPECT_LE(g.header.stamp.toSec(), 1006.1);
+  EXPECT_NE(rig.bridgeLog().find("(sim time)"), std::string::npos);
 }
 
 }  // namespace

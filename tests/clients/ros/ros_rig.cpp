@@ -114,7 +114,7 @@ void Rig::waitConnected(const std::vector<ros::Publisher*>& pubs) {
     return true;
   };
   while (!connected()) {
-    ASSERT_TRUE(bridge_.running()) << bridgeLog();
+    ASSERT_TRUE(bridgeRunning()) << bridgeLog();
     ASSERT_LT(Clock::now(), until) << "fa-bridge never connected: " << bridgeLog();
     std::this_thread::sleep_for(20ms);
   }
@@ -162,6 +162,23 @@ void Rig::sendTransform(const std::string& parent, const std::string& child, con
   broadcaster_.sendTransform(t);
 }
 
-void Rig::stopBridge() { bridge_.stop(SIGINT); }
+void Rig::stopBridge() {
+  bridge_.stop(SIGINT);
+  launch_.stop(SIGINT, 10s);  // roslaunch stops its nodes first
+}
+
+void Rig::launch(const std::vector<std::string>& args) {
+  server_ = std::make_unique<fa_test::Server>(dir_);
+  server_->start(0, (dir_ / "maps").string());
+  std::vector<std::string> argv = {"/usr/bin/roslaunch", "--screen"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  for (auto& a : argv) {
+    const auto at = a.find("$SERVER");
+    if (at != std::string::npos) a.replace(at, 7, server_->url());
+  }
+  launched_ = true;
+  launch_.start(argv, dir_ / "bridge.err", false,
+                {{"ROS_NAMESPACE", "/" + name_}, {"ROS_PACKAGE_PATH", std::string(FA_BINARY_DIR) + "/ros"}});
+}
 
 }  // namespace fa_ros_test

@@ -106,13 +106,16 @@ class Rig {
   std::string state();
   Seen seen();
   std::string bridgeLog() const { return fa_test::readFile(dir_ / "bridge.err"); }
-  bool bridgeRunning() { return bridge_.running(); }
+  bool bridgeRunning() { return launched_ ? launch_.running() : bridge_.running(); }
   /// A static transform from a real static_transform_publisher process (parent -> child, x y z yaw).
   void staticTransform(const std::string& parent, const std::string& child, double x, double y, double z,
                        double yaw);
   /// Publishes a transform on /tf now (the driver's tf2 broadcaster).
   void sendTransform(const std::string& parent, const std::string& child, const Pose2& p, const ros::Time& stamp);
   void stopBridge();
+  /// `roslaunch` in this rig's namespace (ROS_NAMESPACE) with the build tree's fa_bridge package; stopped
+  /// with the rig.
+  void launch(const std::vector<std::string>& args);
   ros::NodeHandle& nh() { return nh_; }
 
  private:
@@ -121,6 +124,8 @@ class Rig {
   std::unique_ptr<fa_test::Server> server_;
   fa_test::Child bridge_;
   std::vector<std::unique_ptr<fa_test::Child>> statics_;
+  fa_test::Child launch_;
+  bool launched_ = false;
   ros::NodeHandle nh_;
   tf2_ros::TransformBroadcaster broadcaster_;
   std::mutex mutex_;
