@@ -3,9 +3,9 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
-fa_test_folder(clients_tests . followahead_bridge PkgConfig::HTTPLIB)
+fa_test_folder(clients_tests . followahead_bridge PkgConfig::HTTPLIB yaml-cpp)
 
-fa_test_folder(clients_e2e_tests e2e followahead_bridge followahead_io)
+fa_test_folder(clients_e2e_tests e2e followahead_bridge followahead_io PkgConfig::HTTPLIB)
 if(TARGET clients_e2e_tests)
   target_sources(clients_e2e_tests PRIVATE test_weights.cpp)
   add_dependencies(clients_e2e_tests fa-bridge fa-server)

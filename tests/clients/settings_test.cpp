@@ -5,6 +5,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <type_traits>
+
+#include <yaml-cpp/yaml.h>
 
 #include "followahead/bridge/settings.hpp"
 
@@ -85,6 +89,64 @@ TEST(Settings, TheTokenFileIsReadWithoutItsNewline) {
   std::ofstream(path) << "one\ntwo\n";
   EXPECT_THROW(readTokenFile(path.string()), std::invalid_argument);
   std::filesystem::remove(path);
+}
+
+// The shipped parameter file names only real parameters, with values of their type and the table's defaults
+// (except where it says otherwise on purpose).
+TEST(Settings, TheParameterFileMatchesTheTable) {
+  const YAML::Node yaml = YAML::LoadFile(std::string(FA_SOURCE_DIR) + "/clients/bridge/ros/config/fa_bridge.yaml");
+  BridgeSettings defaults;
+  applyAdapterDefaults(defaults, {});
+  defaults.adapter = "ros";
+  applyAdapterDefaults(defaults, {});
+  std::map<std::string, Setting::Value> table;
+  for (const auto& row : settingTable(defaults)) {
+    if (row.scope != Setting::Scope::Streams) table.emplace(row.key(), row.value);
+  }
+  // Set explicitly in the file, although the service would default to the same or to nothing.
+  const std::set<std::string> on_purpose = {"robot_radius", "safety_margin", "goal_min_turn_deg"};
+  int checked = 0;
+  for (const auto& kv : yaml) {
+    const std::string key = kv.first.as<std::string>();
+    auto it = table.find(key);
+    ASSERT_NE(it, table.end()) << "the parameter file names '" << key << "', which fa-bridge does not know";
+    std::visit(
+        [&](auto* field) {
+          using T = std::remove_pointer_t<decltype(field)>;
+          T value{};
+          ASSERT_NO_THROW(value = kv.second.as<T>()) << key;
+          if (!on_purpose.count(key)) {
+            EXPECT_EQ(value, *field) << key << ": the file and the built-in default differ";
+          }
+        },
+        it->second);
+    ++checked;
+  }
+  EXPECT_GT(checked, 40);
+}
+
+// The rviz view shows what the node publishes (node fa_bridge in the root namespace, the file's topics).
+TEST(Settings, TheRvizViewShowsTheNodesTopics) {
+  const YAML::Node rviz = YAML::LoadFile(std::string(FA_SOURCE_DIR) + "/clients/bridge/ros/rviz/fa_bridge.rviz");
+  const auto vm = rviz["Visualization Manager"];
+  EXPECT_EQ(vm["Global Options"]["Fixed Frame"].as<std::string>(), "map");
+  std::map<std::string, std::string> shown;  // topic -> display class
+  for (const auto& d : vm["Displays"]) {
+    for (const char* key : {"Topic", "Marker Topic"}) {
+      if (d[key]) shown[d[key].as<std::string>()] = d["Class"].as<std::string>();
+    }
+  }
+  RosSettings r;
+  auto resolve = [](const std::string& t) { return t[0] == '~' ? "/fa_bridge/" + t.substr(1) : "/" + t; };
+  EXPECT_EQ(shown[resolve(r.tree_topic)], "rviz/MarkerArray");
+  EXPECT_EQ(shown[resolve(r.people_markers_topic)], "rviz/MarkerArray");
+  EXPECT_EQ(shown[resolve(r.goal_topic)], "rviz/Pose");
+  EXPECT_EQ(shown[resolve(r.person_topic)], "rviz/Pose");
+  EXPECT_EQ(shown[resolve(r.people_topic)], "rviz/PoseArray");
+  EXPECT_EQ(shown[resolve(r.map_topic)], "rviz/Map");
+  bool robot = false;
+  for (const auto& d : vm["Displays"]) robot = robot || d["Class"].as<std::string>() == "rviz/RobotModel";
+  EXPECT_TRUE(robot);
 }
 
 }  // namespace
