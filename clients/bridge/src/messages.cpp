@@ -47,6 +47,21 @@ bool readOptionalNumber(const json& j, const char* key, std::optional<double>& o
   return true;
 }
 
+// A track id: a string or an integer (trackers use both); absent or null leaves `out` empty.
+bool readId(const json& j, std::string& out, std::string& why) {
+  auto id = j.find("id");
+  if (id == j.end() || id->is_null()) return true;
+  if (id->is_string()) {
+    out = id->get<std::string>();
+  } else if (id->is_number_integer()) {
+    out = std::to_string(id->get<long long>());
+  } else {
+    why = "\"id\" is not a string or an integer";
+    return false;
+  }
+  return true;
+}
+
 Input parsePeople(const json& j) {
   PeopleInput p;
   std::string why;
@@ -124,36 +139,14 @@ Input parseInput(std::string_view text) {
         !readFrame(j, p.frame, why)) {
       return ParseError{"person: " + why};
     }
-    if (auto th = j.find("theta"); th != j.end() && !th->is_null()) {
-      double v = 0;
-      if (!readNumber(j, "theta", v, why)) return ParseError{"person: " + why};
-      p.theta = v;
-    }
-    if (auto id = j.find("id"); id != j.end() && !id->is_null()) {
-      if (id->is_string()) {
-        p.id = id->get<std::string>();
-      } else if (id->is_number_integer()) {
-        p.id = std::to_string(id->get<long long>());
-      } else {
-        return ParseError{"person: \"id\" is not a string or an integer"};
-      }
-    }
+    if (!readOptionalNumber(j, "theta", p.theta, why) || !readId(j, p.id, why)) return ParseError{"person: " + why};
     return p;
   }
   if (type == "people") return parsePeople(j);
   if (type == "map") return parseMap(j);
   if (type == "target") {
     TargetInput t;
-    if (auto id = j.find("id"); id != j.end() && !id->is_null()) {
-      if (id->is_string()) {
-        t.id = id->get<std::string>();
-      } else if (id->is_number_integer()) {
-        t.id = std::to_string(id->get<long long>());
-      } else {
-        return ParseError{"target: \"id\" is not a string or an integer"};
-      }
-    }
-    if (!readOptionalNumber(j, "x", t.x, why) || !readOptionalNumber(j, "y", t.y, why)) {
+    if (!readId(j, t.id, why) || !readOptionalNumber(j, "x", t.x, why) || !readOptionalNumber(j, "y", t.y, why)) {
       return ParseError{"target: " + why};
     }
     if (t.x.has_value() != t.y.has_value()) return ParseError{"target: a point needs both \"x\" and \"y\""};

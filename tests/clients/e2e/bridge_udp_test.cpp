@@ -64,13 +64,18 @@ TEST(BridgeUdp, GoalsOverLoopbackAndHoldWhenTheBaseGoesQuiet) {
                 "--udp-listen", "127.0.0.1:" + std::to_string(bridge_port), "--udp-send",
                 "127.0.0.1:" + std::to_string(base.port())},
                dir / "bridge.err");
-  std::this_thread::sleep_for(200ms);  // let it bind
+  // A malformed datagram until its error comes back: then the bridge is bound (a fixed sleep was too short
+  // on a loaded machine, and the one datagram was lost).
+  std::vector<json> got;
+  const auto bound_by = Clock::now() + 10s;
+  while (Clock::now() < bound_by && got.empty()) {
+    base.send(bridge_port, "{ not json");
+    got = base.drain(100ms);
+  }
 
   // The base's own clock: an arbitrary epoch; the bridge needs no synchronised clock.
   const double epoch = 5000.0;
   const auto t0 = Clock::now();
-  std::vector<json> got;
-  base.send(bridge_port, "{ not json");
   for (int k = 0; k < 25; ++k) {
     const double t = epoch + 0.1 * k;
     const double px = -1.2 + 0.04 * k;
