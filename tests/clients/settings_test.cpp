@@ -75,7 +75,8 @@ TEST(Settings, MakeSetupChecksAndDerives) {
   EXPECT_THROW(bad([](BridgeSettings& b) { b.person_tf = "1,2"; })(), std::invalid_argument);
   EXPECT_THROW(bad([](BridgeSettings& b) { b.core.period = 0; })(), std::invalid_argument);
   EXPECT_THROW(bad([](BridgeSettings& b) { b.server = "127.0.0.1:8080"; })(), std::invalid_argument);
-  EXPECT_THROW(bad([](BridgeSettings& b) { b.write_token_file = "/nonexistent/token"; })(), std::invalid_argument);
+  EXPECT_THROW(bad([](BridgeSettings& b) { b.write_token_file = "/nonexistent/token"; })(),
+               std::invalid_argument);
 }
 
 TEST(Settings, TheTokenFileIsReadWithoutItsNewline) {
@@ -94,7 +95,8 @@ TEST(Settings, TheTokenFileIsReadWithoutItsNewline) {
 // The shipped parameter file names only real parameters, with values of their type and the table's defaults
 // (except where it says otherwise on purpose).
 TEST(Settings, TheParameterFileMatchesTheTable) {
-  const YAML::Node yaml = YAML::LoadFile(std::string(FA_SOURCE_DIR) + "/clients/bridge/ros/config/fa_bridge.yaml");
+  const YAML::Node yaml =
+      YAML::LoadFile(std::string(FA_SOURCE_DIR) + "/clients/bridge/ros/config/fa_bridge.yaml");
   BridgeSettings defaults;
   applyAdapterDefaults(defaults, {});
   defaults.adapter = "ros";
@@ -127,7 +129,8 @@ TEST(Settings, TheParameterFileMatchesTheTable) {
 
 // The rviz view shows what the node publishes (node fa_bridge in the root namespace, the file's topics).
 TEST(Settings, TheRvizViewShowsTheNodesTopics) {
-  const YAML::Node rviz = YAML::LoadFile(std::string(FA_SOURCE_DIR) + "/clients/bridge/ros/rviz/fa_bridge.rviz");
+  const YAML::Node rviz =
+      YAML::LoadFile(std::string(FA_SOURCE_DIR) + "/clients/bridge/ros/rviz/fa_bridge.rviz");
   const auto vm = rviz["Visualization Manager"];
   EXPECT_EQ(vm["Global Options"]["Fixed Frame"].as<std::string>(), "map");
   std::map<std::string, std::string> shown;  // topic -> display class

@@ -73,8 +73,8 @@ MapSync::Offer MapSync::offer(MapInput map, double now) {
   }
   if (g.width < 1 || g.height < 1 ||
       g.data.size() != static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height)) {
-    return refuse("map malformed", std::to_string(g.data.size()) + " cells for " + std::to_string(g.width) + " x " +
-                                       std::to_string(g.height));
+    return refuse("map malformed", std::to_string(g.data.size()) + " cells for " + std::to_string(g.width) +
+                                       " x " + std::to_string(g.height));
   }
   if (std::any_of(g.data.begin(), g.data.end(), [](std::int8_t v) { return v < -1 || v > 100; })) {
     return refuse("map malformed", "a cell outside -1..100");
@@ -137,11 +137,16 @@ void MapSync::finish(const client::Result<client::MapInfo>& r, double now) {
     grid_.reset();  // keeps hash_: the same map again is not sent again
   };
   switch (e.kind) {
-    case client::ErrorKind::Connection: return retry("service unreachable");
-    case client::ErrorKind::Timeout: return retry("service too slow");
-    case client::ErrorKind::Overloaded: return retry("service overloaded");
-    case client::ErrorKind::Protocol: return retry("bad answer from service");
-    case client::ErrorKind::InvalidArgument: return refuse("map refused by the client");
+    case client::ErrorKind::Connection:
+      return retry("service unreachable");
+    case client::ErrorKind::Timeout:
+      return retry("service too slow");
+    case client::ErrorKind::Overloaded:
+      return retry("service overloaded");
+    case client::ErrorKind::Protocol:
+      return retry("bad answer from service");
+    case client::ErrorKind::InvalidArgument:
+      return refuse("map refused by the client");
     case client::ErrorKind::Problem:
       if (e.status >= 500) return retry("service error");
       if (e.status == 413) return refuse("map too large for the service");

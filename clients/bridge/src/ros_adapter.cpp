@@ -1,6 +1,6 @@
-// The ROS 1 node: tf2 for the robot and person poses, the tracker's PoseStamped / PoseArray, the robot's /map,
-// goals to move_base, the state and the search tree for rviz. The rules are BridgeCore's (ROS-free); this file
-// only turns messages into its inputs and its outputs into messages.
+// The ROS 1 node: tf2 for the robot and person poses, the tracker's PoseStamped / PoseArray, the robot's
+// /map, goals to move_base, the state and the search tree for rviz. The rules are BridgeCore's (ROS-free);
+// this file only turns messages into its inputs and its outputs into messages.
 #include "followahead/bridge/ros_adapter.hpp"
 
 #include <chrono>
@@ -60,8 +60,8 @@ std_msgs::ColorRGBA colour(float r, float g, float b, float a = 1.0f) {
   return c;
 }
 
-visualization_msgs::Marker marker(const std::string& frame, const ros::Time& stamp, const std::string& ns, int type,
-                                  const std_msgs::ColorRGBA& c, double lifetime, int id = 0) {
+visualization_msgs::Marker marker(const std::string& frame, const ros::Time& stamp, const std::string& ns,
+                                  int type, const std_msgs::ColorRGBA& c, double lifetime, int id = 0) {
   visualization_msgs::Marker m;
   m.header.frame_id = frame;
   m.header.stamp = stamp;
@@ -86,9 +86,9 @@ visualization_msgs::MarkerArray deleteAll(const std::string& frame, const ros::T
   return out;
 }
 
-/// The search tree as the paper's Fig. 1: edges to collision children red, to occluded children blue, the rest
-/// grey; the chosen path and the goal green; the person's prediction yellow; the robot's footprint. Every
-/// marker lives `lifetime` s, so a tree that is not renewed (a hold, a dead node) vanishes from rviz.
+/// The search tree as the paper's Fig. 1: edges to collision children red, to occluded children blue, the
+/// rest grey; the chosen path and the goal green; the person's prediction yellow; the robot's footprint.
+/// Every marker lives `lifetime` s, so a tree that is not renewed (a hold, a dead node) vanishes from rviz.
 visualization_msgs::MarkerArray treeMarkers(const client::PlanAnswer& a, const std::string& frame,
                                             const ros::Time& stamp, double lifetime, double robot_radius) {
   visualization_msgs::MarkerArray out = deleteAll(frame, stamp);
@@ -163,7 +163,8 @@ visualization_msgs::MarkerArray peopleMarkers(const BridgeCore& core, const std:
     const auto track = core.lockedTrack().value_or("");
     add(*followed, track.empty() ? "followed" : "followed (" + track + ")", colour(0.1f, 0.9f, 0.2f, 0.6f));
   }
-  for (const auto& o : core.others()) add(o.last, o.id.empty() ? "person" : o.id, colour(0.6f, 0.6f, 0.6f, 0.5f));
+  for (const auto& o : core.others())
+    add(o.last, o.id.empty() ? "person" : o.id, colour(0.6f, 0.6f, 0.6f, 0.5f));
   return out;
 }
 
@@ -199,15 +200,20 @@ bool fromXmlRpc(const XmlRpc::XmlRpcValue& v, std::string& out) {
 
 template <class T>
 const char* typeName() {
-  if constexpr (std::is_same_v<T, bool>) return "a boolean";
-  else if constexpr (std::is_same_v<T, std::string>) return "a string";
-  else if constexpr (std::is_same_v<T, double>) return "a number";
-  else return "an integer";
+  if constexpr (std::is_same_v<T, bool>)
+    return "a boolean";
+  else if constexpr (std::is_same_v<T, std::string>)
+    return "a string";
+  else if constexpr (std::is_same_v<T, double>)
+    return "a number";
+  else
+    return "an integer";
 }
 
 /// Fills every setting not given on the command line from the node's private parameter of the same name.
 /// Throws std::invalid_argument for a parameter of the wrong type.
-void readParameters(const ros::NodeHandle& pnh, BridgeSettings& s, const std::set<std::string>& explicit_keys) {
+void readParameters(const ros::NodeHandle& pnh, BridgeSettings& s,
+                    const std::set<std::string>& explicit_keys) {
   std::set<std::string> known;
   for (auto& row : settingTable(s)) {
     const std::string key = row.key();
@@ -279,12 +285,15 @@ class RosNode {
   void onSelectTarget(const std_msgs::StringConstPtr& m);
   void onSelectPoint(const geometry_msgs::PointStampedConstPtr& m);
   void retryWaiting(double now);
-  // Tries to feed a person message to the core: Done (fed or refused) or Wait (its transform is not there yet).
+  // Tries to feed a person message to the core: Done (fed or refused) or Wait (its transform is not there
+  // yet).
   WaitQueue<PersonMessage>::Try feedPerson(const PersonMessage& msg, double now, std::string& reason,
                                            std::string& detail);
   void lookUpRobotPose(double now);
   void tick(double now);
-  std::string transformName(const std::string& from) const { return "transform " + from + " -> " + map_frame_; }
+  std::string transformName(const std::string& from) const {
+    return "transform " + from + " -> " + map_frame_;
+  }
   // Topic names starting with "~" are the node's private ones (NodeHandle methods refuse "~" names).
   ros::NodeHandle& handleFor(const std::string& topic) { return topic.rfind('~', 0) == 0 ? pnh_ : nh_; }
   static std::string bare(const std::string& topic) {
@@ -325,14 +334,16 @@ void RosNode::onOdom(const nav_msgs::OdometryConstPtr& m) {
   const double now = ros::Time::now().toSec();
   std::lock_guard lock(mutex_);
   if (m->header.stamp.isZero()) {
-    core_.refuseRobotPose("odometry without a stamp", "odometry with a zero stamp (stamps must be explicit)", now);
+    core_.refuseRobotPose("odometry without a stamp", "odometry with a zero stamp (stamps must be explicit)",
+                          now);
     return;
   }
   OdomInput in{m->header.stamp.toSec(),
                {m->pose.pose.position.x, m->pose.pose.position.y, yawOf(m->pose.pose.orientation)},
                m->header.frame_id};
   const auto r = core_.addOdom(in, now);
-  if (r.status == InputStatus::Refused) ROS_WARN_THROTTLE(2.0, "fa_bridge: odometry refused: %s", r.why.c_str());
+  if (r.status == InputStatus::Refused)
+    ROS_WARN_THROTTLE(2.0, "fa_bridge: odometry refused: %s", r.why.c_str());
 }
 
 WaitQueue<PersonMessage>::Try RosNode::feedPerson(const PersonMessage& msg, double now, std::string& reason,
@@ -344,7 +355,8 @@ WaitQueue<PersonMessage>::Try RosNode::feedPerson(const PersonMessage& msg, doub
     ROS_WARN_THROTTLE(2.0, "fa_bridge: person pose refused: %s", why.c_str());
     return Try::Done;
   };
-  if (msg.header.stamp.isZero()) return refuse("person pose without a stamp", "a zero stamp (stamps must be explicit)");
+  if (msg.header.stamp.isZero())
+    return refuse("person pose without a stamp", "a zero stamp (stamps must be explicit)");
   if (frame.empty()) return refuse("person pose without a frame_id", "an empty frame_id");
   geometry_msgs::TransformStamped tf;
   if (frame == map_frame_) {
@@ -388,7 +400,8 @@ WaitQueue<PersonMessage>::Try RosNode::feedPerson(const PersonMessage& msg, doub
     in.stamp = stamp;
     toMap(msg.poses.front(), in.x, in.y, in.theta);
     const auto r = core_.addPerson(in, now);
-    if (r.status == InputStatus::Refused) ROS_WARN_THROTTLE(2.0, "fa_bridge: person pose refused: %s", r.why.c_str());
+    if (r.status == InputStatus::Refused)
+      ROS_WARN_THROTTLE(2.0, "fa_bridge: person pose refused: %s", r.why.c_str());
     return Try::Done;
   }
   PeopleInput in;
@@ -412,15 +425,19 @@ void RosNode::onPerson(PersonMessage msg) {
   std::lock_guard lock(mutex_);
   std::string reason, detail;
   if (feedPerson(msg, now, reason, detail) == WaitQueue<PersonMessage>::Try::Wait) {
-    waiting_.push(std::move(msg), now + s_.ros.transform_wait, reason, detail,
-                  [&](PersonMessage&, const std::string& r, const std::string& d) { core_.refusePerson(r, d, now); });
+    waiting_.push(
+        std::move(msg), now + s_.ros.transform_wait, reason, detail,
+        [&](PersonMessage&, const std::string& r, const std::string& d) { core_.refusePerson(r, d, now); });
   }
 }
 
 void RosNode::retryWaiting(double now) {
   if (waiting_.size() == 0) return;
   waiting_.retry(
-      now, [&](PersonMessage& m, std::string& reason, std::string& detail) { return feedPerson(m, now, reason, detail); },
+      now,
+      [&](PersonMessage& m, std::string& reason, std::string& detail) {
+        return feedPerson(m, now, reason, detail);
+      },
       [&](PersonMessage&, const std::string& reason, const std::string& detail) {
         core_.refusePerson(reason, detail, now);
         ROS_WARN_THROTTLE(2.0, "fa_bridge: person pose refused: %s (%s)", reason.c_str(), detail.c_str());
@@ -491,9 +508,10 @@ void RosNode::lookUpRobotPose(double now) {
     const auto& r = t.transform.rotation;
     geometry_msgs::Quaternion q;
     q.x = r.x, q.y = r.y, q.z = r.z, q.w = r.w;
-    const auto res = core_.addOdom({stamp, {t.transform.translation.x, t.transform.translation.y, yawOf(q)}, map_frame_},
-                                   now);
-    if (res.status == InputStatus::Refused) ROS_WARN_THROTTLE(2.0, "fa_bridge: robot pose refused: %s", res.why.c_str());
+    const auto res = core_.addOdom(
+        {stamp, {t.transform.translation.x, t.transform.translation.y, yawOf(q)}, map_frame_}, now);
+    if (res.status == InputStatus::Refused)
+      ROS_WARN_THROTTLE(2.0, "fa_bridge: robot pose refused: %s", res.why.c_str());
   } catch (const tf2::TransformException& e) {
     core_.refuseRobotPose("no transform " + map_frame_ + " -> " + base, e.what(), now);
     ROS_WARN_THROTTLE(2.0, "fa_bridge: no robot pose: %s", e.what());
@@ -522,7 +540,8 @@ void RosNode::tick(double now) {
     lock.lock();
     return res;
   };
-  TickOutput out = core_.tick(now, plan, [] { return ros::Time::now().toSec(); }, put);
+  TickOutput out = core_.tick(
+      now, plan, [] { return ros::Time::now().toSec(); }, put);
   std::optional<client::PlanAnswer> answer;
   if (answers_seen_ != before && core_.lastAnswer()) answer = *core_.lastAnswer();
   const ros::Time stamp(now);
@@ -555,8 +574,8 @@ void RosNode::tick(double now) {
     pub_goal_.publish(g);
   }
   if (answer && !out.hold) {
-    pub_tree_.publish(treeMarkers(*answer, map_frame_, stamp, lifetime,
-                                  setup_.core.options.robot_radius.value_or(0.3)));
+    pub_tree_.publish(
+        treeMarkers(*answer, map_frame_, stamp, lifetime, setup_.core.options.robot_radius.value_or(0.3)));
   }
 }
 
@@ -568,21 +587,25 @@ int RosNode::run(const std::atomic<bool>& stop) {
   pub_state_ = advertise<std_msgs::String>(r.state_topic, 10, /*latch=*/true);
   if (!r.cancel_topic.empty()) pub_cancel_ = advertise<actionlib_msgs::GoalID>(r.cancel_topic, 10);
   if (r.robot_pose == "odom") {
-    subscribe<nav_msgs::Odometry>(r.odom_topic, 20, [this](const nav_msgs::OdometryConstPtr& m) { onOdom(m); });
+    subscribe<nav_msgs::Odometry>(r.odom_topic, 20,
+                                  [this](const nav_msgs::OdometryConstPtr& m) { onOdom(m); });
   }
-  subscribe<geometry_msgs::PoseStamped>(r.person_topic, 20, [this](const geometry_msgs::PoseStampedConstPtr& m) {
-    onPerson(PersonMessage{m->header, {m->pose}, false});
-  });
+  subscribe<geometry_msgs::PoseStamped>(r.person_topic, 20,
+                                        [this](const geometry_msgs::PoseStampedConstPtr& m) {
+                                          onPerson(PersonMessage{m->header, {m->pose}, false});
+                                        });
   subscribe<geometry_msgs::PoseArray>(r.people_topic, 20, [this](const geometry_msgs::PoseArrayConstPtr& m) {
     onPerson(PersonMessage{m->header, m->poses, true});
   });
   if (setup_.core.upload_map) {
-    subscribe<nav_msgs::OccupancyGrid>(r.map_topic, 2, [this](const nav_msgs::OccupancyGridConstPtr& m) { onMap(m); });
+    subscribe<nav_msgs::OccupancyGrid>(r.map_topic, 2,
+                                       [this](const nav_msgs::OccupancyGridConstPtr& m) { onMap(m); });
   }
   subscribe<std_msgs::String>(r.select_target_topic, 5,
                               [this](const std_msgs::StringConstPtr& m) { onSelectTarget(m); });
-  subscribe<geometry_msgs::PointStamped>(r.select_target_point_topic, 5,
-                                         [this](const geometry_msgs::PointStampedConstPtr& m) { onSelectPoint(m); });
+  subscribe<geometry_msgs::PointStamped>(
+      r.select_target_point_topic, 5,
+      [this](const geometry_msgs::PointStampedConstPtr& m) { onSelectPoint(m); });
   {
     std_msgs::String msg;
     msg.data = core_.state().text();
@@ -591,14 +614,15 @@ int RosNode::run(const std::atomic<bool>& stop) {
   ros::AsyncSpinner spinner(1);
   spinner.start();
   log_ << "fa-bridge: ROS node " << ros::this_node::getName() << ": robot pose "
-       << (r.robot_pose == "tf" ? "tf " + map_frame_ + " -> " + r.base_frame : "odometry on " + resolved(r.odom_topic))
+       << (r.robot_pose == "tf" ? "tf " + map_frame_ + " -> " + r.base_frame
+                                : "odometry on " + resolved(r.odom_topic))
        << ", people on " << resolved(r.person_topic) << " + " << resolved(r.people_topic) << ", map "
        << (setup_.core.upload_map ? resolved(r.map_topic) + " uploaded as '" + *setup_.core.map_id + "'"
-                                  : setup_.core.map_id ? "'" + *setup_.core.map_id + "' on the service"
-                                                       : std::string("none (free space)"))
-       << " -> goals on " << resolved(r.goal_topic) << ", state on " << resolved(r.state_topic) << ", tree on "
-       << resolved(r.tree_topic) << ", server " << s_.server << (ros::Time::isSimTime() ? " (sim time)" : "")
-       << std::endl;
+           : setup_.core.map_id   ? "'" + *setup_.core.map_id + "' on the service"
+                                  : std::string("none (free space)"))
+       << " -> goals on " << resolved(r.goal_topic) << ", state on " << resolved(r.state_topic)
+       << ", tree on " << resolved(r.tree_topic) << ", server " << s_.server
+       << (ros::Time::isSimTime() ? " (sim time)" : "") << std::endl;
 
   // The loop runs on ROS time: under /use_sim_time it follows /clock (a bag played faster or paused).
   const double period = setup_.core.period;
@@ -615,7 +639,8 @@ int RosNode::run(const std::atomic<bool>& stop) {
     }
     const double now = t.toSec();
     if (last_now >= 0.0 && now < last_now - 1e-6) {
-      // A bag played again: everything stamped is from another timeline (tf's listener clears its buffer too).
+      // A bag played again: everything stamped is from another timeline (tf's listener clears its buffer
+      // too).
       ROS_WARN("fa_bridge: ROS time jumped back from %.3f to %.3f: starting over", last_now, now);
       std::lock_guard lock(mutex_);
       core_.resetTime();
@@ -648,7 +673,8 @@ int runRos(BridgeSettings settings, const std::set<std::string>& explicit_keys, 
   ros::NodeHandle pnh("~");
   try {
     readParameters(pnh, settings, explicit_keys);
-    if (settings.upload_map && settings.map_id.empty()) settings.map_id = mapIdFromNodeName(ros::this_node::getName());
+    if (settings.upload_map && settings.map_id.empty())
+      settings.map_id = mapIdFromNodeName(ros::this_node::getName());
     BridgeSetup setup = makeSetup(settings);
     if (settings.ros.robot_pose == "tf") {
       setup.core.robot_pose_name = "transform " + setup.core.map_frame + " -> " + settings.ros.base_frame;

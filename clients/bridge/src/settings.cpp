@@ -36,8 +36,8 @@ std::vector<Setting> settingTable(BridgeSettings& s) {
        "FA_BRIDGE_WRITE_TOKEN_FILE"},
       {"--clock", &s.clock, "ndjson: stamps (message stamps drive the loop) | live", "", S::Streams},
       {"--udp-listen", &s.udp_listen, "udp: host:port to receive on", "FA_BRIDGE_UDP_LISTEN", S::Streams},
-      {"--udp-send", &s.udp_send, "udp: host:port to send to (default: the last sender)", "FA_BRIDGE_UDP_SEND",
-       S::Streams},
+      {"--udp-send", &s.udp_send, "udp: host:port to send to (default: the last sender)",
+       "FA_BRIDGE_UDP_SEND", S::Streams},
       {"--period", &c.period, "s between plan requests"},
       {"--history", &c.history_window, "s of person poses kept"},
       {"--person-timeout", &c.person_timeout, "s; older person poses are refused"},
@@ -55,7 +55,8 @@ std::vector<Setting> settingTable(BridgeSettings& s) {
       {"--association-gate", &c.association_gate,
        "m; a person without a track id farther than this from every track's prediction starts a new track"},
       {"--map-frame", &c.map_frame, "the map frame (REP-105): robot pose, person poses and goals are in it"},
-      {"--person-frame", &s.core.person_frame, "frame of person poses mapped with --person-tf", "", S::Streams},
+      {"--person-frame", &s.core.person_frame, "frame of person poses mapped with --person-tf", "",
+       S::Streams},
       {"--person-tf", &s.person_tf, "x,y,yaw (m, m, rad): person frame -> map frame", "", S::Streams},
       {"--person-heading,!--no-person-heading", &s.person_heading,
        "pass the person's heading to the service (--no-person-heading: position only)"},
@@ -64,9 +65,11 @@ std::vector<Setting> settingTable(BridgeSettings& s) {
        "the node's name)",
        "FA_BRIDGE_MAP"},
       {"--upload-map,!--no-upload-map", &s.upload_map,
-       "upload the robot's map (ROS: the map topic; NDJSON: map lines) and plan only on it (ROS default: on)"},
+       "upload the robot's map (ROS: the map topic; NDJSON: map lines) and plan only on it (ROS default: "
+       "on)"},
       {"--map-upload-timeout", &s.map_upload_timeout, "s per map upload call, retries included"},
-      {"--map-retry-max", &c.map_retry_max, "s; longest wait between map upload retries (backoff from 0.5 s)"},
+      {"--map-retry-max", &c.map_retry_max,
+       "s; longest wait between map upload retries (backoff from 0.5 s)"},
       {"--method", &s.method, "mcts_drl | mcts | drl (default: the service's)"},
       {"--expansions", &s.expansions, "search expansions per plan (default: the service's)"},
       {"--tree", &s.tree, "full | path | none (default: path, full for ros)"},
@@ -74,29 +77,33 @@ std::vector<Setting> settingTable(BridgeSettings& s) {
       {"--seed", &s.seed, "search seed (default: the service's)"},
       {"--robot-radius", &s.robot_radius, "m; the robot's footprint radius (default: the service's 0.3)",
        "FA_BRIDGE_ROBOT_RADIUS"},
-      {"--safety-margin", &s.safety_margin, "m added to the radius for planned moves (default: the service's 0)",
-       "FA_BRIDGE_SAFETY_MARGIN"},
+      {"--safety-margin", &s.safety_margin,
+       "m added to the radius for planned moves (default: the service's 0)", "FA_BRIDGE_SAFETY_MARGIN"},
       {"--connect-timeout", &s.client.connect_timeout, "s per connection attempt"},
       {"--attempts", &s.client.max_attempts, "HTTP attempts per call"},
-      {"--base-frame", &r.base_frame, "the robot's frame: the robot pose is tf map frame -> this", "", S::Ros},
-      {"--robot-pose", &r.robot_pose, "tf (map frame -> base frame) | odom (odometry already in the map frame)", "",
+      {"--base-frame", &r.base_frame, "the robot's frame: the robot pose is tf map frame -> this", "",
        S::Ros},
+      {"--robot-pose", &r.robot_pose,
+       "tf (map frame -> base frame) | odom (odometry already in the map frame)", "", S::Ros},
       {"--transform-wait", &r.transform_wait, "s a person pose may wait for the transform at its stamp", "",
        S::Ros},
       {"--marker-lifetime", &r.marker_lifetime, "s; markers not renewed vanish in rviz", "", S::Ros},
       {"--odom-topic", &r.odom_topic, "nav_msgs/Odometry in (--robot-pose odom)", "", S::Ros},
-      {"--person-topic", &r.person_topic, "geometry_msgs/PoseStamped in: one person (\"\" = none)", "", S::Ros},
-      {"--people-topic", &r.people_topic, "geometry_msgs/PoseArray in: several people (\"\" = none)", "", S::Ros},
+      {"--person-topic", &r.person_topic, "geometry_msgs/PoseStamped in: one person (\"\" = none)", "",
+       S::Ros},
+      {"--people-topic", &r.people_topic, "geometry_msgs/PoseArray in: several people (\"\" = none)", "",
+       S::Ros},
       {"--map-topic", &r.map_topic, "nav_msgs/OccupancyGrid in (latched)", "", S::Ros},
       {"--goal-topic", &r.goal_topic, "geometry_msgs/PoseStamped out", "", S::Ros},
-      {"--cancel-topic", &r.cancel_topic, "actionlib_msgs/GoalID out on hold (\"\" = do not cancel)", "", S::Ros},
-      {"--tree-topic,--markers-topic", &r.tree_topic, "visualization_msgs/MarkerArray out: the search tree", "",
+      {"--cancel-topic", &r.cancel_topic, "actionlib_msgs/GoalID out on hold (\"\" = do not cancel)", "",
        S::Ros},
-      {"--people-markers-topic", &r.people_markers_topic, "visualization_msgs/MarkerArray out: the people", "",
-       S::Ros},
-      {"--state-topic", &r.state_topic, "std_msgs/String out (latched): the state", "", S::Ros},
-      {"--select-target-topic", &r.select_target_topic, "std_msgs/String in: follow this track id (\"\": nearest)",
+      {"--tree-topic,--markers-topic", &r.tree_topic, "visualization_msgs/MarkerArray out: the search tree",
        "", S::Ros},
+      {"--people-markers-topic", &r.people_markers_topic, "visualization_msgs/MarkerArray out: the people",
+       "", S::Ros},
+      {"--state-topic", &r.state_topic, "std_msgs/String out (latched): the state", "", S::Ros},
+      {"--select-target-topic", &r.select_target_topic,
+       "std_msgs/String in: follow this track id (\"\": nearest)", "", S::Ros},
       {"--select-target-point-topic", &r.select_target_point_topic,
        "geometry_msgs/PointStamped in: follow the person nearest to it (rviz's Publish Point)", "", S::Ros},
   };
@@ -166,14 +173,18 @@ BridgeSetup makeSetup(const BridgeSettings& s) {
   if (!s.person_tf.empty()) {
     std::istringstream in(s.person_tf);
     char c1 = 0, c2 = 0;
-    if (!(in >> cfg.person_tf.x >> c1 >> cfg.person_tf.y >> c2 >> cfg.person_tf.yaw) || c1 != ',' || c2 != ',') {
+    if (!(in >> cfg.person_tf.x >> c1 >> cfg.person_tf.y >> c2 >> cfg.person_tf.yaw) || c1 != ',' ||
+        c2 != ',') {
       fail("person_tf wants x,y,yaw, got '" + s.person_tf + "'");
     }
     if (cfg.person_frame.empty()) fail("person_tf needs person_frame");
   }
-  if (!(s.map_upload_timeout > 0) || !std::isfinite(s.map_upload_timeout)) fail("map_upload_timeout must be > 0");
-  if (!(s.ros.transform_wait >= 0) || !std::isfinite(s.ros.transform_wait)) fail("transform_wait must be >= 0");
-  if (!(s.ros.marker_lifetime >= 0) || !std::isfinite(s.ros.marker_lifetime)) fail("marker_lifetime must be >= 0");
+  if (!(s.map_upload_timeout > 0) || !std::isfinite(s.map_upload_timeout))
+    fail("map_upload_timeout must be > 0");
+  if (!(s.ros.transform_wait >= 0) || !std::isfinite(s.ros.transform_wait))
+    fail("transform_wait must be >= 0");
+  if (!(s.ros.marker_lifetime >= 0) || !std::isfinite(s.ros.marker_lifetime))
+    fail("marker_lifetime must be >= 0");
   if (s.adapter == "ros" && s.ros.base_frame.empty()) fail("base_frame must not be empty");
   out.map_upload_timeout = s.map_upload_timeout;
   cfg.validate();

@@ -42,7 +42,8 @@ struct RecordingServer {
 };
 
 std::vector<std::string> runBridge(const std::filesystem::path& dir, const std::vector<std::string>& extra,
-                                   const std::vector<std::pair<std::string, std::string>>& env, RecordingServer& s) {
+                                   const std::vector<std::pair<std::string, std::string>>& env,
+                                   RecordingServer& s) {
   fa_test::Child bridge;
   std::vector<std::string> argv = {std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "ndjson",
                                    "--server", "http://127.0.0.1:" + std::to_string(s.port)};
@@ -85,8 +86,9 @@ TEST(BridgeToken, TheTokenFileIsSentAsABearerToken) {
     EXPECT_EQ(auth.front(), "") << "no token, no header";
   }
   fa_test::Child bad;
-  bad.start({std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--write-token-file", (dir / "missing").string()},
-            dir / "bad.err");
+  bad.start(
+      {std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--write-token-file", (dir / "missing").string()},
+      dir / "bad.err");
   auto status = bad.stop(SIGCONT, 5000ms);
   ASSERT_TRUE(status);
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 2);

@@ -5,9 +5,9 @@
 #include <fstream>
 
 #include <geometry_msgs/PointStamped.h>
-#include <nlohmann/json.hpp>
 #include <geometry_msgs/PoseArray.h>
 #include <nav_msgs/Odometry.h>
+#include <nlohmann/json.hpp>
 
 #include "followahead/client/client.hpp"
 #include "map_spot.hpp"
@@ -101,7 +101,8 @@ TEST(BridgeRos, TfRobotPoseAndACameraFramePersonGiveTheExpectedGoalOnTheRobotsMa
         person_pub.publish(p);
       },
       [](const Seen& s) { return !s.goals.empty() && !s.trees.empty(); }, 20s))
-      << "no goal; state '" << rig.state() << "'\n" << rig.bridgeLog();
+      << "no goal; state '" << rig.state() << "'\n"
+      << rig.bridgeLog();
 
   const Seen seen = rig.seen();
   const auto& g = seen.goals.front();
@@ -159,12 +160,14 @@ TEST(BridgeRos, APoseArrayOfTwoPeopleFollowsTheNearestAndATargetCanBePicked) {
                       kBaseToLaser.yaw);
   ros::Publisher people_pub = rig.nh().advertise<geometry_msgs::PoseArray>("people", 10);
   ros::Publisher pick_pub = rig.nh().advertise<std_msgs::String>("fa_bridge/select_target", 1);
-  ros::Publisher point_pub = rig.nh().advertise<geometry_msgs::PointStamped>("fa_bridge/select_target_point", 1);
+  ros::Publisher point_pub =
+      rig.nh().advertise<geometry_msgs::PointStamped>("fa_bridge/select_target_point", 1);
   rig.start({{"upload_map", "false"}, {"expansions", "100"}});
   Robot robot{rig};
   rig.waitConnected({&people_pub, &pick_pub, &point_pub});
 
-  // Near: 1.2 m behind the robot; far: 3 m to its left. The array is in the laser's frame, its order alternates.
+  // Near: 1.2 m behind the robot; far: 3 m to its left. The array is in the laser's frame, its order
+  // alternates.
   const Pose2 near_map = kRobot * Pose2{-1.2, 0.0, 0.0};
   const Pose2 far_map = kRobot * Pose2{0.0, 3.0, 0.0};
   const Pose2 laser = kRobot * kBaseToLaser;
@@ -180,17 +183,22 @@ TEST(BridgeRos, APoseArrayOfTwoPeopleFollowsTheNearestAndATargetCanBePicked) {
     people_pub.publish(a);
   };
   auto state_has = [](const std::string& text) {
-    return [text](const Seen& s) { return !s.states.empty() && s.states.back().find(text) != std::string::npos; };
+    return [text](const Seen& s) {
+      return !s.states.empty() && s.states.back().find(text) != std::string::npos;
+    };
   };
-  ASSERT_TRUE(rig.runUntil(step, [](const Seen& s) { return !s.goals.empty(); }, 20s))
-      << "state '" << rig.state() << "'\n" << rig.bridgeLog();
+  ASSERT_TRUE(rig.runUntil(
+      step, [](const Seen& s) { return !s.goals.empty(); }, 20s))
+      << "state '" << rig.state() << "'\n"
+      << rig.bridgeLog();
   const std::string st = rig.state();
   ASSERT_EQ(st.rfind("following (track p", 0), 0u) << st;
   EXPECT_NE(st.find(", 1 other in view)"), std::string::npos) << st;
   const std::string near_id = st.substr(std::string("following (track ").size(), 2);
 
   // The people markers say who is followed, at the near person's map-frame position.
-  ASSERT_TRUE(rig.runUntil(step, [](const Seen& s) { return s.people.size() >= 2; }, 5s));
+  ASSERT_TRUE(rig.runUntil(
+      step, [](const Seen& s) { return s.people.size() >= 2; }, 5s));
   bool labelled = false;
   for (const auto& m : rig.seen().people.back().markers) {
     if (m.ns == "labels" && m.text == "followed (" + near_id + ")") {
@@ -248,36 +256,72 @@ TEST(BridgeRos, BadInputIsRefusedOnTheStateTopicAndNeverGivesAGoal) {
   };
 
   // No tf at all.
-  ASSERT_TRUE(rig.runUntil(person, state_is("waiting: no transform t3_map -> t3_base_link"), 5s)) << rig.state();
+  ASSERT_TRUE(rig.runUntil(person, state_is("waiting: no transform t3_map -> t3_base_link"), 5s))
+      << rig.state();
   // tf, but no map yet; then a map too large for the service.
-  ASSERT_TRUE(rig.runUntil([&] { robot.step(); person(); }, state_is("waiting: no map (1 in view)"), 5s))
+  ASSERT_TRUE(rig.runUntil(
+      [&] {
+        robot.step();
+        person();
+      },
+      state_is("waiting: no map (1 in view)"), 5s))
       << rig.state();
   map_pub.publish(roomMap(rig.frame("map"), 200));
-  ASSERT_TRUE(rig.runUntil([&] { robot.step(); person(); },
-                           state_is("waiting: map too large for the service (1 in view)"), 5s))
-      << rig.state() << "\n" << rig.bridgeLog();
+  ASSERT_TRUE(rig.runUntil(
+      [&] {
+        robot.step();
+        person();
+      },
+      state_is("waiting: map too large for the service (1 in view)"), 5s))
+      << rig.state() << "\n"
+      << rig.bridgeLog();
   // Person poses that cannot be used (NaN, then an unknown frame), and a map that fits. The good poses seen
   // so far age out first (person_timeout 1 s), so nothing is left to plan on.
   person_x = std::nan("");
-  rig.runUntil([&] { robot.step(); person(); }, [](const Seen&) { return false; }, 1200ms);
+  rig.runUntil(
+      [&] {
+        robot.step();
+        person();
+      },
+      [](const Seen&) { return false; }, 1200ms);
   map_pub.publish(roomMap(rig.frame("map"), 100, 0.1));
-  ASSERT_TRUE(rig.runUntil([&] { robot.step(); person(); }, state_is("waiting: person pose not finite"), 5s))
+  ASSERT_TRUE(rig.runUntil(
+      [&] {
+        robot.step();
+        person();
+      },
+      state_is("waiting: person pose not finite"), 5s))
       << rig.state();
   person_x = 1.3;
   person_frame = "nowhere";
-  ASSERT_TRUE(rig.runUntil([&] { robot.step(); person(); }, state_is("waiting: no transform nowhere -> t3_map"), 5s))
+  ASSERT_TRUE(rig.runUntil(
+      [&] {
+        robot.step();
+        person();
+      },
+      state_is("waiting: no transform nowhere -> t3_map"), 5s))
       << rig.state();
   // The odometry stops: the newest map -> base_link transform ages past its limit.
   robot.base_tf = false;
-  ASSERT_TRUE(rig.runUntil([&] { robot.step(); person(); }, state_is("waiting: transform t3_map -> t3_base_link stale"),
-                           5s))
+  ASSERT_TRUE(rig.runUntil(
+      [&] {
+        robot.step();
+        person();
+      },
+      state_is("waiting: transform t3_map -> t3_base_link stale"), 5s))
       << rig.state();
   EXPECT_TRUE(rig.seen().goals.empty()) << "a goal from bad input";
   // Everything right again: the node is alive and follows.
   robot.base_tf = true;
   person_frame = rig.frame("camera");
-  ASSERT_TRUE(rig.runUntil([&] { robot.step(); person(); }, [](const Seen& s) { return !s.goals.empty(); }, 10s))
-      << rig.state() << "\n" << rig.bridgeLog();
+  ASSERT_TRUE(rig.runUntil(
+      [&] {
+        robot.step();
+        person();
+      },
+      [](const Seen& s) { return !s.goals.empty(); }, 10s))
+      << rig.state() << "\n"
+      << rig.bridgeLog();
   EXPECT_TRUE(rig.bridgeRunning());
 }
 
@@ -290,30 +334,34 @@ TEST(BridgeRos, MapFrameOdometryStillWorksAndDrawsTheTree) {
   ros::Publisher person_pub = rig.nh().advertise<geometry_msgs::PoseStamped>("person_pose", 10);
   rig.start({{"robot_pose", "odom"}, {"upload_map", "false"}, {"map_frame", "map"}},
             {"--map", "turtlebot3_world", "--expansions", "300"});
-  std::filesystem::copy(std::string(FA_SOURCE_DIR) + "/examples/maps/turtlebot3_world.yaml", rig.dir() / "maps");
-  std::filesystem::copy(std::string(FA_SOURCE_DIR) + "/examples/maps/turtlebot3_world.pgm", rig.dir() / "maps");
+  std::filesystem::copy(std::string(FA_SOURCE_DIR) + "/examples/maps/turtlebot3_world.yaml",
+                        rig.dir() / "maps");
+  std::filesystem::copy(std::string(FA_SOURCE_DIR) + "/examples/maps/turtlebot3_world.pgm",
+                        rig.dir() / "maps");
   rig.waitConnected({&odom_pub, &person_pub});
   const double c = std::cos(spot.theta), s = std::sin(spot.theta);
+  auto step = [&] {
+    const ros::Time now = ros::Time::now();
+    nav_msgs::Odometry o;
+    o.header.stamp = now;
+    o.header.frame_id = "map";
+    o.pose.pose = poseOf({spot.x, spot.y, spot.theta});
+    odom_pub.publish(o);
+    geometry_msgs::PoseStamped p;
+    p.header.stamp = now;
+    p.header.frame_id = "map";
+    p.pose = poseOf({spot.x - 1.1 * c, spot.y - 1.1 * s, spot.theta});
+    person_pub.publish(p);
+  };
   ASSERT_TRUE(rig.runUntil(
-      [&] {
-        const ros::Time now = ros::Time::now();
-        nav_msgs::Odometry o;
-        o.header.stamp = now;
-        o.header.frame_id = "map";
-        o.pose.pose = poseOf({spot.x, spot.y, spot.theta});
-        odom_pub.publish(o);
-        geometry_msgs::PoseStamped p;
-        p.header.stamp = now;
-        p.header.frame_id = "map";
-        p.pose = poseOf({spot.x - 1.1 * c, spot.y - 1.1 * s, spot.theta});
-        person_pub.publish(p);
-      },
-      [](const Seen& seen) { return !seen.goals.empty() && !seen.trees.empty(); }, 20s))
-      << rig.state() << "\n" << rig.bridgeLog();
+      step, [](const Seen& seen) { return !seen.goals.empty() && !seen.trees.empty(); }, 20s))
+      << rig.state() << "\n"
+      << rig.bridgeLog();
   const Seen seen = rig.seen();
   EXPECT_EQ(seen.goals.front().header.frame_id, "map");
-  EXPECT_GT(fa_test::clearanceAt(map_yaml, seen.goals.front().pose.position.x, seen.goals.front().pose.position.y),
-            0.25);
+  EXPECT_GT(
+      fa_test::clearanceAt(map_yaml, seen.goals.front().pose.position.x, seen.goals.front().pose.position.y),
+      0.25);
   bool red = false, green = false;
   for (const auto& m : seen.trees.front().markers) {
     if (m.ns == "edges_collision") red = m.color.r == 1 && m.color.g == 0 && !m.points.empty();
@@ -321,11 +369,16 @@ TEST(BridgeRos, MapFrameOdometryStillWorksAndDrawsTheTree) {
   }
   EXPECT_TRUE(red) << "collision edges in red (the robot faces a wall)";
   EXPECT_TRUE(green);
-  // A hold clears the tree: the service goes away, and a DELETEALL follows at once.
+  // A hold clears the tree: the service goes away (the robot and the person stay), and a DELETEALL follows.
   const std::size_t trees = seen.trees.size();
   rig.server().kill();
-  ASSERT_TRUE(rig.runUntil({}, [](const Seen& s) { return !s.states.empty() && s.states.back() == "holding: service unreachable"; }, 5s));
-  ASSERT_TRUE(rig.runUntil({}, [&](const Seen& s) { return s.trees.size() > trees; }, 2s));
+  ASSERT_TRUE(rig.runUntil(
+      step,
+      [](const Seen& s) { return !s.states.empty() && s.states.back() == "holding: service unreachable"; },
+      5s))
+      << rig.state();
+  ASSERT_TRUE(rig.runUntil(
+      step, [&](const Seen& s) { return s.trees.size() > trees; }, 2s));
   const auto last = rig.seen().trees.back();
   ASSERT_EQ(last.markers.size(), 1u);
   EXPECT_EQ(last.markers[0].action, visualization_msgs::Marker::DELETEALL);
@@ -350,15 +403,18 @@ TEST(BridgeRos, TheLaunchFileStartsTheNodeWithTheParameterFile) {
   auto map = roomMap("map");
   map_pub.publish(map);
   ros::Publisher person_pub = rig.nh().advertise<geometry_msgs::PoseStamped>("tracker/person", 10);
-  rig.launch({"fa_bridge", "fa_bridge.launch", "server:=$SERVER", "map_id:=t5_launched", "person_pose:=tracker/person"});
+  rig.launch({"fa_bridge", "fa_bridge.launch", "server:=$SERVER", "map_id:=t5_launched",
+              "person_pose:=tracker/person"});
   rig.waitConnected({&person_pub, &map_pub});
   // The file's frames are map and base_link; this test's robot publishes t5_* frames, so first: no transform.
   ASSERT_TRUE(rig.runUntil([&] { publishRobotWithAPerson(rig, robot, person_pub); },
                            [](const Seen& s) {
-                             return !s.states.empty() && s.states.back() == "waiting: no transform map -> base_link";
+                             return !s.states.empty() &&
+                                    s.states.back() == "waiting: no transform map -> base_link";
                            },
                            10s))
-      << rig.state() << "\n" << rig.bridgeLog();
+      << rig.state() << "\n"
+      << rig.bridgeLog();
   // The same transforms under the file's frame names.
   ros::Time last;
   ASSERT_TRUE(rig.runUntil(
@@ -374,7 +430,8 @@ TEST(BridgeRos, TheLaunchFileStartsTheNodeWithTheParameterFile) {
         person_pub.publish(p);
       },
       [](const Seen& s) { return !s.goals.empty(); }, 15s))
-      << rig.state() << "\n" << rig.bridgeLog();
+      << rig.state() << "\n"
+      << rig.bridgeLog();
   EXPECT_EQ(rig.seen().goals.front().header.frame_id, "map");
   fc::ClientConfig c;
   c.base_url = rig.server().url();
@@ -385,18 +442,20 @@ TEST(BridgeRos, ABagReplaysThroughTheToolWithoutRosAndThroughRosbagPlay) {
   Rig rig("t6");
   const auto bag = rig.dir() / "robot.bag";
   fa_test::Child make;
-  make.start({"/usr/bin/python3", std::string(FA_SOURCE_DIR) + "/tests/clients/ros/make_bag.py", bag.string(), "t6",
-              "6"},
+  make.start({"/usr/bin/python3", std::string(FA_SOURCE_DIR) + "/tests/clients/ros/make_bag.py", bag.string(),
+              "t6", "6"},
              rig.dir() / "make_bag.err");
   auto status = make.stop(SIGCONT, 30s);
-  ASSERT_TRUE(status && WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << fa_test::readFile(rig.dir() / "make_bag.err");
+  ASSERT_TRUE(status && WIFEXITED(*status) && WEXITSTATUS(*status) == 0)
+      << fa_test::readFile(rig.dir() / "make_bag.err");
 
   // 1. The bag as NDJSON, no ROS: the tool resolves tf offline.
   const auto ndjson = rig.dir() / "robot.ndjson";
   fa_test::Child tool;
-  tool.start({std::string(FA_SOURCE_DIR) + "/clients/bridge/tools/fa-bag-to-ndjson", bag.string(), "--namespace",
-              "/t6", "--map-frame", "t6_map", "--base-frame", "t6_base_link", "-o", ndjson.string()},
-             rig.dir() / "tool.err");
+  tool.start(
+      {std::string(FA_SOURCE_DIR) + "/clients/bridge/tools/fa-bag-to-ndjson", bag.string(), "--namespace",
+       "/t6", "--map-frame", "t6_map", "--base-frame", "t6_base_link", "-o", ndjson.string()},
+      rig.dir() / "tool.err");
   status = tool.stop(SIGCONT, 30s);
   const std::string tool_log = fa_test::readFile(rig.dir() / "tool.err");
   ASSERT_TRUE(status && WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << tool_log;
@@ -449,7 +508,8 @@ TEST(BridgeRos, ABagReplaysThroughTheToolWithoutRosAndThroughRosbagPlay) {
   ros::Duration(1.0).sleep();  // wall time here: this driver started without sim time
   fa_test::Child play;
   play.start({"/usr/bin/rosbag", "play", "--clock", "-q", bag.string()}, rig.dir() / "play.err");
-  const bool goal = rig.runUntil({}, [](const Seen& s) { return !s.goals.empty(); }, 15s);
+  const bool goal = rig.runUntil(
+      {}, [](const Seen& s) { return !s.goals.empty(); }, 15s);
   play.stop(SIGINT);
   ros::param::del("/use_sim_time");
   ASSERT_TRUE(goal) << rig.state() << "\n" << rig.bridgeLog() << fa_test::readFile(rig.dir() / "play.err");

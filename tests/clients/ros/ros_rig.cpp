@@ -24,7 +24,8 @@ void RosEnvironment::SetUp() {
   ros::init(argc, argv, "fa_bridge_test_driver", ros::init_options::NoSigintHandler);
   const auto until = Clock::now() + 10s;
   while (!ros::master::check()) {
-    if (Clock::now() > until) throw std::runtime_error("rosmaster did not come up: " + fa_test::readFile(g_dir / "master.err"));
+    if (Clock::now() > until)
+      throw std::runtime_error("rosmaster did not come up: " + fa_test::readFile(g_dir / "master.err"));
     std::this_thread::sleep_for(50ms);
   }
   spinner_ = std::make_unique<ros::AsyncSpinner>(2);
@@ -72,10 +73,11 @@ Rig::Rig(const std::string& name) : name_(name), dir_(RosEnvironment::dir() / na
   subs_.push_back(nh_.subscribe<geometry_msgs::PoseStamped>("move_base_simple/goal", 50, rec(seen_.goals)));
   subs_.push_back(nh_.subscribe<visualization_msgs::MarkerArray>("fa_bridge/tree", 50, rec(seen_.trees)));
   subs_.push_back(nh_.subscribe<visualization_msgs::MarkerArray>("fa_bridge/people", 50, rec(seen_.people)));
-  subs_.push_back(nh_.subscribe<std_msgs::String>("fa_bridge/state", 50, [this](const std_msgs::StringConstPtr& s) {
-    std::lock_guard l(mutex_);
-    seen_.states.push_back(s->data);
-  }));
+  subs_.push_back(
+      nh_.subscribe<std_msgs::String>("fa_bridge/state", 50, [this](const std_msgs::StringConstPtr& s) {
+        std::lock_guard l(mutex_);
+        seen_.states.push_back(s->data);
+      }));
   subs_.push_back(nh_.subscribe<actionlib_msgs::GoalID>("move_base/cancel", 50, [this](const auto&) {
     std::lock_guard l(mutex_);
     ++seen_.cancels;
@@ -145,13 +147,15 @@ Seen Rig::seen() {
 void Rig::staticTransform(const std::string& parent, const std::string& child, double x, double y, double z,
                           double yaw) {
   auto c = std::make_unique<fa_test::Child>();
-  c->start({"/usr/lib/tf2_ros/static_transform_publisher", std::to_string(x), std::to_string(y), std::to_string(z),
-            std::to_string(yaw), "0", "0", parent, child, "__name:=" + name_ + "_static_" + child},
-           dir_ / ("static_" + child + ".err"));
+  c->start(
+      {"/usr/lib/tf2_ros/static_transform_publisher", std::to_string(x), std::to_string(y), std::to_string(z),
+       std::to_string(yaw), "0", "0", parent, child, "__name:=" + name_ + "_static_" + child},
+      dir_ / ("static_" + child + ".err"));
   statics_.push_back(std::move(c));
 }
 
-void Rig::sendTransform(const std::string& parent, const std::string& child, const Pose2& p, const ros::Time& stamp) {
+void Rig::sendTransform(const std::string& parent, const std::string& child, const Pose2& p,
+                        const ros::Time& stamp) {
   geometry_msgs::TransformStamped t;
   t.header.stamp = stamp;
   t.header.frame_id = parent;

@@ -1,9 +1,10 @@
 #pragma once
 
-// The ROS 1 test rig: one real rosmaster per test process (a free loopback port, ROS_HOME and ROS_LOG_DIR in a
-// temp dir, ROS_IP=127.0.0.1), this process as the robot (a roscpp driver), and per test the real fa-server
+// The ROS 1 test rig: one real rosmaster per test process (a free loopback port, ROS_HOME and ROS_LOG_DIR in
+// a temp dir, ROS_IP=127.0.0.1), this process as the robot (a roscpp driver), and per test the real fa-server
 // and `fa-bridge --adapter ros` in a namespace of its own with frames of its own, so that the tests of one
-// process do not see each other's topics or transforms. C++17: ROS 1's message headers do not compile as C++20.
+// process do not see each other's topics or transforms. C++17: ROS 1's message headers do not compile as
+// C++20.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -111,7 +112,8 @@ class Rig {
   void staticTransform(const std::string& parent, const std::string& child, double x, double y, double z,
                        double yaw);
   /// Publishes a transform on /tf now (the driver's tf2 broadcaster).
-  void sendTransform(const std::string& parent, const std::string& child, const Pose2& p, const ros::Time& stamp);
+  void sendTransform(const std::string& parent, const std::string& child, const Pose2& p,
+                     const ros::Time& stamp);
   void stopBridge();
   /// `roslaunch` in this rig's namespace (ROS_NAMESPACE) with the build tree's fa_bridge package; stopped
   /// with the rig.

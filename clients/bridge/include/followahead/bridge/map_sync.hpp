@@ -32,7 +32,7 @@ class MapSync {
   };
 
   struct Config {
-    std::string id;              ///< the service's map id
+    std::string id;  ///< the service's map id
     std::string map_frame = "map";
     double retry_initial = 0.5;  ///< s from a failed upload to the first retry; doubled each failure
     double retry_max = 10.0;     ///< s, the longest wait between retries

@@ -17,14 +17,14 @@ namespace followahead::bridge {
 /// The ROS node's own settings (names and numbers only; no ROS types).
 struct RosSettings {
   std::string node_name = "fa_bridge";
-  std::string base_frame = "base_link";     ///< the robot's frame (REP-105): robot pose = tf map_frame -> this
-  std::string robot_pose = "tf";            ///< "tf" (map_frame -> base_frame) | "odom" (odometry in map_frame)
-  double transform_wait = 0.2;              ///< s a person pose may wait for the transform at its stamp
-  double marker_lifetime = 1.5;             ///< s; markers not renewed vanish in rviz (a hold clears the tree)
-  std::string odom_topic = "odom";          ///< nav_msgs/Odometry in (robot_pose "odom" only)
+  std::string base_frame = "base_link";  ///< the robot's frame (REP-105): robot pose = tf map_frame -> this
+  std::string robot_pose = "tf";         ///< "tf" (map_frame -> base_frame) | "odom" (odometry in map_frame)
+  double transform_wait = 0.2;           ///< s a person pose may wait for the transform at its stamp
+  double marker_lifetime = 1.5;          ///< s; markers not renewed vanish in rviz (a hold clears the tree)
+  std::string odom_topic = "odom";       ///< nav_msgs/Odometry in (robot_pose "odom" only)
   std::string person_topic = "person_pose";  ///< geometry_msgs/PoseStamped in; "" = none
-  std::string people_topic = "people";      ///< geometry_msgs/PoseArray in; "" = none
-  std::string map_topic = "map";            ///< nav_msgs/OccupancyGrid in (latched), uploaded when upload_map
+  std::string people_topic = "people";       ///< geometry_msgs/PoseArray in; "" = none
+  std::string map_topic = "map";  ///< nav_msgs/OccupancyGrid in (latched), uploaded when upload_map
   std::string goal_topic = "move_base_simple/goal";  ///< geometry_msgs/PoseStamped out
   std::string cancel_topic = "move_base/cancel";     ///< actionlib_msgs/GoalID out on hold; "" = none
   std::string tree_topic = "~tree";                  ///< visualization_msgs/MarkerArray out: the search tree
@@ -64,8 +64,13 @@ struct BridgeSettings {
 struct Setting {
   enum class Scope { All, Ros, Streams };  ///< Ros: the ROS adapter only; Streams: NDJSON / UDP only
   using Value = std::variant<double*, int*, std::int64_t*, std::string*, bool*>;
-  Setting(std::string names_, Value value_, std::string help_, std::string env_ = {}, Scope scope_ = Scope::All)
-      : names(std::move(names_)), value(value_), help(std::move(help_)), env(std::move(env_)), scope(scope_) {}
+  Setting(std::string names_, Value value_, std::string help_, std::string env_ = {},
+          Scope scope_ = Scope::All)
+      : names(std::move(names_)),
+        value(value_),
+        help(std::move(help_)),
+        env(std::move(env_)),
+        scope(scope_) {}
   std::string names;  ///< CLI11 names, canonical first: "--map-id,--map"
   Value value;
   std::string help;
