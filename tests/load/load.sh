@@ -4,7 +4,8 @@
 #     of mix.lua (valid plans in free space and on a map, invalid bodies of every 4xx class, oversized bodies);
 #  2. soak: the same mix at a steady rate (LOAD_SOAK_RATE requests/s, default 200) for SOAK_SECONDS (default
 #     300), sampling the server's resident memory (VmRSS from /proc) every SOAK_SAMPLE_SECONDS (default 5).
-# Fails on a crash, on any 5xx other than 503 with Retry-After, on a non-zero exit after SIGTERM, and when the
+# Fails on a crash, on any 5xx other than 503 with Retry-After, on any socket error (connect, read, write) or
+# request over wrk's 10 s timeout, in either phase, on a non-zero exit after SIGTERM, and when the
 # resident memory of the soak's last quarter exceeds its first sample by more than LOAD_RSS_GROWTH_MB (16)
 # and 15%. Prints p50/p99 of each phase and the RSS curve; writes them to $OUT (default build/load-report).
 #   tests/load/load.sh
@@ -64,25 +65,39 @@ check_alive() {
   kill -0 "$server_pid" 2>/dev/null || { tail -30 "$OUT/server.log"; echo "load.sh: fa-server crashed ($1)"; exit 1; }
 }
 failed=0
+# Runs wrk with mix.lua; its RESULT line goes to $OUT/<name>.wrk.txt. Returns wrk's exit code. May run in the
+# background: it sets no variable, the verdict is judge's, in this shell.
 run_wrk() {  # name conns duration delay_ms
   local name=$1 conns=$2 dur=$3 delay=$4
   LOAD_BIG_KB=$((MAX_BODY_KB + 16)) LOAD_DELAY_MS=$delay \
     wrk -t"$THREADS" -c"$conns" -d"${dur}s" --timeout 10s --latency -s "$ROOT/tests/load/mix.lua" "$url" \
-    >"$OUT/$name.wrk.txt" 2>&1 || { cat "$OUT/$name.wrk.txt"; echo "load.sh: wrk failed"; exit 1; }
-  local result
-  result=$(grep '^RESULT' "$OUT/$name.wrk.txt" | sed 's/^RESULT //')
+    >"$OUT/$name.wrk.txt" 2>&1
+}
+# The verdict on one phase: a 5xx other than 503 + Retry-After, a socket error (connect, read, write) or a
+# request over wrk's 10 s timeout fails the run.
+judge() {  # name
+  local name=$1 result
+  result=$(grep '^RESULT' "$OUT/$name.wrk.txt" | sed 's/^RESULT //' || true)
+  if [ -z "$result" ]; then cat "$OUT/$name.wrk.txt"; echo "load.sh: $name: wrk printed no RESULT"; return 1; fi
   echo "$name: $result"
   echo "$name: $result" >>"$OUT/summary.txt"
-  local bad
-  bad=$(sed -n 's/.*bad_5xx=\([0-9]*\).*/\1/p' <<<"$result")
-  if [ "${bad:-1}" != 0 ]; then echo "load.sh: $name had $bad 5xx answers other than 503 + Retry-After"; failed=1; fi
-  check_alive "$name"
+  local verdict=0 field value
+  for field in bad_5xx socket_errors timeouts; do
+    value=$(sed -n "s/.*[ ^]$field=\([0-9]*\).*/\1/p" <<<" $result")
+    if [ "${value:-1}" != 0 ]; then
+      echo "load.sh: FAIL: $name had $field=${value:-missing}"
+      verdict=1
+    fi
+  done
+  return $verdict
 }
 
 : >"$OUT/summary.txt"
 t0=$(date +%s)
 echo "saturation: ${LOAD_SECONDS} s, $CONNS connections"
-run_wrk saturation "$CONNS" "$LOAD_SECONDS" 0
+run_wrk saturation "$CONNS" "$LOAD_SECONDS" 0 || { cat "$OUT/saturation.wrk.txt"; echo "load.sh: wrk failed"; exit 1; }
+check_alive saturation
+judge saturation || failed=1
 rss_after_load=$(rss_kb)
 echo "rss after saturation: $rss_after_load kB"
 
@@ -99,8 +114,9 @@ while kill -0 "$wrk_pid" 2>/dev/null; do
   echo "$(( $(date +%s) - start )),$(rss_kb)" >>"$csv"
   sleep "$SAMPLE"
 done
-wait "$wrk_pid" || failed=1
+wait "$wrk_pid" || { cat "$OUT/soak.wrk.txt"; echo "load.sh: wrk failed in the soak"; failed=1; }
 check_alive "after soak"
+judge soak || failed=1
 echo "$(( $(date +%s) - start )),$(rss_kb)" >>"$csv"
 
 # Memory verdict: the mean of the last quarter of samples against the first sample.

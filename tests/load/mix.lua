@@ -98,9 +98,9 @@ function done(summary, latency, requests_stats)
   local parts = {}
   for _, k in ipairs(keys) do parts[#parts + 1] = k .. "=" .. codes[k] end
   io.write(string.format("RESULT requests=%d rps=%.1f p50_ms=%.3f p90_ms=%.3f p99_ms=%.3f max_ms=%.3f " ..
-                         "socket_errors=%d bad_5xx=%d statuses=%s\n",
+                         "socket_errors=%d timeouts=%d bad_5xx=%d statuses=%s\n",
     summary.requests, summary.requests / (summary.duration / 1e6), latency:percentile(50) / 1000,
     latency:percentile(90) / 1000, latency:percentile(99) / 1000, latency.max / 1000,
-    summary.errors.connect + summary.errors.read + summary.errors.write + summary.errors.timeout,
+    summary.errors.connect + summary.errors.read + summary.errors.write, summary.errors.timeout,
     bad_total, table.concat(parts, ",")))
 end
