@@ -7,9 +7,10 @@ target_link_libraries(followahead_planner PUBLIC Eigen3::Eigen OpenCV::core Open
 # File formats: map_server YAML + images, OctoMap files, the weights JSON. Nothing in src/ includes these.
 file(GLOB io_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/src/*.cpp)
 add_library(followahead_io ${io_sources})
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # sha256Hex: libcrypto's EVP
 target_include_directories(followahead_io PUBLIC io/include)
 target_link_libraries(followahead_io PUBLIC followahead_planner OpenCV::imgcodecs PRIVATE yaml-cpp
-                                            nlohmann_json::nlohmann_json)
+                                            nlohmann_json::nlohmann_json OpenSSL::Crypto)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/train/CMakeLists.txt)
   add_subdirectory(train)
