@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -464,6 +465,54 @@ TEST_F(ServerTest, MapCacheHitMissReloadAndEviction) {
       EXPECT_EQ(m["kind"], "octomap");
     }
   }
+}
+
+// The cache keeps the most recently used maps: with room for three of four equal maps, the one evicted is the
+// least recently used (neither the oldest upload nor the newest). A budget that holds one map cannot tell.
+TEST_F(ServerTest, MapCacheEvictsTheLeastRecentlyUsedOfSeveralMaps) {
+  auto& s = start({"--map-cache-mb", "1"});
+  auto c = s.client();
+  // 300 x 200 cells: 60000 cell states + 60000 float clearances, about 300 KB each; three fit in 1 MiB, four not.
+  json grid = {{"resolution", 0.05}, {"width", 300}, {"height", 200}, {"origin", {{"x", 0.0}, {"y", 0.0}, {"theta", 0.0}}}};
+  grid["data"] = std::vector<int>(300 * 200, 0);
+  const std::string body = grid.dump();
+  auto loaded = [&] {
+    std::map<std::string, bool> out;
+    const json list = json::parse(c.Get("/v1/maps")->body);  // a named document: the loop must not outlive it
+    for (const auto& m : list["maps"]) out[m["id"].get<std::string>()] = m["loaded"].get<bool>();
+    return out;
+  };
+  for (const char* id : {"a", "b", "c"}) ASSERT_EQ(c.Put(std::string("/v1/maps/") + id, body, "application/json")->status, 201);
+  const json info = json::parse(c.Get("/v1/maps/c")->body);
+  ASSERT_GT(info["memory_bytes"].get<double>() * 3, 0.8 * 1024 * 1024) << info.dump();
+  ASSERT_LT(info["memory_bytes"].get<double>() * 3, 1024 * 1024) << info.dump();
+  EXPECT_EQ(metric(c, "followahead_map_cache_evictions_total"), 0);
+  EXPECT_EQ(metric(c, "followahead_map_cache_entries"), 3);
+
+  ASSERT_EQ(c.Get("/v1/maps/a")->status, 200);  // use a: b is now the least recently used
+  ASSERT_EQ(c.Put("/v1/maps/d", body, "application/json")->status, 201);
+  auto now = loaded();
+  EXPECT_TRUE(now["a"]);
+  EXPECT_FALSE(now["b"]) << "b was the least recently used";
+  EXPECT_TRUE(now["c"]);
+  EXPECT_TRUE(now["d"]);
+  EXPECT_EQ(metric(c, "followahead_map_cache_evictions_total"), 1);
+
+  // A plan uses c (a hit), then b comes back (a miss): a is now the least recently used and goes.
+  json req = request("plan_free_space.json");
+  req["robot"] = {{"x", 7.5}, {"y", 5.0}, {"theta", 0.0}};
+  req["human"]["history"] = json::array({{{"t", 0.0}, {"x", 5.5}, {"y", 5.0}}, {{"t", 0.5}, {"x", 5.8}, {"y", 5.0}}});
+  req["map"] = {{"id", "c"}};
+  EXPECT_EQ(json::parse(post(c, req)->body)["stats"]["map_cache"], "hit");
+  req["map"] = {{"id", "b"}};
+  EXPECT_EQ(json::parse(post(c, req)->body)["stats"]["map_cache"], "miss");
+  now = loaded();
+  EXPECT_FALSE(now["a"]) << "a was the least recently used";
+  EXPECT_TRUE(now["b"]);
+  EXPECT_TRUE(now["c"]);
+  EXPECT_TRUE(now["d"]);
+  EXPECT_EQ(metric(c, "followahead_map_cache_evictions_total"), 2);
+  EXPECT_EQ(metric(c, "followahead_map_cache_entries"), 3);
 }
 
 TEST_F(ServerTest, ConcurrentFirstLoadsLoadOnce) {
