@@ -66,7 +66,8 @@ std::string problemJson(const Problem& problem, const std::string& instance, con
   body["request_id"] = request_id;
   if (!problem.errors.empty()) {
     auto& errors = body["errors"] = nlohmann::ordered_json::array();
-    for (const auto& e : problem.errors) errors.push_back({{"pointer", e.pointer}, {"message", e.message}});
+    for (const auto& e : problem.errors)
+      errors.push_back({{"pointer", e.pointer}, {"detail", e.message}, {"message", e.message}});  // message: deprecated
   }
   // Replace invalid UTF-8 (echoed from a bad body) instead of throwing.
   return body.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);

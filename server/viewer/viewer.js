@@ -26,7 +26,7 @@
     drag: null,
     response: null,     // last 200 answer of /v1/plan
     request: null,      // last request body sent (object), or null
-    error: null,        // {status, title, detail, errors: [{pointer, message}]}
+    error: null,        // {status, title, detail, errors: [{pointer, detail}]}
     goalScreen: null,   // where the goal star was last drawn, canvas CSS pixels
     planCount: 0,
     pending: 0,
@@ -75,7 +75,7 @@
       const li = document.createElement('li');
       const code = document.createElement('code');
       code.textContent = e.pointer === undefined ? '' : (e.pointer || '(root)');
-      li.append(code, document.createTextNode(' ' + (e.message || '')));
+      li.append(code, document.createTextNode(' ' + (e.detail || e.message || '')));
       list.append(li);
     }
     box.hidden = false;
