@@ -11,7 +11,7 @@ core=(build-essential cmake ninja-build pkg-config git ca-certificates curl
   libcli11-dev libspdlog-dev libcpp-httplib-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libgtest-dev libgmock-dev libbenchmark-dev)
-extra=(clang-14 libclang-rt-14-dev wrk python3 jq
+extra=(clang-14 libclang-rt-14-dev clang-format-14 wrk python3 jq
   libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
   python3-rosmaster
   chromium
