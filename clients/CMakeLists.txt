@@ -3,9 +3,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(CLI11 REQUIRED)
 
+# The API's types and their one JSON codec (cpp/include/followahead/api/): fa-server links it too.
+add_library(followahead_api cpp/src/api/codec.cpp)
+target_include_directories(followahead_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
+target_link_libraries(followahead_api PUBLIC nlohmann_json::nlohmann_json)
+
 add_library(followahead_client cpp/src/client.cpp cpp/src/json.cpp)
-target_include_directories(followahead_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
-target_link_libraries(followahead_client PUBLIC nlohmann_json::nlohmann_json PRIVATE PkgConfig::HTTPLIB Threads::Threads)
+target_link_libraries(followahead_client PUBLIC followahead_api PRIVATE PkgConfig::HTTPLIB Threads::Threads)
 
 # The bridge's logic and its NDJSON/UDP adapters, free of ROS so the unit tests need none.
 add_library(followahead_bridge bridge/src/bridge_core.cpp bridge/src/messages.cpp bridge/src/stream_adapters.cpp)

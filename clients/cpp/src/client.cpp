@@ -4,13 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <random>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include <httplib.h>
 
+#include "followahead/api/codec.hpp"
 #include "followahead/client/json.hpp"
 
 namespace followahead::client {
@@ -19,9 +19,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::chrono::microseconds micros(double s) {
   return std::chrono::microseconds(static_cast<std::int64_t>(std::max(0.0, s) * 1e6));
@@ -40,12 +38,18 @@ std::optional<double> parseRetryAfter(const std::string& v) {
 
 const char* toString(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::Connection: return "connection";
-    case ErrorKind::Timeout: return "timeout";
-    case ErrorKind::Overloaded: return "overloaded";
-    case ErrorKind::Problem: return "problem";
-    case ErrorKind::Protocol: return "protocol";
-    case ErrorKind::InvalidArgument: return "invalid_argument";
+    case ErrorKind::Connection:
+      return "connection";
+    case ErrorKind::Timeout:
+      return "timeout";
+    case ErrorKind::Overloaded:
+      return "overloaded";
+    case ErrorKind::Problem:
+      return "problem";
+    case ErrorKind::Protocol:
+      return "protocol";
+    case ErrorKind::InvalidArgument:
+      return "invalid_argument";
   }
   return "unknown";
 }
@@ -70,7 +74,8 @@ std::string Error::message() const {
 
 void ClientConfig::validate() const {
   auto positive = [](double v, const char* name) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string("ClientConfig.") + name + " must be > 0");
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("ClientConfig.") + name + " must be > 0");
   };
   positive(connect_timeout, "connect_timeout");
   positive(read_timeout, "read_timeout");
@@ -80,14 +85,12 @@ void ClientConfig::validate() const {
   if (!(max_retry_after >= 0.0)) throw std::invalid_argument("ClientConfig.max_retry_after must be >= 0");
   if (max_attempts < 1) throw std::invalid_argument("ClientConfig.max_attempts must be >= 1");
   if (base_url.rfind("http://", 0) != 0 && base_url.rfind("https://", 0) != 0) {
-    throw std::invalid_argument("ClientConfig.base_url must start with http:// or https://: '" + base_url + "'");
+    throw std::invalid_argument("ClientConfig.base_url must start with http:// or https://: '" + base_url +
+                                "'");
   }
 }
 
-bool isValidMapId(const std::string& id) {
-  static const std::regex rule("^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$");
-  return std::regex_match(id, rule);
-}
+bool isValidMapId(const std::string& id) { return api::validMapId(id); }
 
 struct Client::Impl {
   ClientConfig config;
@@ -98,7 +101,9 @@ struct Client::Impl {
     http.set_keep_alive(true);
     http.set_tcp_nodelay(true);
     http.set_write_timeout(micros(config.write_timeout));
-    http.set_default_headers({{"User-Agent", config.user_agent}, {"Accept", "application/json"}});
+    httplib::Headers headers{{"User-Agent", config.user_agent}, {"Accept", "application/json"}};
+    if (!config.bearer_token.empty()) headers.emplace("Authorization", "Bearer " + config.bearer_token);
+    http.set_default_headers(std::move(headers));
   }
 
   double jitteredBackoff(int retry) {
@@ -126,7 +131,7 @@ struct Client::Impl {
       if (!call.request_id.empty()) headers.emplace("X-Request-ID", call.request_id);
 
       const auto ta = Clock::now();
-      httplib::Result res = method == "GET"    ? http.Get(path, headers)
+      httplib::Result res = method == "GET"      ? http.Get(path, headers)
                             : method == "DELETE" ? http.Delete(path, headers)
                             : method == "PUT"    ? http.Put(path, headers, body, content_type)
                                                  : http.Post(path, headers, body, content_type);
@@ -213,7 +218,7 @@ Result<PlanAnswer> Client::plan(const PlanRequest& request, const CallOptions& c
     e.detail = why;
     return e;
   }
-  auto res = impl_->send("POST", "/v1/plan", toJson(request).dump(), "application/json", call);
+  auto res = impl_->send("POST", "/v1/plan", api::toJson(request).dump(), "application/json", call);
   std::string request_id = res ? res->get_header_value("X-Request-ID") : std::string{};
   auto answer = impl_->parsed<PlanAnswer>(std::move(res), [](const json& j) { return parsePlanAnswer(j); });
   if (answer) answer->request_id = std::move(request_id);
@@ -242,8 +247,9 @@ Result<MapInfo> Client::getMap(const std::string& id, const CallOptions& call) {
 
 Result<MapInfo> Client::putMap(const std::string& id, const OccupancyGridMap& map, const CallOptions& call) {
   if (!isValidMapId(id)) return badMapId(id);
-  return impl_->parsed<MapInfo>(impl_->send("PUT", "/v1/maps/" + id, toJson(map).dump(), "application/json", call),
-                                [](const json& j) { return parseMapInfo(j); });
+  return impl_->parsed<MapInfo>(
+      impl_->send("PUT", "/v1/maps/" + id, api::toJson(map).dump(), "application/json", call),
+      [](const json& j) { return parseMapInfo(j); });
 }
 
 Result<Done> Client::deleteMap(const std::string& id, const CallOptions& call) {

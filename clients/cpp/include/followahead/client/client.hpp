@@ -13,7 +13,7 @@ namespace followahead::client {
 
 struct ClientConfig {
   std::string base_url = "http://127.0.0.1:8080";  ///< scheme://host:port, no path
-  double connect_timeout = 0.5;   ///< s, per attempt
+  double connect_timeout = 0.5;                    ///< s, per attempt
   double read_timeout = 2.0;      ///< s, per attempt (shortened to what is left of a call's deadline)
   double write_timeout = 2.0;     ///< s
   int max_attempts = 3;           ///< sends per call, counting the first; >= 1
@@ -22,7 +22,10 @@ struct ClientConfig {
   double max_retry_after = 5.0;   ///< s: a 503's Retry-After above this (or above the deadline) is not waited
   std::uint64_t seed = 0;         ///< seeds the backoff jitter (full jitter in [backoff/2, backoff])
   std::string user_agent = "followahead-client/0.1";
-  void validate() const;          ///< throws std::invalid_argument
+  /// Sent as `Authorization: Bearer <token>` on every request when not empty: the server's write token
+  /// (fa-server --write-token-file), which PUT and DELETE on /v1/maps need. Plans and reads need none.
+  std::string bearer_token;
+  void validate() const;  ///< throws std::invalid_argument
 };
 
 /// Per call: an overall budget (retries and backoff included) and an optional X-Request-ID.

@@ -7,15 +7,13 @@
 #include "followahead/client/result.hpp"
 #include "followahead/client/types.hpp"
 
-// JSON <-> the client's structs, in one place. Parsers never throw: a document that does not match the API
-// gives an Error of kind Protocol saying which field is wrong.
+// Requests are written with api::toJson. The client's side of the API codec (followahead/api/codec.hpp, the
+// one codec fa-server uses too), with its errors as the client's Error. Parsers never throw: a document that
+// does not match the API gives an Error of kind Protocol naming the field's JSON pointer.
 namespace followahead::client {
 
-/// Empty when the request can be sent, else why not (non-finite numbers, bad map id).
+/// Empty when the request can be sent, else why not (the API's rules: api::checkPlanRequest).
 std::string checkRequest(const PlanRequest& request);
-
-nlohmann::json toJson(const PlanRequest& request);
-nlohmann::json toJson(const OccupancyGridMap& map);
 
 Result<PlanAnswer> parsePlanAnswer(const nlohmann::json& j);
 Result<MapInfo> parseMapInfo(const nlohmann::json& j);
