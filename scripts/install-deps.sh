@@ -8,7 +8,7 @@ what=${1:-all}
 
 core=(build-essential cmake ninja-build pkg-config git ca-certificates curl
   libeigen3-dev liboctomap-dev libyaml-cpp-dev nlohmann-json3-dev libvalijson-dev rapidjson-dev
-  libcli11-dev libspdlog-dev libcpp-httplib-dev
+  libcli11-dev libspdlog-dev libcpp-httplib-dev libboost-dev libssl-dev prometheus-cpp-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libgtest-dev libgmock-dev libbenchmark-dev)
 extra=(clang-14 libclang-rt-14-dev clang-format-14 wrk python3 jq

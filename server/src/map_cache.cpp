@@ -5,6 +5,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "followahead/api/codec.hpp"
 #include "followahead/io/map_io.hpp"
 #include "followahead/io/octomap_io.hpp"
 #include "followahead/octomap_world.hpp"
@@ -16,21 +17,17 @@ namespace followahead::server {
 const char* toString(MapKind kind) { return kind == MapKind::Grid ? "grid" : "octomap"; }
 const char* toString(MapFormat format) {
   switch (format) {
-    case MapFormat::Yaml: return "yaml";
-    case MapFormat::Bt: return "bt";
-    case MapFormat::Ot: return "ot";
+    case MapFormat::Yaml:
+      return "yaml";
+    case MapFormat::Bt:
+      return "bt";
+    case MapFormat::Ot:
+      return "ot";
   }
   return "yaml";
 }
 
-bool validMapId(const std::string& id) {
-  if (id.empty() || id.size() > 64) return false;
-  auto alnum = [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); };
-  if (!alnum(id[0])) return false;
-  for (char c : id)
-    if (!alnum(c) && c != '.' && c != '_' && c != '-') return false;
-  return true;
-}
+bool validMapId(const std::string& id) { return api::validMapId(id); }
 
 namespace {
 
@@ -129,7 +126,8 @@ FileSignature MapCache::signatureOf(const std::vector<fs::path>& files) const {
   for (const auto& f : files) {
     std::error_code ec;
     auto t = fs::last_write_time(f, ec);
-    std::int64_t ns = ec ? -1 : std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+    std::int64_t ns =
+        ec ? -1 : std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
     auto size = fs::file_size(f, ec);
     sig.files.push_back({f, {ns, ec ? static_cast<std::uintmax_t>(-1) : size}});
   }
@@ -236,7 +234,8 @@ MapCache::Lookup MapCache::get(const std::string& id) {
       const bool fresh = signatureOf(filesOf(*cached)) == cached->signature;
       lock.lock();
       it = slots_.find(id);
-      if (it == slots_.end() || it->second.loading || it->second.map != cached) continue;  // changed meanwhile
+      if (it == slots_.end() || it->second.loading || it->second.map != cached)
+        continue;  // changed meanwhile
       if (fresh) {
         lru_.splice(lru_.begin(), lru_, it->second.lru);
         ++counters_.hits;
@@ -400,7 +399,7 @@ std::shared_ptr<const LoadedMap> MapCache::putGrid(const std::string& id, const 
     const std::string image_name = yaml.image.filename().string();
     // Re-write the YAML ourselves so it names the image relative to its own folder.
     writeAtomically(staging / (id + ".yaml"), yamlText(image_name, grid.info().resolution, grid.info().origin,
-                                                         false, yaml.occupied_thresh, yaml.free_thresh));
+                                                       false, yaml.occupied_thresh, yaml.free_thresh));
     fs::rename(yaml.image, folder_ / image_name);
     removeOtherFormats(id, MapFormat::Yaml, image_name);
     bumpVersion(id);

@@ -46,13 +46,18 @@ std::string pointerOf(const std::vector<std::string>& context) {
   for (const auto& part : context) {
     if (part == "<root>") continue;
     std::string token = part;
-    if (token.size() >= 2 && token.front() == '[' && token.back() == ']') token = token.substr(1, token.size() - 2);
-    if (token.size() >= 2 && token.front() == '"' && token.back() == '"') token = token.substr(1, token.size() - 2);
+    if (token.size() >= 2 && token.front() == '[' && token.back() == ']')
+      token = token.substr(1, token.size() - 2);
+    if (token.size() >= 2 && token.front() == '"' && token.back() == '"')
+      token = token.substr(1, token.size() - 2);
     out += '/';
     for (char c : token) {
-      if (c == '~') out += "~0";
-      else if (c == '/') out += "~1";
-      else out += c;
+      if (c == '~')
+        out += "~0";
+      else if (c == '/')
+        out += "~1";
+      else
+        out += c;
     }
   }
   return out;
@@ -107,8 +112,9 @@ std::vector<FieldError> SchemaValidator::validate(const std::string& name, const
     order.push_back(pointer);
   }
   for (const auto& p : order) errors.push_back({p, seen[p]});
-  std::stable_sort(errors.begin(), errors.end(),
-                   [](const FieldError& a, const FieldError& b) { return a.pointer.size() > b.pointer.size(); });
+  std::stable_sort(errors.begin(), errors.end(), [](const FieldError& a, const FieldError& b) {
+    return a.pointer.size() > b.pointer.size();
+  });
   return errors;
 }
 

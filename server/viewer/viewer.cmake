@@ -1,4 +1,4 @@
-# Included by server/CMakeLists.txt after followahead_server exists: adds the viewer routes and the page's
+# Included by server/CMakeLists.txt after followahead_server exists: adds the viewer's routes and the page's
 # files, compiled into the binary as byte arrays (regenerated whenever a file of the page changes).
 file(GLOB fa_viewer_files CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_LIST_DIR}
      ${CMAKE_CURRENT_LIST_DIR}/*.html ${CMAKE_CURRENT_LIST_DIR}/*.js ${CMAKE_CURRENT_LIST_DIR}/*.css)
@@ -13,4 +13,4 @@ add_custom_command(
   DEPENDS ${fa_viewer_inputs} ${CMAKE_CURRENT_LIST_DIR}/embed_assets.cmake
   COMMENT "Embedding the viewer page (${fa_viewer_files})"
   VERBATIM)
-target_sources(followahead_server PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src/viewer_routes.cpp ${fa_viewer_cpp})
+target_sources(followahead_server PRIVATE ${CMAKE_CURRENT_LIST_DIR}/../src/routes/viewer.cpp ${fa_viewer_cpp})

@@ -59,6 +59,11 @@ class Server:
             shutil.copy(MAPS / image, self.maps)
         self.weights = self.dir / "weights.json"
         self.weights.write_text(json.dumps(small_weights()) if weights is None else weights)
+        # Writes need a credential: the server gets a token file, request() presents the token.
+        self.token = "faults-" + os.urandom(12).hex()
+        self.token_file = self.dir / "write-token"
+        self.token_file.write_text(self.token + "\n")
+        self.token_file.chmod(0o600)
         self.args = list(args)
         self.proc = None
         self.lines = []
@@ -68,7 +73,7 @@ class Server:
 
     def command(self):
         return [server_binary(), "--host", "127.0.0.1", "--port", "0", "--weights", str(self.weights),
-                "--maps", str(self.maps), "--no-access-log"] + self.args
+                "--maps", str(self.maps), "--no-access-log", "--write-token-file", str(self.token_file)] + self.args
 
     def start(self, timeout=30):
         self.proc = subprocess.Popen(self.command(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -102,16 +107,21 @@ class Server:
         return "\n".join(self.lines[-50:])
 
     def request(self, method, path, body=None, headers=None, timeout=30):
-        """(status, headers dict lower-case, body bytes) over a fresh connection."""
+        """(status, headers dict lower-case, body bytes) over a fresh connection, with the write token."""
         conn = http.client.HTTPConnection("127.0.0.1", self.port, timeout=timeout)
         try:
             h = {"Content-Type": "application/json"} if body is not None else {}
+            h["Authorization"] = "Bearer " + self.token
             h.update(headers or {})
             conn.request(method, path, body=body, headers=h)
             r = conn.getresponse()
             return r.status, {k.lower(): v for k, v in r.getheaders()}, r.read()
         finally:
             conn.close()
+
+    def auth_header(self):
+        """The write token as a raw header line, for tests that write HTTP by hand."""
+        return b"Authorization: Bearer " + self.token.encode() + b"\r\n"
 
     def plan(self, body=None, timeout=30):
         return self.request("POST", "/v1/plan", body if body is not None else plan_body(), timeout=timeout)

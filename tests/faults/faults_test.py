@@ -226,13 +226,14 @@ class FaultTests(unittest.TestCase):
             replacement = json.dumps(dict(grid, data=[100] * 1200)).encode()
             for cut in (len(replacement) // 2, 10):
                 s = raw_connect(srv.port)
-                s.sendall(b"PUT /v1/maps/room HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                          b"Content-Length: %d\r\n\r\n" % len(replacement) + replacement[:cut])
+                s.sendall(b"PUT /v1/maps/room HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n" +
+                          srv.auth_header() + b"Content-Length: %d\r\n\r\n" % len(replacement) + replacement[:cut])
                 s.close()  # the client dies half way
             # and one that stalls half way until the server gives up on it
             s = raw_connect(srv.port)
-            s.sendall(b"PUT /v1/maps/room HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
-                      b"Content-Length: %d\r\n\r\n" % len(replacement) + replacement[: len(replacement) // 2])
+            s.sendall(b"PUT /v1/maps/room HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n" +
+                      srv.auth_header() + b"Content-Length: %d\r\n\r\n" % len(replacement) +
+                      replacement[: len(replacement) // 2])
             closed_by_peer(s, READ_TIMEOUT_S + 5)
             s.close()
             status, _, b = srv.request("GET", "/v1/maps/room")

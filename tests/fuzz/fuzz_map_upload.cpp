@@ -62,6 +62,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   config.max_body_kb = 1024;
   config.access_log = false;
   config.map_cache_mb = 16;
+  config.allow_anonymous_writes = true;  // in-process and private: the uploads are what is fuzzed
   g->service = std::make_unique<server::Service>(config);
   const int port = g->service->bind();
   g->runner = std::thread([] { g->service->run(); });

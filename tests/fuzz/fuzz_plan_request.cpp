@@ -78,6 +78,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (auto p = parseJsonBody(body, doc)) fail("the 200 answer is not JSON", p->detail + "\n" + body);
   const auto errors = g->validator.validate("plan-response.schema.json", doc);
   if (!errors.empty()) fail("the 200 answer breaks the schema", errors.front().pointer + ": " +
-                                                                    errors.front().message + "\n" + body);
+                                                                    errors.front().detail + "\n" + body);
   return 0;
 }

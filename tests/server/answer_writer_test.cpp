@@ -93,7 +93,7 @@ TEST(AnswerWriter, BigTreesGrowTheBufferAndMatchTheStructs) {
     const std::string text = planResponseJson(r, TreeOutput::Full, {"house", 2, "miss"}, 0.25);
     const json j = json::parse(text);
     for (const auto& e : validator.validate("plan-response.schema.json", j))
-      ADD_FAILURE() << nodes << " nodes: " << e.pointer << ": " << e.message;
+      ADD_FAILURE() << nodes << " nodes: " << e.pointer << ": " << e.detail;
     ASSERT_EQ(j["tree"]["nodes"].size(), nodes);
     for (std::size_t i = 0; i < nodes; i += 97) {
       const Node& n = r.tree[i];

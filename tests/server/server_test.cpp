@@ -1,8 +1,6 @@
 // Integration tests: the real build/server/fa-server on a free loopback port, real HTTP (cpp-httplib client),
 // every answer checked against schemas/ with the same valijson schemas the server embeds.
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -20,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 // Before httplib.h: it pulls in <resolv.h>, whose `_res` macro breaks Eigen's headers.
+#include "../common/fa_server.hpp"
 #include "followahead/io/weights_io.hpp"
 #include "followahead/server/schema_validator.hpp"
 
@@ -38,10 +37,6 @@ std::string readFile(const fs::path& p) {
   return s.str();
 }
 
-fs::path binaryDir() {
-  const char* env = std::getenv("FA_BINARY_DIR");
-  return env ? fs::path(env) : fs::path(FA_BINARY_DIR);
-}
 
 const followahead::server::SchemaValidator& schemas() {
   static const followahead::server::SchemaValidator v;
@@ -50,7 +45,7 @@ const followahead::server::SchemaValidator& schemas() {
 
 void expectValid(const std::string& schema, const json& doc) {
   const auto errors = schemas().validate(schema, doc);
-  for (const auto& e : errors) ADD_FAILURE() << schema << ": " << e.pointer << ": " << e.message;
+  for (const auto& e : errors) ADD_FAILURE() << schema << ": " << e.pointer << ": " << e.detail;
 }
 
 // A small, valid, seeded random Q-net (until the bundled models/qnet-default.json exists on this branch).
@@ -75,101 +70,20 @@ fs::path makeWeights(const fs::path& dir) {
   return p;
 }
 
-// One fa-server process. Starts with --port 0 and reads the bound port from its log line.
-class ServerProcess {
+// fa-server (tests/common/fa_server.hpp: started with a write token) and an HTTP client that presents it.
+class ServerProcess : public fa_test::FaServer {
  public:
-  // Each process gets its own log file: a restarted server must never be found through the old one's
-  // "listening on" line.
-  ServerProcess(const fs::path& workdir, std::vector<std::string> args)
-      : log_(workdir / ("server-" + std::to_string(++started_) + ".log")) {
-    std::vector<std::string> argv{(binaryDir() / "server" / "fa-server").string(), "--port", "0"};
-    argv.insert(argv.end(), args.begin(), args.end());
-    std::fflush(stdout);  // else the child re-flushes the parent's buffered output
-    std::fflush(stderr);
-    pid_ = fork();
-    if (pid_ == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the test process, even if it crashes
-      FILE* f = std::freopen(log_.c_str(), "w", stdout);
-      (void)f;
-      dup2(fileno(stdout), fileno(stderr));
-      std::vector<char*> cargs;
-      for (auto& a : argv) cargs.push_back(a.data());
-      cargs.push_back(nullptr);
-      execv(cargs[0], cargs.data());
-      _exit(127);
-    }
-    const auto until = std::chrono::steady_clock::now() + 20s;
-    const std::regex listening("listening on http://127\\.0\\.0\\.1:([0-9]+)");
-    while (std::chrono::steady_clock::now() < until) {
-      std::smatch m;
-      const std::string text = readFile(log_);
-      if (std::regex_search(text, m, listening)) {
-        port_ = std::stoi(m[1]);
-        break;
-      }
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        return;
-      }
-      std::this_thread::sleep_for(10ms);
-    }
-    while (port_ > 0 && std::chrono::steady_clock::now() < until) {
-      if (auto r = client().Get("/readyz"); r && r->status == 200) return;
-      std::this_thread::sleep_for(10ms);
-    }
-  }
-  ~ServerProcess() {
-    if (!exited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-
+  using fa_test::FaServer::FaServer;
   httplib::Client client() const {
-    httplib::Client c("127.0.0.1", port_);
+    httplib::Client c("127.0.0.1", port());
     c.set_tcp_nodelay(true);
     c.set_read_timeout(30, 0);
+    if (!token().empty()) c.set_bearer_token_auth(token());
     return c;
   }
-  int port() const { return port_; }
-  std::string log() const { return readFile(log_); }
-
-  /// Sends `sig` and waits up to `timeout` for the exit; returns the exit code (or -1 on timeout).
   int signalAndWait(int sig, std::chrono::milliseconds timeout, std::chrono::milliseconds* took = nullptr) {
-    const auto start = std::chrono::steady_clock::now();
-    kill(pid_, sig);
-    while (std::chrono::steady_clock::now() - start < timeout) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        if (took) *took = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start);
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(5ms);
-    }
-    return -1;
+    return stop(sig, timeout, took);
   }
-  /// For a process that should fail at start: its exit code.
-  int exitCode() {
-    if (!exited_) {
-      int status = 0;
-      waitpid(pid_, &status, 0);
-      exited_ = true;
-      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    }
-    return exit_code_;
-  }
-  bool exited() const { return exited_; }
-
- private:
-  static inline int started_ = 0;
-  fs::path log_;
-  pid_t pid_ = -1;
-  int port_ = -1;
-  bool exited_ = false;
-  int exit_code_ = -1;
 };
 
 class ServerTest : public ::testing::Test {
@@ -189,11 +103,16 @@ class ServerTest : public ::testing::Test {
     fs::remove_all(dir_);
   }
   ServerProcess& start(std::vector<std::string> extra = {}) {
-    std::vector<std::string> args{"--weights", weights_.string(), "--maps", (dir_ / "maps").string()};
-    args.insert(args.end(), extra.begin(), extra.end());
-    server_ = std::make_unique<ServerProcess>(dir_, args);
+    server_ = std::make_unique<ServerProcess>(dir_, options(std::move(extra)));
     EXPECT_GT(server_->port(), 0) << server_->log();
     return *server_;
+  }
+  fa_test::FaServerOptions options(std::vector<std::string> extra = {}) const {
+    fa_test::FaServerOptions o;
+    o.weights = weights_;
+    o.maps = dir_ / "maps";
+    o.args = std::move(extra);
+    return o;
   }
   static json request(const char* name) {
     return json::parse(readFile(fs::path(FA_SOURCE_DIR) / "examples/requests" / name));
@@ -672,12 +591,13 @@ TEST_F(ServerTest, UploadEveryFormatPersistsAcrossRestartAndDelete) {
 
 TEST_F(ServerTest, StartupFailsFastOnBadWeights) {
   std::ofstream(dir_ / "broken.json") << "{\"layers\": 3}";
-  server_ = std::make_unique<ServerProcess>(
-      dir_, std::vector<std::string>{"--weights", (dir_ / "broken.json").string(), "--maps", (dir_ / "maps").string()});
+  auto o = options();
+  o.weights = dir_ / "broken.json";
+  server_ = std::make_unique<ServerProcess>(dir_, o);
   EXPECT_EQ(server_->exitCode(), 2);
   EXPECT_THAT(server_->log(), ::testing::HasSubstr("broken.json"));
-  server_ = std::make_unique<ServerProcess>(
-      dir_, std::vector<std::string>{"--weights", (dir_ / "missing.json").string(), "--maps", (dir_ / "maps").string()});
+  o.weights = dir_ / "missing.json";
+  server_ = std::make_unique<ServerProcess>(dir_, o);
   EXPECT_EQ(server_->exitCode(), 2);
   EXPECT_THAT(server_->log(), ::testing::HasSubstr("cannot be opened"));
 }
@@ -744,7 +664,10 @@ TEST_F(ServerTest, ARobotInsideItsSafetyMarginIsPlannedOutOfIt) {
 TEST_F(ServerTest, DefaultWeightsAreTheBundledFile) {
   const fs::path bundled = fs::path(FA_SOURCE_DIR) / "models/qnet-default.json";
   if (!fs::exists(bundled)) GTEST_SKIP() << bundled << " is not on this branch yet";
-  server_ = std::make_unique<ServerProcess>(dir_, std::vector<std::string>{"--maps", (dir_ / "maps").string()});
+  fa_test::FaServerOptions o = options();
+  o.defaults = false;  // no --weights: the bundled file
+  o.args = {"--host", "127.0.0.1", "--port", "0", "--maps", (dir_ / "maps").string()};
+  server_ = std::make_unique<ServerProcess>(dir_, o);
   ASSERT_GT(server_->port(), 0) << server_->log();
   auto c = server_->client();
   const json info = json::parse(c.Get("/v1/info")->body);

@@ -28,7 +28,8 @@ bool validMapId(const std::string& id);
 
 /// Size and modification time of every file a map was loaded from; a difference means "reload".
 struct FileSignature {
-  std::vector<std::pair<std::filesystem::path, std::pair<std::int64_t, std::uintmax_t>>> files;  ///< mtime ns, size
+  std::vector<std::pair<std::filesystem::path, std::pair<std::int64_t, std::uintmax_t>>>
+      files;  ///< mtime ns, size
   bool operator==(const FileSignature&) const = default;
 };
 
@@ -82,10 +83,10 @@ class MapUnreadable : public std::runtime_error {
 /// The map folder and a byte-bounded LRU cache of its loaded maps.
 ///
 /// get(id) answers from the cache when the files are unchanged (same mtime and size), else loads (once, even
-/// when many threads ask for the same id at the same time: the others wait for that load). Maps are handed out
-/// as shared_ptr<const LoadedMap>, so eviction never pulls a map from under a running plan. Uploads are written
-/// atomically (temporary file in the folder, then rename) with a version sidecar `<id>.version`, so a restart
-/// keeps both the map and its version. All members are thread-safe.
+/// when many threads ask for the same id at the same time: the others wait for that load). Maps are handed
+/// out as shared_ptr<const LoadedMap>, so eviction never pulls a map from under a running plan. Uploads are
+/// written atomically (temporary file in the folder, then rename) with a version sidecar `<id>.version`, so a
+/// restart keeps both the map and its version. All members are thread-safe.
 class MapCache {
  public:
   /// `max_image_pixels` bounds the images putImage accepts (checked from the header, before decoding).
@@ -104,8 +105,8 @@ class MapCache {
   /// Throws MapNotFound.
   MapListing describe(const std::string& id);
 
-  /// Upload bodies. Each validates by loading, writes atomically, bumps the version, replaces other formats of
-  /// the same id and returns the new map (cached). Throw MapUnreadable for a body that is not a valid map.
+  /// Upload bodies. Each validates by loading, writes atomically, bumps the version, replaces other formats
+  /// of the same id and returns the new map (cached). Throw MapUnreadable for a body that is not a valid map.
   std::shared_ptr<const LoadedMap> putGrid(const std::string& id, const OccupancyGrid& grid);
   /// `image` is PNG or PGM bytes; `extension` "png" or "pgm"; map_server semantics.
   std::shared_ptr<const LoadedMap> putImage(const std::string& id, const std::string& image,

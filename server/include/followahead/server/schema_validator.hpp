@@ -20,9 +20,9 @@ class SchemaValidator {
   SchemaValidator(const SchemaValidator&) = delete;
   SchemaValidator& operator=(const SchemaValidator&) = delete;
 
-  /// Validates `doc` against schemas/<name> (e.g. "plan-request.schema.json"). Returns the violations, deepest
-  /// first, each with the JSON pointer of the offending value; empty when valid. Throws std::out_of_range for
-  /// an unknown schema name.
+  /// Validates `doc` against schemas/<name> (e.g. "plan-request.schema.json"). Returns the violations,
+  /// deepest first, each with the JSON pointer of the offending value; empty when valid. Throws
+  /// std::out_of_range for an unknown schema name.
   std::vector<FieldError> validate(const std::string& name, const nlohmann::json& doc) const;
 
   /// The names of the embedded schemas.

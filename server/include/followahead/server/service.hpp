@@ -1,65 +1,54 @@
 #pragma once
 
 #include <atomic>
-#include <condition_variable>
+#include <functional>
 #include <memory>
-#include <mutex>
+#include <stdexcept>
 #include <string>
-#include <vector>
 
-#include "followahead/mcts.hpp"
 #include "followahead/qnet.hpp"
 #include "followahead/server/map_cache.hpp"
 #include "followahead/server/metrics.hpp"
-#include "followahead/server/plan_api.hpp"
+#include "followahead/server/router.hpp"
 #include "followahead/server/schema_validator.hpp"
 #include "followahead/server/server_config.hpp"
-#include "followahead/server/viewer_routes.hpp"
-
-namespace httplib {
-class Server;
-}
+#include "followahead/server/work_pool.hpp"
+#include "followahead/server/write_auth.hpp"
 
 namespace followahead::server {
 
-/// Thrown at start-up for a missing or malformed weights file, an unusable map folder or a port in use.
+class HttpTransport;
+class Dispatcher;
+
+/// Thrown at start-up for a missing or malformed weights file, an unusable map folder, token or TLS file, or
+/// a port in use.
 class StartupError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
-/// Bounded admission of plans: at most `planners` run at once (each on its own Planner and PlanResult, reused
-/// across requests so a plan allocates next to nothing), at most `queue` more wait; beyond that acquire()
-/// refuses (503). Thread-safe.
-class PlannerPool {
- public:
-  PlannerPool(std::shared_ptr<const QNet> qnet, int planners, int queue);
+/// What the routes share: everything but the transport. Thread-safe (each member is).
+struct ServiceState {
+  ServerConfig config;
+  std::string weights_sha256;
+  std::shared_ptr<const QNet> qnet;
+  SchemaValidator validator;
+  MapCache maps;
+  Metrics metrics;
+  WriteAuth auth;
+  std::atomic<bool> ready{false};
+  /// The planners, one per planner thread (WorkPool worker index).
+  std::vector<std::unique_ptr<PlannerSlot>> planners;
+  /// (running, queued) plans now, for the gauges; set once the pool exists.
+  std::function<std::pair<int, int>()> planner_load;
 
-  struct Slot {
-    Planner planner;
-    PlanResult result;
-    explicit Slot(std::shared_ptr<const QNet> qnet) : planner(std::move(qnet)) {}
-  };
-  /// Returns nullptr when `queue` requests are already waiting; otherwise blocks until a planner is free.
-  Slot* acquire();
-  void release(Slot* slot);
-  int running() const;
-  int queued() const;
-  int planners() const { return static_cast<int>(slots_.size()); }
-  int queueLimit() const { return queue_limit_; }
-
- private:
-  std::vector<std::unique_ptr<Slot>> slots_;
-  std::vector<Slot*> free_;
-  int queue_limit_;
-  int waiting_ = 0;
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
+  explicit ServiceState(ServerConfig config);  ///< throws StartupError
 };
 
-/// fa-server: the HTTP routes over the planner, the map cache and the metrics. Construct (loads the weights,
-/// checks the map folder), bind(), then run() blocks until stop() (safe from any thread, e.g. a signal
-/// watcher). stop() stops accepting; requests in flight finish and are answered before run() returns.
+/// fa-server: the routes over the planner, the map cache and the metrics, served by the event-driven
+/// transport. Construct (loads the weights, checks the map folder and credentials), bind(), then run() blocks
+/// until stop() (safe from any thread, e.g. a signal watcher). stop() stops accepting, closes idle
+/// connections and answers the requests in flight before run() returns.
 class Service {
  public:
   explicit Service(ServerConfig config);  ///< throws StartupError
@@ -70,28 +59,19 @@ class Service {
   /// Serves until stop(). Returns true on a clean stop.
   bool run();
   void stop();
-  bool ready() const { return ready_.load(); }
+  bool ready() const { return state_->ready.load(); }
 
-  const std::string& weightsSha256() const { return weights_sha256_; }
+  const std::string& weightsSha256() const { return state_->weights_sha256; }
 
  private:
-  void routes();
-  /// POST /v1/plan up to a 200 answer, which `answer` writes (JSON for /v1/plan, PNG for /v1/plan/render).
-  void handlePlan(const httplib::Request& req, httplib::Response& res, const PlanAnswer& answer);
-  std::string infoJson() const;
-
-  ServerConfig config_;
-  std::string weights_sha256_;  ///< declared before qnet_: loadWeights() fills it while qnet_ is initialised
-  std::shared_ptr<const QNet> qnet_;
-  SchemaValidator validator_;
-  MapCache maps_;
-  Metrics metrics_;
-  PlannerPool pool_;
-  std::unique_ptr<httplib::Server> http_;
-  std::atomic<bool> ready_{false};
-  std::atomic<bool> stopping_{false};
-  std::atomic<std::uint64_t> request_counter_{0};
+  std::unique_ptr<ServiceState> state_;
+  Router router_;
+  std::unique_ptr<WorkPool> planner_pool_;
+  std::unique_ptr<WorkPool> map_pool_;
+  std::unique_ptr<Dispatcher> dispatcher_;
+  std::unique_ptr<HttpTransport> transport_;
   int port_ = -1;
+  std::atomic<bool> stopping_{false};
 };
 
 }  // namespace followahead::server

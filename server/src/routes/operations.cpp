@@ -1,0 +1,88 @@
+// GET /livez, /healthz, /readyz, /metrics, /v1/info: constant-time answers, on the I/O thread.
+#include "followahead/api/codec.hpp"
+#include "routes.hpp"
+
+namespace followahead::server::routes {
+namespace {
+
+const char* activationName(Activation a) {
+  switch (a) {
+    case Activation::Identity:
+      return "identity";
+    case Activation::Tanh:
+      return "tanh";
+    case Activation::Relu:
+      return "relu";
+  }
+  return "identity";
+}
+
+// /v1/info is the same document for the whole run: built once.
+std::string infoJson(const ServiceState& s) {
+  const QNetWeights& w = s.qnet->weights();
+  api::Info info;
+  info.version = buildInfo().version;
+  info.weights.sha256 = s.weights_sha256;
+  info.weights.path = s.config.weights.string();
+  info.weights.observation =
+      w.observation == ObservationKind::RobotFramePose ? "robot_frame_pose" : "robot_frame_pose_sincos";
+  for (const auto& l : w.layers)
+    info.weights.layers.push_back(
+        {static_cast<int>(l.weight.cols()), static_cast<int>(l.weight.rows()), activationName(l.activation)});
+  info.weights.parameters = static_cast<long long>(s.qnet->parameterCount());
+  info.weights.action_turns = w.action_turns;
+  info.weights.step_length = w.step_length;
+  info.weights.time_step = w.time_step;
+  for (const auto& [k, v] : w.metadata) info.weights.metadata[k] = v;
+  const SearchConfig d;
+  info.planner = {toString(d.method),
+                  StopCondition{}.max_expansions,
+                  d.max_depth,
+                  d.exploration,
+                  d.time_step,
+                  d.step_length,
+                  d.action_turns,
+                  toString(d.predictor),
+                  d.robot_radius,
+                  d.safety_margin,
+                  "full",
+                  d.seed};
+  info.limits.max_expansions = s.config.max_expansions;
+  info.limits.max_body_kb = static_cast<long long>(s.config.max_body_kb);
+  info.limits.max_map_pixels = s.config.max_map_pixels;
+  info.limits.planner_threads = s.config.effectiveThreads();
+  info.limits.queue = s.config.effectiveQueue();
+  info.limits.map_cache_mb = static_cast<long long>(s.config.map_cache_mb);
+  info.limits.max_connections = s.config.max_connections;
+  info.map_writes = s.auth.mode() != WriteAuth::Mode::ReadOnly;
+  return api::toJson(info).dump();
+}
+
+Response ready(const ServiceState& s) {
+  if (!s.ready.load()) throw ProblemError(ProblemKind::ShuttingDown, "not ready");
+  return jsonAnswer(Success::Ok, R"({"status":"ready"})");
+}
+
+}  // namespace
+
+void addOperationRoutes(Router& router, ServiceState& s) {
+  auto alive = [](const Request&, RouteContext&) { return jsonAnswer(Success::Ok, R"({"status":"alive"})"); };
+  router.add("GET", "/livez", Work::Inline, alive);
+  router.add("GET", "/healthz", Work::Inline, alive);
+  router.add("GET", "/readyz", Work::Inline, [&s](const Request&, RouteContext&) { return ready(s); });
+  router.add("GET", "/metrics", Work::Inline, [&s](const Request&, RouteContext&) {
+    if (s.planner_load) {
+      const auto [running, queued] = s.planner_load();
+      s.metrics.setInFlight(running, queued);
+    }
+    return Response{httpStatus(Success::Ok),
+                    "text/plain; version=0.0.4; charset=utf-8",
+                    s.metrics.render(s.maps.counters()),
+                    {},
+                    false};
+  });
+  router.add("GET", "/v1/info", Work::Inline,
+             [info = infoJson(s)](const Request&, RouteContext&) { return jsonAnswer(Success::Ok, info); });
+}
+
+}  // namespace followahead::server::routes
