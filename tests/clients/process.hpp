@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
@@ -20,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "../common/fa_server.hpp"
 #include "../common/free_port.hpp"
 #include "followahead/client/client.hpp"
 
@@ -162,39 +164,38 @@ inline std::string readFile(const std::filesystem::path& p) {
 /// so this header stays C++17 for the ROS test.
 std::filesystem::path testWeights(const std::filesystem::path& dir);
 
-/// The real fa-server on a free loopback port; start() waits for /readyz.
+/// The real fa-server (tests/common/fa_server.hpp) on a free loopback port with the example maps and a write
+/// token (token()); start() waits for /readyz. start(port) restarts it on the same port.
 class Server {
  public:
   explicit Server(std::filesystem::path dir) : dir_(std::move(dir)), weights_(testWeights(dir_)) {}
 
   void start(int port = 0) {
-    port_ = port ? port : freePort();
-    const std::string bin = std::string(FA_BINARY_DIR) + "/server/fa-server";
-    child_.start({bin, "--host", "127.0.0.1", "--port", std::to_string(port_), "--weights", weights_.string(),
-                  "--maps", std::string(FA_SOURCE_DIR) + "/examples/maps", "--threads", "1", "--log-level", "warn"},
-                 dir_ / "server.err");
-    followahead::client::ClientConfig c;
-    c.base_url = url();
-    c.max_attempts = 1;
-    followahead::client::Client probe(c);
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    while (std::chrono::steady_clock::now() < until) {
-      if (probe.ready()) return;
-      if (!child_.running()) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    throw std::runtime_error("fa-server did not become ready: " + readFile(dir_ / "server.err"));
+    FaServerOptions o;
+    o.weights = weights_;
+    o.maps = std::string(FA_SOURCE_DIR) + "/examples/maps";
+    o.port = port ? port : freePort();
+    o.args = {"--threads", "1", "--log-level", "warn"};
+    server_ = std::make_unique<FaServer>(dir_, o);
+    if (!server_->ready()) throw std::runtime_error("fa-server did not become ready: " + server_->log());
   }
-  void kill() { child_.stop(SIGKILL); }
-  std::optional<int> stop() { return child_.stop(SIGTERM); }
-  int port() const { return port_; }
-  std::string url() const { return "http://127.0.0.1:" + std::to_string(port_); }
+  void kill() {
+    if (server_) server_->kill();
+  }
+  /// SIGTERM; the exit code (-1 if it did not stop within 5 s).
+  std::optional<int> stop() {
+    if (!server_) return std::nullopt;
+    return server_->stop();
+  }
+  int port() const { return server_ ? server_->port() : 0; }
+  std::string url() const { return "http://127.0.0.1:" + std::to_string(port()); }
+  /// The server's write token (ClientConfig::bearer_token for map uploads).
+  std::string token() const { return server_ ? server_->token() : std::string(); }
 
  private:
   std::filesystem::path dir_;
   std::filesystem::path weights_;
-  Child child_;
-  int port_ = 0;
+  std::unique_ptr<FaServer> server_;
 };
 
 }  // namespace fa_test

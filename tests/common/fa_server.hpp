@@ -28,18 +28,19 @@
 #include <utility>
 #include <vector>
 
+#include "free_port.hpp"
+
 namespace fa_test {
 
-/// How to start fa-server. By default: --host 127.0.0.1 --port 0 (the port is read from its log), the given
-/// weights and maps, and a write token in a private file (token()), so that tests exercise writes the way a
-/// deployment does.
+/// How to start fa-server. By default: --host 127.0.0.1, a free port, the given weights and maps, and a write
+/// token in a private file (token()), so that tests exercise writes the way a deployment does.
 struct FaServerOptions {
   std::filesystem::path
       binary;  ///< default: $FA_BINARY_DIR/server/fa-server, else FA_BINARY_DIR at build time
   std::filesystem::path weights;  ///< --weights (required unless `defaults` is false)
   std::filesystem::path maps;     ///< --maps (required unless `defaults` is false)
   std::vector<std::string> args;  ///< more flags, after the defaults
-  int port = 0;                   ///< 0: --port 0 and the bound port from the log
+  int port = 0;                   ///< 0: a free one
   bool write_token = true;        ///< --write-token-file with a fresh token (token())
   /// false: none of the flags above; only `args` and `env` (e.g. a Deployment's environment).
   bool defaults = true;
@@ -57,29 +58,35 @@ class FaServer {
     std::filesystem::create_directories(workdir);
     static int started = 0;
     const std::string n = std::to_string(::getpid()) + "-" + std::to_string(++started);
-    log_ = workdir /
-           ("fa-server-" + n + ".log");  // each start its own: a restart is never read from the old log
-    std::vector<std::string> argv{binary().string()};
+    log_ = workdir / ("fa-server-" + n + ".log");  // each start its own: a restart is never read from the old log
+    std::vector<std::string> flags;
     if (options_.defaults) {
-      argv.insert(argv.end(), {"--host", "127.0.0.1", "--port", std::to_string(options_.port), "--weights",
-                               options_.weights.string(), "--maps", options_.maps.string()});
+      flags = {"--host", "127.0.0.1", "--weights", options_.weights.string(), "--maps", options_.maps.string()};
       if (options_.write_token) {
-        token_ = "test-token-" + n + "-" +
-                 std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
+        token_ = "test-token-" + n + "-" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
         const std::filesystem::path file = workdir / ("write-token-" + n);
         std::ofstream(file) << token_ << "\n";
         ::chmod(file.c_str(), 0600);
-        argv.insert(argv.end(), {"--write-token-file", file.string()});
+        flags.insert(flags.end(), {"--write-token-file", file.string()});
       }
     }
-    argv.insert(argv.end(), options_.args.begin(), options_.args.end());
-    spawn(argv);
-    if (options_.defaults && options_.port > 0) {
-      port_ = options_.port;
-    } else {
+    flags.insert(flags.end(), options_.args.begin(), options_.args.end());
+    if (!options_.defaults) {  // the port is the environment's or the flags' own: read it from the log
+      spawn(withBinary(flags));
       readPort();
+      if (options_.wait_ready && port_ > 0) waitReady();
+      return;
     }
-    if (options_.wait_ready && port_ > 0) waitReady();
+    // A port the kernel just handed out, tried; another one if something took it meanwhile (exit 2).
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      port_ = options_.port > 0 ? options_.port : freePort();
+      std::vector<std::string> argv = withBinary(flags);
+      argv.insert(argv.end(), {"--port", std::to_string(port_)});
+      spawn(argv);
+      if (!options_.wait_ready) return;
+      waitReady();
+      if (ready_ || options_.port > 0 || running() || log().find("cannot listen") == std::string::npos) return;
+    }
   }
   FaServer(const FaServer&) = delete;
   FaServer& operator=(const FaServer&) = delete;
@@ -107,6 +114,8 @@ class FaServer {
     return true;
   }
   bool exited() { return !running(); }
+  /// GET /readyz answered 200 before the constructor returned.
+  bool ready() const { return ready_; }
 
   /// Sends `sig` and waits up to `timeout` for the exit; returns the exit code (128 + signal for a signal),
   /// or -1 when it is still running then. `took`: how long it took.
@@ -156,6 +165,12 @@ class FaServer {
     return dir / "server" / "fa-server";
   }
 
+  std::vector<std::string> withBinary(const std::vector<std::string>& flags) const {
+    std::vector<std::string> argv{binary().string()};
+    argv.insert(argv.end(), flags.begin(), flags.end());
+    return argv;
+  }
+
   void spawn(const std::vector<std::string>& argv) {
     std::vector<std::string> env_strings;
     if (options_.clean_env) env_strings.push_back("PATH=/usr/bin:/bin");
@@ -199,7 +214,7 @@ class FaServer {
   void waitReady() {
     const auto until = std::chrono::steady_clock::now() + options_.ready_timeout;
     while (std::chrono::steady_clock::now() < until && running()) {
-      if (readyz()) return;
+      if ((ready_ = readyz())) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
@@ -237,6 +252,7 @@ class FaServer {
   pid_t pid_ = -1;
   int port_ = -1;
   int exit_code_ = -1;
+  bool ready_ = false;
 };
 
 }  // namespace fa_test

@@ -22,6 +22,7 @@
 #include <httplib.h>
 #include <yaml-cpp/yaml.h>
 
+#include "../common/fa_server.hpp"
 #include "../common/free_port.hpp"
 
 extern char** environ;
@@ -168,56 +169,15 @@ std::set<std::string> variablesOf(const std::string& binary) {
 
 std::set<std::string> serverVariables() { return variablesOf(FA_SERVER_BIN); }
 
-// fa-server started with exactly the given environment (plus PATH), stopped with SIGTERM by stop().
-class ServerProcess {
- public:
-  explicit ServerProcess(const std::map<std::string, std::string>& env) {
-    std::vector<std::string> strings{"PATH=/usr/bin:/bin"};
-    for (const auto& [k, v] : env) strings.push_back(k + "=" + v);
-    std::vector<char*> envp;
-    for (std::string& s : strings) envp.push_back(s.data());
-    envp.push_back(nullptr);
-    std::string bin = FA_SERVER_BIN;
-    char* argv[] = {bin.data(), nullptr};
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    log_ = (fs::temp_directory_path() / ("docker_tests_server." + std::to_string(getpid()) + ".log")).string();
-    posix_spawn_file_actions_addopen(&actions, 1, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    if (posix_spawn(&pid_, bin.c_str(), &actions, nullptr, argv, envp.data()) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
-  }
-  ~ServerProcess() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    fs::remove(log_);
-  }
-  bool running() {
-    int status = 0;
-    if (pid_ <= 0) return false;
-    if (waitpid(pid_, &status, WNOHANG) == pid_) {
-      pid_ = -1;
-      exit_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      return false;
-    }
-    return true;
-  }
-  // SIGTERM, then the exit code (or -1 when still running after `timeout`).
-  int stop(std::chrono::milliseconds timeout) {
-    if (pid_ > 0) kill(pid_, SIGTERM);
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (running() && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    return pid_ > 0 ? -1 : exit_;
-  }
-  std::string log() const { return fs::exists(log_) ? readFile(log_) : ""; }
-
- private:
-  pid_t pid_ = -1;
-  int exit_ = -1;
-  std::string log_;
-};
+// fa-server started with exactly the given environment (plus PATH) and no flags (tests/common/fa_server.hpp).
+fa_test::FaServerOptions environmentOnly(const std::map<std::string, std::string>& env) {
+  fa_test::FaServerOptions o;
+  o.binary = FA_SERVER_BIN;
+  o.defaults = false;
+  o.clean_env = true;
+  o.env.assign(env.begin(), env.end());
+  return o;
+}
 
 TEST(DockerManifests, KustomizationListsEveryManifest) {
   const YAML::Node k = YAML::LoadFile((kDocker / "k8s" / "kustomization.yaml").string());
@@ -430,16 +390,11 @@ TEST(DockerManifests, ProbePathsAnswerFromTheRealServer) {
   env["FA_HOST"] = "127.0.0.1";
   env["FA_PORT"] = std::to_string(port);
   env["FA_MAPS"] = (kSource / "examples" / "maps").string();
-  ServerProcess server(env);
+  fa_test::FaServer server(fs::temp_directory_path() / ("docker_tests_" + std::to_string(getpid())), environmentOnly(env));
+  ASSERT_TRUE(server.ready()) << server.log();
+  ASSERT_EQ(server.port(), port) << server.log();
   httplib::Client client("127.0.0.1", port);
   client.set_connection_timeout(std::chrono::seconds(1));
-  bool ready = false;
-  for (int i = 0; i < 200 && !ready && server.running(); ++i) {
-    const auto r = client.Get("/readyz");
-    ready = r && r->status == 200;
-    if (!ready) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ASSERT_TRUE(ready) << server.log();
 
   std::set<std::string> paths;
   const YAML::Node c = serverContainer(ofKind("Deployment"));
@@ -462,7 +417,7 @@ TEST(DockerManifests, ProbePathsAnswerFromTheRealServer) {
   EXPECT_EQ(missing->status, 404) << "the server answers 200 to any path: the checks above prove nothing";
 
   // What the preStop + grace period rely on: SIGTERM ends the server cleanly within 5 s.
-  EXPECT_EQ(server.stop(std::chrono::seconds(5)), 0) << server.log();
+  EXPECT_EQ(server.stop(SIGTERM, std::chrono::seconds(5)), 0) << server.log();
 }
 
 TEST(DockerManifests, ProbePathsAreInOpenApi) {

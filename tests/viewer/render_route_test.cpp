@@ -1,9 +1,5 @@
 // The viewer's routes on the real fa-server binary over loopback HTTP: GET /v1/maps/{id}/image,
 // POST /v1/plan/render, and the page's own files.
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -12,7 +8,7 @@
 
 // Eigen (through the planner headers) before httplib.h: httplib pulls in <resolv.h>, whose `_res` macro breaks
 // Eigen's parameter names.
-#include "../common/free_port.hpp"
+#include "../common/fa_server.hpp"
 #include "followahead/io/plan_render.hpp"
 #include "followahead/io/weights_io.hpp"
 #include "test_weights.hpp"
@@ -27,53 +23,27 @@ using nlohmann::json;
 
 namespace {
 
-// The real fa-server on a loopback port, stopped with SIGTERM.
+// The real fa-server on a loopback port (tests/common/fa_server.hpp), stopped with SIGTERM.
 class ServerProcess {
  public:
   ServerProcess() {
     const fs::path dir = fs::path(FA_BINARY_DIR) / "tests" / "viewer";
     fs::create_directories(dir);
-    weights_ = dir / "render-route-qnet.json";
-    followahead::io::writeWeightsFile(followahead::testing::randomTestWeights(), weights_);
-    port_ = fa_test::freePort();
-    const std::string exe = std::string(FA_BINARY_DIR) + "/server/fa-server";
-    const std::string maps = std::string(FA_SOURCE_DIR) + "/examples/maps";
-    const std::string port = std::to_string(port_);
-    const std::string weights = weights_.string();
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      const char* argv[] = {exe.c_str(), "--host", "127.0.0.1", "--port", port.c_str(), "--weights", weights.c_str(),
-                            "--maps", maps.c_str(), "--threads", "2", "--no-access-log", "--log-level", "warn",
-                            nullptr};
-      ::execv(exe.c_str(), const_cast<char* const*>(argv));
-      ::_exit(127);
-    }
-    httplib::Client probe("127.0.0.1", port_);
-    for (int i = 0; i < 200; ++i) {
-      if (auto r = probe.Get("/readyz"); r && r->status == 200) return;
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    ADD_FAILURE() << "fa-server did not become ready on port " << port_;
+    const fs::path weights = dir / "render-route-qnet.json";
+    followahead::io::writeWeightsFile(followahead::testing::randomTestWeights(), weights);
+    fa_test::FaServerOptions o;
+    o.weights = weights;
+    o.maps = fs::path(FA_SOURCE_DIR) / "examples/maps";
+    o.args = {"--threads", "2", "--no-access-log", "--log-level", "warn"};
+    server_ = std::make_unique<fa_test::FaServer>(dir, o);
+    if (!server_->ready()) ADD_FAILURE() << "fa-server did not become ready: " << server_->log();
   }
-  ~ServerProcess() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGTERM);
-      int status = 0;
-      ::waitpid(pid_, &status, 0);
-    }
-  }
-  int port() const { return port_; }
-  bool running() const { return pid_ > 0; }
+  ~ServerProcess() { server_->stop(); }
+  int port() const { return server_->port(); }
+  bool running() const { return server_->ready(); }
 
  private:
-  fs::path weights_;
-  int port_ = -1;
-  pid_t pid_ = -1;
+  std::unique_ptr<fa_test::FaServer> server_;
 };
 
 cv::Vec3b bgrOf(followahead::io::Rgb c) { return {c.b, c.g, c.r}; }
