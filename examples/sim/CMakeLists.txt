@@ -1,7 +1,5 @@
 # followahead_sim: scenarios, person paths, the unicycle robot, the closed loop, metrics, figures and the report.
 # fa-sim: the command line around it (one run, a suite, the report, the synthetic maps).
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(CLI11 REQUIRED)
 
 file(GLOB sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -9,7 +7,7 @@ add_library(followahead_sim ${sim_sources})
 target_include_directories(followahead_sim PUBLIC include)
 target_link_libraries(followahead_sim PUBLIC followahead_planner followahead_io OpenCV::core OpenCV::imgproc
                                              OpenCV::imgcodecs PRIVATE yaml-cpp nlohmann_json::nlohmann_json
-                                             PkgConfig::HTTPLIB Threads::Threads)
+                                             followahead_client Threads::Threads)
 target_compile_definitions(followahead_sim PRIVATE FA_SOURCE_DIR="${FA_SOURCE_DIR}"
                                                    FA_SHARED_DATA_DIR="${FA_SHARED_DATA_DIR}")
 

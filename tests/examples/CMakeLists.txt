@@ -1,8 +1,6 @@
 # fa-sim's library: the simulator itself (eq. 1 scoring, unicycle limits, scenario errors, closed loop), and
 # its --server mode against the real fa-server.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-fa_test_folder(sim_tests . followahead_sim PkgConfig::HTTPLIB)
+fa_test_folder(sim_tests . followahead_sim)
 if(TARGET sim_tests AND TARGET fa-server)
   target_compile_definitions(sim_tests PRIVATE FA_SERVER_BIN="$<TARGET_FILE:fa-server>")
   add_dependencies(sim_tests fa-server)

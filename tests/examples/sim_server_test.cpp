@@ -1,28 +1,18 @@
 // fa-sim's --server mode against the real fa-server binary on a loopback port: the scenario's map is uploaded
 // (PUT /v1/maps/{id}), every plan is a real POST /v1/plan, and the deterministic methods must score what the
 // library scores in-process (same weights, same scenario).
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <chrono>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <memory>
 #include <string>
-#include <thread>
-#include <vector>
 
 #include <gtest/gtest.h>
 
-#include "../common/free_port.hpp"
+#include "../common/fa_server.hpp"
 #include "followahead/io/weights_io.hpp"
 #include "followahead/sim/scenario.hpp"
 #include "followahead/sim/simulator.hpp"
-
-// After Eigen (through the headers above): <resolv.h>, which httplib includes, defines a macro _res.
-#include <httplib.h>
-
-extern char** environ;
 
 #ifndef FA_SERVER_BIN
 #define FA_SERVER_BIN ""  // a build without the server: the test skips
@@ -34,47 +24,29 @@ using namespace followahead::sim;
 
 namespace {
 
-// fa-server with the bundled weights and a private, empty map folder; stopped with SIGTERM, reaped.
+// fa-server (tests/common/fa_server.hpp) with the bundled weights, a private, empty map folder and a write
+// token, which HttpBackend reads from FA_WRITE_TOKEN_FILE as fa-sim does.
 class FaServer {
  public:
-  FaServer(const fs::path& weights, const fs::path& maps) : port_(fa_test::freePort()) {
+  FaServer(const fs::path& weights, const fs::path& maps) {
     fs::create_directories(maps);
-    const std::vector<std::string> args{
-        FA_SERVER_BIN, "--host",         "127.0.0.1", "--port",      std::to_string(port_),
-        "--weights",   weights.string(), "--maps",    maps.string(), "--threads",
-        "1",           "--log-level",    "warn"};
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, FA_SERVER_BIN, nullptr, nullptr, argv.data(), environ) != 0)
-      throw std::runtime_error("cannot start " + std::string(FA_SERVER_BIN));
-    httplib::Client probe("127.0.0.1", port_);
-    probe.set_connection_timeout(std::chrono::milliseconds(200));
-    for (int i = 0; i < 400; ++i) {
-      if (auto r = probe.Get("/readyz"); r && r->status == 200) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    }
-    stop();
-    throw std::runtime_error("fa-server did not become ready");
+    fa_test::FaServerOptions o;
+    o.binary = FA_SERVER_BIN;
+    o.weights = weights;
+    o.maps = maps;
+    o.args = {"--threads", "1", "--log-level", "warn"};
+    server_ = std::make_unique<fa_test::FaServer>(maps.parent_path(), o);
+    if (!server_->ready()) throw std::runtime_error("fa-server did not become ready: " + server_->log());
+    token_file_ = maps.parent_path() / "sim-write-token";
+    std::ofstream(token_file_) << server_->token() << "\n";
+    ::setenv("FA_WRITE_TOKEN_FILE", token_file_.c_str(), 1);
   }
-  ~FaServer() { stop(); }
-  std::string url() const { return "http://127.0.0.1:" + std::to_string(port_); }
+  ~FaServer() { ::unsetenv("FA_WRITE_TOKEN_FILE"); }
+  std::string url() const { return server_->url(); }
 
  private:
-  void stop() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 200 && waitpid(pid_, &status, WNOHANG) == 0; ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    if (waitpid(pid_, &status, WNOHANG) == 0) {
-      ::kill(pid_, SIGKILL);
-      waitpid(pid_, &status, 0);
-    }
-    pid_ = -1;
-  }
-  int port_;
-  pid_t pid_ = -1;
+  std::unique_ptr<fa_test::FaServer> server_;
+  fs::path token_file_;
 };
 
 TEST(SimServerMode, TheRealServerScoresWhatTheLibraryScores) {
