@@ -41,7 +41,7 @@ BuildInfo buildInfo() {
 
 add_library(followahead_server
   src/server_config.cpp src/problem.cpp src/schema_validator.cpp src/plan_api.cpp src/map_cache.cpp
-  src/metrics.cpp src/http.cpp src/router.cpp src/work_pool.cpp src/write_auth.cpp src/transport.cpp
+  src/metrics.cpp src/http.cpp src/router.cpp src/work_pool.cpp src/write_auth.cpp src/transport.cpp src/folder_commit.cpp
   src/service.cpp src/routes/common.cpp src/routes/plans.cpp src/routes/maps.cpp src/routes/operations.cpp
   ${fa_schema_cpp} ${fa_build_info_cpp})
 target_include_directories(followahead_server PUBLIC include)

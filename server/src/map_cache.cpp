@@ -1,10 +1,12 @@
 #include "followahead/server/map_cache.hpp"
 
 #include <fstream>
-#include <random>
+#include <mutex>
+#include <shared_mutex>
 #include <sstream>
 #include <system_error>
 
+#include "folder_commit.hpp"
 #include "followahead/api/codec.hpp"
 #include "followahead/io/map_io.hpp"
 #include "followahead/io/octomap_io.hpp"
@@ -30,29 +32,6 @@ const char* toString(MapFormat format) {
 bool validMapId(const std::string& id) { return api::validMapId(id); }
 
 namespace {
-
-std::string uniqueSuffix() {
-  thread_local std::mt19937_64 gen{std::random_device{}()};
-  std::ostringstream s;
-  s << std::hex << gen();
-  return s.str();
-}
-
-// Writes `bytes` to `target` atomically: a temporary file in the same folder, flushed, then renamed over it.
-void writeAtomically(const fs::path& target, const std::string& bytes) {
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" + uniqueSuffix());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error("cannot write " + tmp.string());
-    }
-  }
-  fs::rename(tmp, target);
-}
 
 std::uintmax_t sizeOr0(const fs::path& p) {
   std::error_code ec;
@@ -107,7 +86,10 @@ double octreeResolution(const fs::path& path) {
 }  // namespace
 
 MapCache::MapCache(fs::path folder, std::size_t budget_bytes, long long max_image_pixels)
-    : folder_(std::move(folder)), budget_(budget_bytes), max_image_pixels_(max_image_pixels) {}
+    : folder_(std::move(folder)), budget_(budget_bytes), max_image_pixels_(max_image_pixels) {
+  std::error_code ec;
+  if (fs::is_directory(folder_, ec)) recovered_ = recoverFolder(folder_);
+}
 
 std::optional<std::pair<MapFormat, fs::path>> MapCache::locate(const std::string& id) const {
   if (!validMapId(id)) return std::nullopt;
@@ -147,15 +129,14 @@ std::uint64_t MapCache::readVersion(const std::string& id) const {
   return 1;
 }
 
-std::uint64_t MapCache::bumpVersion(const std::string& id) {
+std::uint64_t MapCache::nextVersion(const std::string& id) const {
   std::error_code ec;
   const bool known = locate(id).has_value() || fs::exists(folder_ / (id + ".version"), ec);
-  const std::uint64_t next = known ? readVersion(id) + 1 : 1;
-  writeAtomically(folder_ / (id + ".version"), std::to_string(next) + "\n");
-  return next;
+  return known ? readVersion(id) + 1 : 1;
 }
 
 std::shared_ptr<const LoadedMap> MapCache::load(const std::string& id) const {
+  std::shared_lock reading(files_mutex_);  // a commit changes the files only between loads
   const auto where = locate(id);
   if (!where) throw MapNotFound("no map '" + id + "' in " + folder_.string());
   auto map = std::make_shared<LoadedMap>();
@@ -231,7 +212,11 @@ MapCache::Lookup MapCache::get(const std::string& id) {
     std::shared_ptr<const LoadedMap> cached = it != slots_.end() ? it->second.map : nullptr;
     if (cached) {
       lock.unlock();
-      const bool fresh = signatureOf(filesOf(*cached)) == cached->signature;
+      bool fresh = false;
+      {
+        std::shared_lock reading(files_mutex_);
+        fresh = signatureOf(filesOf(*cached)) == cached->signature;
+      }
       lock.lock();
       it = slots_.find(id);
       if (it == slots_.end() || it->second.loading || it->second.map != cached)
@@ -272,6 +257,7 @@ MapCache::Lookup MapCache::get(const std::string& id) {
 }
 
 std::vector<MapListing> MapCache::list() {
+  std::shared_lock reading(files_mutex_);
   std::map<std::string, MapListing> found;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(folder_, ec)) {
@@ -342,7 +328,9 @@ MapListing listingOf(const LoadedMap& map) {
   return m;
 }
 
-void MapCache::removeOtherFormats(const std::string& id, MapFormat keep, const std::string& keep_image) {
+std::vector<std::string> MapCache::otherFormatFiles(const std::string& id, MapFormat keep,
+                                                    const std::string& keep_image) const {
+  std::vector<std::string> names;
   std::error_code ec;
   if (keep != MapFormat::Yaml) {
     const fs::path yaml = folder_ / (id + ".yaml");
@@ -350,19 +338,31 @@ void MapCache::removeOtherFormats(const std::string& id, MapFormat keep, const s
       try {
         const fs::path image = io::readMapYaml(yaml).image;
         // Only the map's own image: another map may share a differently named one.
-        if (image.parent_path() == folder_ && image.stem() == id) fs::remove(image, ec);
+        if (image.parent_path() == folder_ && image.stem() == id) names.push_back(image.filename().string());
       } catch (const std::exception&) {
       }
-      fs::remove(yaml, ec);
+      names.push_back(id + ".yaml");
     }
   } else {
     for (const char* ext : {".pgm", ".png"}) {
       const std::string name = id + ext;
-      if (name != keep_image) fs::remove(folder_ / name, ec);
+      if (name != keep_image && fs::exists(folder_ / name, ec)) names.push_back(name);
     }
   }
-  if (keep != MapFormat::Bt) fs::remove(folder_ / (id + ".bt"), ec);
-  if (keep != MapFormat::Ot) fs::remove(folder_ / (id + ".ot"), ec);
+  if (keep != MapFormat::Bt && fs::exists(folder_ / (id + ".bt"), ec)) names.push_back(id + ".bt");
+  if (keep != MapFormat::Ot && fs::exists(folder_ / (id + ".ot"), ec)) names.push_back(id + ".ot");
+  return names;
+}
+
+void MapCache::commit(FolderCommit& change) {
+  try {
+    change.commit([this](const std::function<void()>& apply) {
+      std::unique_lock renaming(files_mutex_);
+      apply();
+    });
+  } catch (const std::system_error& e) {
+    throw MapUnreadable(std::string("cannot store the map: ") + e.what());
+  }
 }
 
 std::shared_ptr<const LoadedMap> MapCache::storeUploaded(const std::string& id) {
@@ -389,28 +389,25 @@ std::string yamlText(const std::string& image, double resolution, const Pose2D& 
 
 std::shared_ptr<const LoadedMap> MapCache::putGrid(const std::string& id, const OccupancyGrid& grid) {
   std::lock_guard write(write_mutex_);
-  // saveMapServerMap writes YAML + PGM side by side; do it in a private folder, then rename both in (image
-  // first, so the YAML never names a missing image).
-  const fs::path staging = folder_ / (".upload-" + id + "-" + uniqueSuffix());
-  fs::create_directory(staging);
   try {
-    io::saveMapServerMap(grid, staging / (id + ".yaml"));
-    const io::MapYaml yaml = io::readMapYaml(staging / (id + ".yaml"));
-    const std::string image_name = yaml.image.filename().string();
-    // Re-write the YAML ourselves so it names the image relative to its own folder.
-    writeAtomically(staging / (id + ".yaml"), yamlText(image_name, grid.info().resolution, grid.info().origin,
-                                                       false, yaml.occupied_thresh, yaml.free_thresh));
-    fs::rename(yaml.image, folder_ / image_name);
-    removeOtherFormats(id, MapFormat::Yaml, image_name);
-    bumpVersion(id);
-    fs::rename(staging / (id + ".yaml"), folder_ / (id + ".yaml"));
+    FolderCommit change(folder_, id);
+    // saveMapServerMap writes YAML + PGM side by side: into the commit's scratch folder, then the PGM is
+    // adopted and the YAML written again, naming the image relative to its own folder.
+    const fs::path scratch = change.scratch();
+    io::saveMapServerMap(grid, scratch / (id + ".yaml"));
+    const io::MapYaml yaml = io::readMapYaml(scratch / (id + ".yaml"));
+    const std::string image_name = id + yaml.image.extension().string();
+    change.adopt(image_name, yaml.image);
+    change.write(id + ".yaml", yamlText(image_name, grid.info().resolution, grid.info().origin, false,
+                                        yaml.occupied_thresh, yaml.free_thresh));
+    change.write(id + ".version", std::to_string(nextVersion(id)) + "\n");
+    for (const auto& name : otherFormatFiles(id, MapFormat::Yaml, image_name)) change.remove(name);
+    commit(change);
+  } catch (const MapUnreadable&) {
+    throw;
   } catch (const std::exception& e) {
-    std::error_code ec;
-    fs::remove_all(staging, ec);
     throw MapUnreadable(std::string("cannot store the map: ") + e.what());
   }
-  std::error_code ec;
-  fs::remove_all(staging, ec);
   return storeUploaded(id);
 }
 
@@ -432,11 +429,21 @@ std::shared_ptr<const LoadedMap> MapCache::putImage(const std::string& id, const
   }
   std::lock_guard write(write_mutex_);
   const std::string image_name = id + "." + extension;
-  writeAtomically(folder_ / image_name, image);
-  removeOtherFormats(id, MapFormat::Yaml, image_name);
-  bumpVersion(id);
-  writeAtomically(folder_ / (id + ".yaml"),
-                  yamlText(image_name, resolution, origin, negate, occupied_thresh, free_thresh));
+  try {
+    // The image and the YAML that names it, and the version: one commit, so no crash leaves a new image under
+    // an old YAML (their renames were two steps, and the version a third).
+    FolderCommit change(folder_, id);
+    change.write(image_name, image);
+    change.write(id + ".yaml",
+                 yamlText(image_name, resolution, origin, negate, occupied_thresh, free_thresh));
+    change.write(id + ".version", std::to_string(nextVersion(id)) + "\n");
+    for (const auto& name : otherFormatFiles(id, MapFormat::Yaml, image_name)) change.remove(name);
+    commit(change);
+  } catch (const MapUnreadable&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw MapUnreadable(std::string("cannot store the map: ") + e.what());
+  }
   return storeUploaded(id);
 }
 
@@ -456,19 +463,28 @@ std::shared_ptr<const LoadedMap> MapCache::putOctoMap(const std::string& id, con
     throw MapUnreadable(std::string("the OctoMap is not a usable map: ") + e.what());
   }
   std::lock_guard write(write_mutex_);
-  writeAtomically(folder_ / (id + ".bt"), bt_bytes);
-  removeOtherFormats(id, MapFormat::Bt, "");
-  bumpVersion(id);
+  try {
+    FolderCommit change(folder_, id);
+    change.write(id + ".bt", bt_bytes);
+    change.write(id + ".version", std::to_string(nextVersion(id)) + "\n");
+    for (const auto& name : otherFormatFiles(id, MapFormat::Bt, "")) change.remove(name);
+    commit(change);
+  } catch (const MapUnreadable&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw MapUnreadable(std::string("cannot store the map: ") + e.what());
+  }
   return storeUploaded(id);
 }
 
 void MapCache::remove(const std::string& id) {
   std::lock_guard write(write_mutex_);
   if (!locate(id)) throw MapNotFound("no map '" + id + "'");
-  // Removing "every format but X" for each X leaves none.
-  removeOtherFormats(id, MapFormat::Bt, "");
-  std::error_code ec;
-  fs::remove(folder_ / (id + ".bt"), ec);
+  // Every format's files in one commit; the version sidecar stays, so a new upload continues the count.
+  FolderCommit change(folder_, id);
+  for (const auto& name : otherFormatFiles(id, MapFormat::Bt, "")) change.remove(name);
+  change.remove(id + ".bt");
+  commit(change);
   std::lock_guard lock(mutex_);
   if (auto it = slots_.find(id); it != slots_.end() && it->second.map) {
     counters_.bytes -= it->second.map->memory_bytes;

@@ -260,6 +260,7 @@ class Dispatcher final : public HttpHandler {
 Service::Service(ServerConfig config) : state_(std::make_unique<ServiceState>(std::move(config))) {
   ServiceState& s = *state_;
   const ServerConfig& c = s.config;
+  for (const auto& line : s.maps.recovered()) spdlog::warn("maps folder: {}", line);
   routes::addOperationRoutes(router_, s);
   routes::addPlanRoutes(router_, s);
   routes::addMapRoutes(router_, s);

@@ -100,7 +100,7 @@ class Server:
                     return
             except OSError:
                 pass
-            time.sleep(0.05)
+            time.sleep(0.01)
         raise RuntimeError("fa-server never became ready:\n" + self.output())
 
     def output(self):

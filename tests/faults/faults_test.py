@@ -246,6 +246,114 @@ class FaultTests(unittest.TestCase):
             self.assertEqual(status, 200, b)
             self.assertEqual(json.loads(b)["status"], "ok", "the old, free map should still be there")
 
+    # --- durable, atomic uploads ----------------------------------------------------------------------------
+    @staticmethod
+    def pgm(i):
+        """A map image of its own size per upload i (so the image tells which upload it came from)."""
+        w, h = 20 + i % 13, 15 + i % 11
+        return b"P5\n%d %d\n255\n" % (w, h) + bytes(254 if (x + y) % 7 else 0 for y in range(h) for x in range(w)), w
+
+    def put_image(self, srv, i, timeout=30):
+        image, _ = self.pgm(i)
+        return srv.request("PUT", f"/v1/maps/m?resolution=0.05&origin_x={i}&origin_y=0", image,
+                           {"Content-Type": "image/x-portable-graymap"}, timeout=timeout)
+
+    def test_sigkill_during_uploads(self):
+        """FA_SIGKILL_UPLOADS (200) map_server uploads (an image and the YAML that names it: two files and the
+        version), each SIGKILLed at a random point of its PUT. After every restart the map is wholly the one
+        before (its version, its image's size, its YAML's origin) or wholly the new one with the next version,
+        and the folder holds nothing else."""
+        import random
+        rng = random.Random(int(os.environ.get("FA_SIGKILL_SEED", "16")))
+        n = int(os.environ.get("FA_SIGKILL_UPLOADS", "200"))
+        with Server(["--threads", "1"], maps=()) as srv:
+            status, _, b = self.put_image(srv, 0)
+            self.assertEqual(status, 201, b)
+            t0 = time.time()
+            for k in range(1, 6):
+                self.assertEqual(self.put_image(srv, 1000 + k)[0], 200)
+            put_s = (time.time() - t0) / 5
+            state = (json.loads(srv.request("GET", "/v1/maps/m")[2])["version"], 1005)
+            outcomes = {"old": 0, "new": 0}
+            for i in range(1, n + 1):
+                image, _ = self.pgm(i)
+                s = raw_connect(srv.port)
+                s.sendall(b"PUT /v1/maps/m?resolution=0.05&origin_x=%d&origin_y=0 HTTP/1.1\r\nHost: x\r\n"
+                          b"Content-Type: image/x-portable-graymap\r\n" % i + srv.auth_header() +
+                          b"Content-Length: %d\r\n\r\n" % len(image) + image)
+                time.sleep(rng.uniform(0, 1.5 * put_s))
+                srv.proc.kill()
+                srv.proc.wait()
+                s.close()
+                srv.drainer.join(5)
+                srv.proc.stdout.close()
+                srv.port = None
+                srv.start()
+                status, _, b = srv.request("GET", "/v1/maps/m")
+                self.assertEqual(status, 200, f"upload {i}: the map is gone: {b[:300]}")
+                info = json.loads(b)
+                seen = (info["version"], info["width"], info["origin"]["x"])
+                old = (state[0], self.pgm(state[1])[1], float(state[1]))
+                new = (state[0] + 1, self.pgm(i)[1], float(i))
+                self.assertIn(seen, (old, new), f"upload {i} killed: a torn map (version, image width, YAML "
+                                                f"origin_x) = {seen}; before {old}, after {new}")
+                outcomes["new" if seen == new else "old"] += 1
+                if seen == new:
+                    state = (state[0] + 1, i)
+                names = sorted(p.name for p in srv.maps.iterdir())
+                self.assertEqual(names, ["m.pgm", "m.version", "m.yaml"], f"upload {i}: leftovers {names}")
+            print(f"\n{n} killed uploads: {outcomes['old']} left the old map, {outcomes['new']} the new one "
+                  f"(a PUT took {1e3 * put_s:.1f} ms)")
+
+    def test_put_is_durable_before_the_answer(self):
+        """The system calls of one PUT (strace): every new file is fsynced before it is renamed into place, a
+        commit record is made durable (folder fsynced) before the first visible rename, and the folder is
+        fsynced after the last one, before the 201 is sent."""
+        import re
+        import shutil
+        strace = shutil.which("strace")
+        if not strace:
+            self.skipTest("strace is not installed")
+        srv = Server(["--threads", "1"], maps=(), start=False)
+        trace = srv.dir / "trace.txt"
+        command = srv.command
+        srv.command = lambda: [strace, "-f", "-qq", "-y", "-s", "24", "-o", str(trace), "-e",
+                               "trace=fsync,fdatasync,rename,renameat,renameat2,sendmsg,writev,sendto"] + command()
+        try:
+            srv.start()
+        except RuntimeError as e:
+            srv.__exit__()
+            self.skipTest(f"fa-server does not start under strace here: {e}")
+        try:
+            status, _, b = self.put_image(srv, 1)
+            self.assertEqual(status, 201, b)
+        finally:
+            # The server is strace's child: stop it, not strace (which would detach and leave it running).
+            with open(f"/proc/{srv.proc.pid}/task/{srv.proc.pid}/children") as f:
+                for pid in f.read().split():
+                    os.kill(int(pid), signal.SIGTERM)
+            srv.proc.wait(10)
+            lines = trace.read_text().splitlines() if trace.exists() else []
+            maps_folder = str(srv.maps)
+            srv.__exit__()
+        maps = re.escape(maps_folder)
+        answer = next(k for k, l in enumerate(lines) if "HTTP/1.1 201" in l)
+        renames = [(k, m.group(1), m.group(2)) for k, l in enumerate(lines[:answer])
+                   if (m := re.search(r'rename(?:at2?)?\(.*?"(' + maps + r'/[^"]+)".*?"(' + maps + r'/[^"]+)"', l))]
+        self.assertTrue(renames, "no rename into the maps folder before the answer")
+        fsynced = {k: m.group(1) for k, l in enumerate(lines) if (m := re.search(r"f(?:data)?sync\(\d+<([^>]+)>", l))}
+        record = [k for k, src, dst in renames if dst.endswith(".commit")]
+        self.assertEqual(len(record), 1, f"no commit record renamed into place: {renames}")
+        visible = [(k, src, dst) for k, src, dst in renames if not os.path.basename(dst).startswith(".")]
+        self.assertTrue({os.path.basename(d) for _, _, d in visible} >= {"m.pgm", "m.yaml", "m.version"}, visible)
+        for k, src, dst in renames:
+            self.assertTrue(any(path == src and j < k for j, path in fsynced.items()),
+                            f"{src} was renamed to {dst} without an fsync first")
+        self.assertTrue(any(path == maps_folder and record[0] < j < visible[0][0] for j, path in fsynced.items()),
+                        "the commit record was not durable (folder fsynced) before the map's files changed")
+        self.assertTrue(any(path == maps_folder and visible[-1][0] < j < answer for j, path in fsynced.items()),
+                        "the folder was not fsynced after the last rename and before the answer")
+
     # --- hostile bodies -----------------------------------------------------------------------------------
     def test_hostile_bodies(self):
         """Bodies that break naive parsers answer 4xx and never crash or 5xx the server."""

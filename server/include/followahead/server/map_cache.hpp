@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <shared_mutex>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@
 #include "followahead/world.hpp"
 
 namespace followahead::server {
+
+class FolderCommit;
 
 enum class MapKind { Grid, OctoMap };
 enum class MapFormat { Yaml, Bt, Ot };
@@ -121,6 +124,8 @@ class MapCache {
   const std::filesystem::path& folder() const { return folder_; }
   std::size_t budgetBytes() const { return budget_; }
   long long maxImagePixels() const { return max_image_pixels_; }
+  /// What the start-up recovery of the folder did (FolderCommit): finished commits, removed leftovers.
+  const std::vector<std::string>& recovered() const { return recovered_; }
 
  private:
   struct Slot {
@@ -134,10 +139,13 @@ class MapCache {
   FileSignature signatureOf(const std::vector<std::filesystem::path>& files) const;
   std::vector<std::filesystem::path> filesOf(const LoadedMap& map) const;
   std::uint64_t readVersion(const std::string& id) const;
-  std::uint64_t bumpVersion(const std::string& id);
+  std::uint64_t nextVersion(const std::string& id) const;
   void insertLocked(const std::shared_ptr<const LoadedMap>& map);
   void evictLocked();
-  void removeOtherFormats(const std::string& id, MapFormat keep, const std::string& keep_image);
+  /// The files of `id` in other formats than `keep` (a new format replaces them).
+  std::vector<std::string> otherFormatFiles(const std::string& id, MapFormat keep,
+                                            const std::string& keep_image) const;
+  void commit(FolderCommit& change);
   std::shared_ptr<const LoadedMap> storeUploaded(const std::string& id);
 
   std::filesystem::path folder_;
@@ -148,6 +156,10 @@ class MapCache {
   std::map<std::string, Slot> slots_;
   std::list<std::string> lru_;  ///< most recently used first
   std::mutex write_mutex_;      ///< serialises uploads and deletes
+  /// Readers of the folder's files hold it shared; a commit holds it alone while it renames (microseconds),
+  /// so no load sees half of a change.
+  mutable std::shared_mutex files_mutex_;
+  std::vector<std::string> recovered_;
   MapCacheCounters counters_;
 };
 
