@@ -141,9 +141,9 @@ class Dispatcher final : public HttpHandler {
       case Work::Maps: {
         // Shared with the task: a refused task is dropped, and the 503 below still needs the request.
         auto shared = std::make_shared<Request>(std::move(request));
-        auto task = [this, &route, shared, reply](int) {
+        auto task = [this, &route, shared, reply](int) -> WorkPool::Then {
           RouteContext ctx{nullptr, Clock::now()};
-          reply(run(route, *shared, ctx));
+          return [reply, response = run(route, *shared, ctx)]() mutable { reply(std::move(response)); };
         };
         if (!maps_.tryPost(std::move(task)))
           reply(problemAnswer(
@@ -152,9 +152,9 @@ class Dispatcher final : public HttpHandler {
       }
       case Work::Planner: {
         auto shared = std::make_shared<Request>(std::move(request));
-        auto task = [this, &route, shared, reply](int worker) {
+        auto task = [this, &route, shared, reply](int worker) -> WorkPool::Then {
           RouteContext ctx{s_.planners.at(static_cast<std::size_t>(worker)).get(), Clock::now()};
-          reply(run(route, *shared, ctx));
+          return [reply, response = run(route, *shared, ctx)]() mutable { reply(std::move(response)); };
         };
         if (!planners_.tryPost(std::move(task))) {
           s_.metrics.countRejected();

@@ -45,10 +45,16 @@ void WorkPool::work(int index) {
     tasks_.pop_front();
     ++running_;
     lock.unlock();
-    task(index);
+    Then then = task(index);
     task = nullptr;  // release what it captured outside the lock
     lock.lock();
     --running_;
+    if (then) {
+      lock.unlock();
+      then();
+      then = nullptr;
+      lock.lock();
+    }
   }
 }
 

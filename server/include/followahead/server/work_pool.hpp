@@ -15,10 +15,13 @@ namespace followahead::server {
 
 /// A fixed set of threads and a bounded queue: at most `threads` tasks run at once and at most `queue` more
 /// wait; tryPost() refuses beyond that (the caller answers 503). Tasks get the index of the worker that runs
-/// them. Thread-safe. The destructor finishes the queued tasks, then joins.
+/// them and return what to do once their place is free again (e.g. send the answer: a client that gets it and
+/// asks again at once must find the place free). Thread-safe. The destructor finishes the queued tasks, then
+/// joins.
 class WorkPool {
  public:
-  using Task = std::function<void(int worker)>;
+  using Then = std::function<void()>;
+  using Task = std::function<Then(int worker)>;
   WorkPool(int threads, int queue);
   ~WorkPool();
   WorkPool(const WorkPool&) = delete;
