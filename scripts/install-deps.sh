@@ -15,7 +15,7 @@ extra=(clang-14 libclang-rt-14-dev clang-format-14 wrk python3 jq
   libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
   python3-rosmaster
   chromium
-  podman runc mmdebstrap uidmap python3-jsonschema strace)
+  podman runc mmdebstrap uidmap python3-jsonschema strace openssl)
 
 pkgs=("${core[@]}")
 [ "$what" = all ] && pkgs+=("${extra[@]}")

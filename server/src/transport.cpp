@@ -256,7 +256,7 @@ class Session final : public SessionBase {
     deadline_.cancel();
     if (timed_out_) {
       // Nothing of a request arrived: a quiet close, as for an idle keep-alive connection.
-      if (received_ == 0) return hardClose();
+      if (received_ == 0 && buffer_.size() == 0 && !(parser_ && parser_->got_some())) return hardClose();
       return answerProblem(TransportProblem::Timeout);
     }
     if (ec == http::error::header_limit) return answerProblem(TransportProblem::HeadersTooLarge);
@@ -266,7 +266,6 @@ class Session final : public SessionBase {
         ec == ssl::error::stream_truncated)
       return hardClose();
     // The bytes are not HTTP/1.x (bad method, version, header syntax, chunk encoding...).
-    if (received_ == 0) return hardClose();
     answerProblem(TransportProblem::Malformed);
   }
 

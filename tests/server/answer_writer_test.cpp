@@ -1,5 +1,5 @@
-// The hand-rolled answer writer (planResponseJson): its fixed-point numbers, string escapes and buffer growth,
-// read back with nlohmann and checked against the schema the service promises.
+// The hand-rolled answer writer (planResponseJson): its fixed-point numbers, string escapes and buffer
+// growth, read back with nlohmann and checked against the schema the service promises.
 #include <cmath>
 #include <limits>
 #include <random>
@@ -43,9 +43,9 @@ PlanResult resultWith(std::size_t nodes, std::uint32_t seed) {
 
 TEST(AnswerWriter, NumbersRoundTripToTheMicrometre) {
   PlanResult r = resultWith(1, 1);
-  const double values[] = {0.0,       -0.0,       1.0,         -1.5,      0.000001,  -0.000001, 0.0000004,
+  const double values[] = {0.0,        -0.0,       1.0,         -1.5,      0.000001,  -0.000001, 0.0000004,
                            -0.0000004, 123.456789, -98765.4321, 1e-7,      0.1 + 0.2, 2.5e12,    -8.9e12,
-                           4.2e13,    -7.5e15,    1e300,       0.9999996, -0.9999996};
+                           4.2e13,     -7.5e15,    1e300,       0.9999996, -0.9999996};
   for (double v : values) {
     r.value = v;
     const json j = json::parse(planResponseJson(r, TreeOutput::None, {}, 0.0));

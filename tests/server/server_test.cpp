@@ -1,158 +1,11 @@
 // Integration tests: the real build/server/fa-server on a free loopback port, real HTTP (cpp-httplib client),
-// every answer checked against schemas/ with the same valijson schemas the server embeds.
-#include <signal.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <chrono>
-#include <filesystem>
-#include <fstream>
-#include <map>
-#include <random>
-#include <regex>
-#include <sstream>
-#include <thread>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-// Before httplib.h: it pulls in <resolv.h>, whose `_res` macro breaks Eigen's headers.
-#include "../common/fa_server.hpp"
-#include "followahead/io/weights_io.hpp"
-#include "followahead/server/schema_validator.hpp"
-
-#include <httplib.h>
-
-namespace fs = std::filesystem;
-using nlohmann::json;
-using namespace std::chrono_literals;
+// every answer checked against schemas/ with the same valijson schemas the server embeds
+// (server_fixture.hpp).
+#include "server_fixture.hpp"
 
 namespace {
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-
-const followahead::server::SchemaValidator& schemas() {
-  static const followahead::server::SchemaValidator v;
-  return v;
-}
-
-void expectValid(const std::string& schema, const json& doc) {
-  const auto errors = schemas().validate(schema, doc);
-  for (const auto& e : errors) ADD_FAILURE() << schema << ": " << e.pointer << ": " << e.detail;
-}
-
-// A small, valid, seeded random Q-net (until the bundled models/qnet-default.json exists on this branch).
-fs::path makeWeights(const fs::path& dir) {
-  followahead::QNetWeights w;
-  w.observation = followahead::ObservationKind::RobotFramePoseSinCos;
-  w.input_mean = Eigen::VectorXf::Zero(4);
-  w.input_scale = Eigen::VectorXf::Ones(4);
-  w.action_turns = {-std::numbers::pi / 4, 0.0, std::numbers::pi / 4};
-  std::mt19937 gen(42);
-  std::normal_distribution<float> n(0.0f, 0.3f);
-  auto layer = [&](int out, int in, followahead::Activation a) {
-    followahead::DenseLayer l;
-    l.weight = Eigen::MatrixXf::NullaryExpr(out, in, [&] { return n(gen); });
-    l.bias = Eigen::VectorXf::NullaryExpr(out, [&] { return n(gen); });
-    l.activation = a;
-    return l;
-  };
-  w.layers = {layer(16, 4, followahead::Activation::Tanh), layer(3, 16, followahead::Activation::Identity)};
-  const fs::path p = dir / "weights.json";
-  followahead::io::writeWeightsFile(w, p);
-  return p;
-}
-
-// fa-server (tests/common/fa_server.hpp: started with a write token) and an HTTP client that presents it.
-class ServerProcess : public fa_test::FaServer {
- public:
-  using fa_test::FaServer::FaServer;
-  httplib::Client client() const {
-    httplib::Client c("127.0.0.1", port());
-    c.set_tcp_nodelay(true);
-    c.set_read_timeout(30, 0);
-    if (!token().empty()) c.set_bearer_token_auth(token());
-    return c;
-  }
-  int signalAndWait(int sig, std::chrono::milliseconds timeout, std::chrono::milliseconds* took = nullptr) {
-    return stop(sig, timeout, took);
-  }
-};
-
-class ServerTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("fa_server_test_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "maps");
-    for (const char* f : {"aws_small_house.yaml", "aws_small_house.pgm", "aws_bookstore.yaml", "aws_bookstore.pgm",
-                          "willow_garage.yaml", "willow_garage.pgm", "geb079.bt"})
-      fs::copy_file(fs::path(FA_SOURCE_DIR) / "examples/maps" / f, dir_ / "maps" / f);
-    weights_ = makeWeights(dir_);
-  }
-  void TearDown() override {
-    server_.reset();
-    fs::remove_all(dir_);
-  }
-  ServerProcess& start(std::vector<std::string> extra = {}) {
-    server_ = std::make_unique<ServerProcess>(dir_, options(std::move(extra)));
-    EXPECT_GT(server_->port(), 0) << server_->log();
-    return *server_;
-  }
-  fa_test::FaServerOptions options(std::vector<std::string> extra = {}) const {
-    fa_test::FaServerOptions o;
-    o.weights = weights_;
-    o.maps = dir_ / "maps";
-    o.args = std::move(extra);
-    return o;
-  }
-  static json request(const char* name) {
-    return json::parse(readFile(fs::path(FA_SOURCE_DIR) / "examples/requests" / name));
-  }
-  static httplib::Result post(httplib::Client& c, const json& body, const char* path = "/v1/plan") {
-    return c.Post(path, body.dump(), "application/json");
-  }
-  // Checks a problem+json answer: status, content type, schema, request id, and (optionally) the pointer.
-  static json expectProblem(const httplib::Result& r, int status, const std::string& pointer = "\x01") {
-    EXPECT_TRUE(r);
-    if (!r) return {};
-    EXPECT_EQ(r->status, status) << r->body.substr(0, 400);
-    EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json");
-    const json body = json::parse(r->body);
-    expectValid("problem.schema.json", body);
-    EXPECT_EQ(body["status"], status);
-    EXPECT_EQ(body["request_id"], r->get_header_value("X-Request-ID"));
-    EXPECT_FALSE(r->get_header_value("X-Request-ID").empty());
-    if (pointer != "\x01") {
-      bool found = false;
-      for (const auto& e : body.value("errors", json::array()))
-        if (e["pointer"] == pointer) found = true;
-      EXPECT_TRUE(found) << "no error at " << pointer << " in " << body.dump();
-    }
-    return body;
-  }
-  static double metric(httplib::Client& c, const std::string& line_prefix) {
-    auto r = c.Get("/metrics");
-    EXPECT_TRUE(r);
-    std::istringstream in(r->body);
-    std::string line;
-    while (std::getline(in, line))
-      if (line.rfind(line_prefix + " ", 0) == 0) return std::stod(line.substr(line_prefix.size() + 1));
-    return 0.0;
-  }
-
-  fs::path dir_;
-  fs::path weights_;
-  std::unique_ptr<ServerProcess> server_;
-};
+using namespace server_test;
 
 TEST_F(ServerTest, OperationsRoutesAndRequestIds) {
   auto& s = start();
@@ -205,8 +58,9 @@ TEST_F(ServerTest, OperationsRoutesAndRequestIds) {
   EXPECT_THAT(metrics->body, ::testing::HasSubstr(R"(route="/v1/maps/{id}/image",status="404"} 1)"));
   EXPECT_THAT(metrics->body, ::testing::Not(::testing::HasSubstr("aws_bookstore")));
   EXPECT_THAT(metrics->get_header_value("Content-Type"), ::testing::StartsWith("text/plain"));
-  EXPECT_THAT(metrics->body, ::testing::HasSubstr(
-                                 R"(followahead_http_requests_total{method="GET",route="/livez",status="200"} 4)"));
+  EXPECT_THAT(
+      metrics->body,
+      ::testing::HasSubstr(R"(followahead_http_requests_total{method="GET",route="/livez",status="200"} 4)"));
   EXPECT_THAT(metrics->body, ::testing::HasSubstr("# TYPE followahead_plan_duration_seconds histogram"));
   EXPECT_THAT(s.log(), ::testing::HasSubstr("id=abc-123"));  // the access log line carries the request id
   EXPECT_THAT(s.log(), ::testing::HasSubstr(followahead::io::sha256Hex(readFile(weights_))));
@@ -391,8 +245,12 @@ TEST_F(ServerTest, MapCacheHitMissReloadAndEviction) {
 TEST_F(ServerTest, MapCacheEvictsTheLeastRecentlyUsedOfSeveralMaps) {
   auto& s = start({"--map-cache-mb", "1"});
   auto c = s.client();
-  // 300 x 200 cells: 60000 cell states + 60000 float clearances, about 300 KB each; three fit in 1 MiB, four not.
-  json grid = {{"resolution", 0.05}, {"width", 300}, {"height", 200}, {"origin", {{"x", 0.0}, {"y", 0.0}, {"theta", 0.0}}}};
+  // 300 x 200 cells: 60000 cell states + 60000 float clearances, about 300 KB each; three fit in 1 MiB, four
+  // not.
+  json grid = {{"resolution", 0.05},
+               {"width", 300},
+               {"height", 200},
+               {"origin", {{"x", 0.0}, {"y", 0.0}, {"theta", 0.0}}}};
   grid["data"] = std::vector<int>(300 * 200, 0);
   const std::string body = grid.dump();
   auto loaded = [&] {
@@ -401,7 +259,8 @@ TEST_F(ServerTest, MapCacheEvictsTheLeastRecentlyUsedOfSeveralMaps) {
     for (const auto& m : list["maps"]) out[m["id"].get<std::string>()] = m["loaded"].get<bool>();
     return out;
   };
-  for (const char* id : {"a", "b", "c"}) ASSERT_EQ(c.Put(std::string("/v1/maps/") + id, body, "application/json")->status, 201);
+  for (const char* id : {"a", "b", "c"})
+    ASSERT_EQ(c.Put(std::string("/v1/maps/") + id, body, "application/json")->status, 201);
   const json info = json::parse(c.Get("/v1/maps/c")->body);
   ASSERT_GT(info["memory_bytes"].get<double>() * 3, 0.8 * 1024 * 1024) << info.dump();
   ASSERT_LT(info["memory_bytes"].get<double>() * 3, 1024 * 1024) << info.dump();
@@ -420,7 +279,8 @@ TEST_F(ServerTest, MapCacheEvictsTheLeastRecentlyUsedOfSeveralMaps) {
   // A plan uses c (a hit), then b comes back (a miss): a is now the least recently used and goes.
   json req = request("plan_free_space.json");
   req["robot"] = {{"x", 7.5}, {"y", 5.0}, {"theta", 0.0}};
-  req["human"]["history"] = json::array({{{"t", 0.0}, {"x", 5.5}, {"y", 5.0}}, {{"t", 0.5}, {"x", 5.8}, {"y", 5.0}}});
+  req["human"]["history"] =
+      json::array({{{"t", 0.0}, {"x", 5.5}, {"y", 5.0}}, {{"t", 0.5}, {"x", 5.8}, {"y", 5.0}}});
   req["map"] = {{"id", "c"}};
   EXPECT_EQ(json::parse(post(c, req)->body)["stats"]["map_cache"], "hit");
   req["map"] = {{"id", "b"}};
@@ -521,8 +381,8 @@ TEST_F(ServerTest, SigtermFinishesThePlanInFlightAndExitsZero) {
   std::chrono::milliseconds took{};
   EXPECT_EQ(s.signalAndWait(SIGTERM, 5000ms, &took), 0) << s.log();
   inflight.join();
-  EXPECT_EQ(status, 200);             // the plan in flight was finished and answered...
-  EXPECT_GT(answered, signalled);     // ...after the signal (so it really was in flight)
+  EXPECT_EQ(status, 200);          // the plan in flight was finished and answered...
+  EXPECT_GT(answered, signalled);  // ...after the signal (so it really was in flight)
   EXPECT_LT(took.count(), 5000);
   EXPECT_THAT(s.log(), ::testing::HasSubstr("SIGTERM"));
 }
@@ -546,11 +406,12 @@ TEST_F(ServerTest, UploadEveryFormatPersistsAcrossRestartAndDelete) {
 
     // PGM and PNG bodies with the geometry in the query.
     r = c.Put("/v1/maps/shop?resolution=0.05&origin_x=-1&origin_y=-2",
-              readFile(fs::path(FA_SOURCE_DIR) / "examples/maps/aws_bookstore.pgm"), "image/x-portable-graymap");
+              readFile(fs::path(FA_SOURCE_DIR) / "examples/maps/aws_bookstore.pgm"),
+              "image/x-portable-graymap");
     ASSERT_EQ(r->status, 201) << r->body;
     EXPECT_EQ(json::parse(r->body)["origin"]["x"], -1.0);
-    r = c.Put("/v1/maps/hall?resolution=0.05", readFile(fs::path(FA_SOURCE_DIR) / "examples/maps/aws_small_warehouse.png"),
-              "image/png");
+    r = c.Put("/v1/maps/hall?resolution=0.05",
+              readFile(fs::path(FA_SOURCE_DIR) / "examples/maps/aws_small_warehouse.png"), "image/png");
     ASSERT_EQ(r->status, 201) << r->body;
     // An OctoMap replaces the grid of the same id.
     r = c.Put("/v1/maps/room?format=bt", readFile(dir_ / "maps/geb079.bt"), "application/octet-stream");
