@@ -10,6 +10,7 @@
 namespace followahead::api {
 
 using nlohmann::json;
+using ojson = nlohmann::ordered_json;
 
 std::string pointerToken(std::string_view key) {
   std::string out;
@@ -205,8 +206,8 @@ class Reader {
   }
 };
 
-json poseJson(const Pose& p) { return {{"x", p.x}, {"y", p.y}, {"theta", p.theta}}; }
-json timedPoseJson(const TimedPose& p) { return {{"t", p.t}, {"x", p.x}, {"y", p.y}, {"theta", p.theta}}; }
+ojson poseJson(const Pose& p) { return {{"x", p.x}, {"y", p.y}, {"theta", p.theta}}; }
+ojson timedPoseJson(const TimedPose& p) { return {{"t", p.t}, {"x", p.x}, {"y", p.y}, {"theta", p.theta}}; }
 
 bool finite(const Pose& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta); }
 
@@ -215,22 +216,22 @@ bool finite(const Pose& p) { return std::isfinite(p.x) && std::isfinite(p.y) && 
 // --- plan request
 // --------------------------------------------------------------------------------------------
 
-json toJson(const PlanRequest& r) {
-  json history = json::array();
+ojson toJson(const PlanRequest& r) {
+  ojson history = ojson::array();
   for (const auto& s : r.history) {
-    json o = {{"t", s.t}, {"x", s.x}, {"y", s.y}};
+    ojson o = {{"t", s.t}, {"x", s.x}, {"y", s.y}};
     if (s.theta) o["theta"] = *s.theta;
     history.push_back(std::move(o));
   }
-  json human = {{"history", std::move(history)}};
+  ojson human = {{"history", std::move(history)}};
   if (!r.prediction.empty()) {
-    json prediction = json::array();
+    ojson prediction = ojson::array();
     for (const auto& s : r.prediction) prediction.push_back(timedPoseJson(s));
     human["prediction"] = std::move(prediction);
   }
-  json j = {{"robot", poseJson(r.robot)}, {"human", std::move(human)}};
+  ojson j = {{"robot", poseJson(r.robot)}, {"human", std::move(human)}};
   if (r.map_id) j["map"] = {{"id", *r.map_id}};
-  json o = json::object();
+  ojson o = ojson::object();
   const PlanOptions& p = r.options;
   if (p.method) o["method"] = *p.method;
   if (p.expansions) o["expansions"] = *p.expansions;
@@ -706,8 +707,8 @@ Decoded<PlanAnswer> planAnswerFromJson(const json& j) {
 // --- maps
 // ----------------------------------------------------------------------------------------------------
 
-json toJson(const OccupancyGridMap& m) {
-  json data = json::array();
+ojson toJson(const OccupancyGridMap& m) {
+  ojson data = ojson::array();
   for (std::int8_t v : m.data) data.push_back(static_cast<int>(v));
   return {{"resolution", m.resolution},
           {"width", m.width},
@@ -746,17 +747,17 @@ Decoded<OccupancyGridMap> occupancyGridFromJson(const json& doc) {
   return in.result(std::move(m));
 }
 
-json toJson(const MapInfo& m) {
-  json j;
+ojson toJson(const MapInfo& m) {
+  ojson j;
   j["id"] = m.id;
   j["kind"] = m.kind;
   j["format"] = m.format;
   j["resolution"] = m.resolution;
-  j["width"] = m.width ? json(*m.width) : json(nullptr);
-  j["height"] = m.height ? json(*m.height) : json(nullptr);
-  j["origin"] = m.origin ? poseJson(*m.origin) : json(nullptr);
+  j["width"] = m.width ? ojson(*m.width) : ojson(nullptr);
+  j["height"] = m.height ? ojson(*m.height) : ojson(nullptr);
+  j["origin"] = m.origin ? poseJson(*m.origin) : ojson(nullptr);
   j["bytes"] = m.bytes;
-  j["memory_bytes"] = m.memory_bytes ? json(*m.memory_bytes) : json(nullptr);
+  j["memory_bytes"] = m.memory_bytes ? ojson(*m.memory_bytes) : ojson(nullptr);
   j["version"] = m.version;
   j["loaded"] = m.loaded;
   return j;
@@ -790,8 +791,8 @@ Decoded<MapInfo> mapInfoFromJson(const json& j) {
   return in.result(std::move(m));
 }
 
-json mapListJson(const std::vector<MapInfo>& maps) {
-  json list = json::array();
+ojson mapListJson(const std::vector<MapInfo>& maps) {
+  ojson list = ojson::array();
   for (const auto& m : maps) list.push_back(toJson(m));
   return {{"maps", std::move(list)}};
 }
@@ -858,12 +859,12 @@ Decoded<Problem> problemFromJson(const json& j) {
   return in.result(std::move(p));
 }
 
-json toJson(const Info& info) {
+ojson toJson(const Info& info) {
   const Info::Weights& w = info.weights;
-  json layers = json::array();
+  ojson layers = ojson::array();
   for (const auto& l : w.layers)
     layers.push_back({{"inputs", l.inputs}, {"outputs", l.outputs}, {"activation", l.activation}});
-  json metadata = json::object();
+  ojson metadata = ojson::object();
   for (const auto& [k, v] : w.metadata) metadata[k] = v;
   const Info::Planner& d = info.planner;
   const Info::Limits& l = info.limits;

@@ -10,7 +10,8 @@
 #include "followahead/api/types.hpp"
 
 // The one codec of the API: every document of schemas/ to its struct (types.hpp) and back, for fa-server and
-// the client library alike. Writers produce exactly what the schema allows; readers never throw: a document
+// the client library alike. Writers produce exactly what the schema allows, members in the schema's order
+// (ordered_json); readers never throw: a document
 // that does not match gives the field errors, each with the RFC 6901 pointer of the offending value.
 // Readers check types and the rules of the schema that the structs rely on; fa-server validates the schema in
 // full (valijson) before it reads a request, and checks the API's rules (checkPlanRequest) after.
@@ -35,7 +36,7 @@ class Decoded {
 
 // --- POST /v1/plan
 // -------------------------------------------------------------------------------------------
-nlohmann::json toJson(const PlanRequest& request);
+nlohmann::ordered_json toJson(const PlanRequest& request);
 Decoded<PlanRequest> planRequestFromJson(const nlohmann::json& doc);
 
 /// The API's rules a schema cannot state (the server answers 422 for each; the client refuses to send):
@@ -53,12 +54,12 @@ Decoded<PlanAnswer> planAnswerFromJson(const nlohmann::json& doc);
 
 // --- maps
 // ----------------------------------------------------------------------------------------------------
-nlohmann::json toJson(const OccupancyGridMap& map);
+nlohmann::ordered_json toJson(const OccupancyGridMap& map);
 /// Also checks that data has width * height values (pointer /data).
 Decoded<OccupancyGridMap> occupancyGridFromJson(const nlohmann::json& doc);
-nlohmann::json toJson(const MapInfo& map);
+nlohmann::ordered_json toJson(const MapInfo& map);
 Decoded<MapInfo> mapInfoFromJson(const nlohmann::json& doc);
-nlohmann::json mapListJson(const std::vector<MapInfo>& maps);
+nlohmann::ordered_json mapListJson(const std::vector<MapInfo>& maps);
 /// {"maps": [...]} (a bare array is accepted too).
 Decoded<std::vector<MapInfo>> mapListFromJson(const nlohmann::json& doc);
 
@@ -67,7 +68,7 @@ Decoded<std::vector<MapInfo>> mapListFromJson(const nlohmann::json& doc);
 /// Invalid UTF-8 (echoed from a bad request) is replaced, never thrown.
 std::string problemJson(const Problem& problem);
 Decoded<Problem> problemFromJson(const nlohmann::json& doc);
-nlohmann::json toJson(const Info& info);
+nlohmann::ordered_json toJson(const Info& info);
 Decoded<Info> infoFromJson(const nlohmann::json& doc);
 
 // --- names
