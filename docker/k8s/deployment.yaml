@@ -37,6 +37,7 @@ spec:
         runAsNonRoot: true
         runAsUser: 10001
         runAsGroup: 10001
+        fsGroup: 10001  # the Secret's file is group-readable by it (defaultMode 0440)
         seccompProfile:
           type: RuntimeDefault
       topologySpreadConstraints:
@@ -70,6 +71,11 @@ spec:
               value: "256"
             - name: FA_LOG_LEVEL
               value: info
+            # Map writes need this token (Authorization: Bearer). It comes from the Secret below, never from the
+            # command line; with the read-only maps mount writes answer 403 anyway (docker/README.md: a writable
+            # volume for one replica).
+            - name: FA_WRITE_TOKEN_FILE
+              value: /etc/followahead/write-token/token
           resources:
             requests:
               cpu: "1"
@@ -112,6 +118,9 @@ spec:
               readOnly: true
             - name: tmp
               mountPath: /tmp
+            - name: write-token
+              mountPath: /etc/followahead/write-token
+              readOnly: true
       volumes:
         # Every replica serves the same maps: a ConfigMap (docker/README.md shows how to make it from map files,
         # at most 1 MiB in all). Editing it updates the mounted files; the map cache notices the change and
@@ -122,3 +131,11 @@ spec:
         - name: tmp
           emptyDir:
             sizeLimit: 16Mi
+        # kubectl create secret generic followahead-write-token --from-literal=token="$(openssl rand -hex 32)"
+        - name: write-token
+          secret:
+            secretName: followahead-write-token
+            defaultMode: 0440
+            items:
+              - key: token
+                path: token

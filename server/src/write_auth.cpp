@@ -3,6 +3,7 @@
 #include <openssl/crypto.h>
 #include <openssl/evp.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <fstream>
@@ -30,7 +31,8 @@ constexpr const char* kChallenge = "Bearer realm=\"fa-server\"";
 
 }  // namespace
 
-WriteAuth::WriteAuth(const ServerConfig& config) {
+WriteAuth::WriteAuth(const ServerConfig& config)
+    : folder_writable_(::access(config.maps.c_str(), W_OK) == 0), folder_(config.maps.string()) {
   if (config.write_token_file.empty()) {
     mode_ = config.allow_anonymous_writes ? Mode::Anonymous : Mode::ReadOnly;
     return;
@@ -59,6 +61,8 @@ WriteAuth::WriteAuth(const ServerConfig& config) {
 }
 
 std::optional<Problem> WriteAuth::check(const Request& request) const {
+  if (!folder_writable_ && mode_ != Mode::ReadOnly)
+    return Problem{ProblemKind::Forbidden, "the maps folder " + folder_ + " is read-only here: maps cannot be changed", {}, {}};
   switch (mode_) {
     case Mode::Anonymous:
       return std::nullopt;
@@ -96,6 +100,8 @@ std::optional<Problem> WriteAuth::check(const Request& request) const {
 }
 
 std::string WriteAuth::describe() const {
+  if (!folder_writable_ && mode_ != Mode::ReadOnly)
+    return "map writes: off (the maps folder " + folder_ + " is not writable; PUT/DELETE answer 403)";
   switch (mode_) {
     case Mode::ReadOnly:
       return "map writes: off (no --write-token-file; PUT/DELETE answer 403)";

@@ -390,7 +390,13 @@ TEST(DockerManifests, ProbePathsAnswerFromTheRealServer) {
   env["FA_HOST"] = "127.0.0.1";
   env["FA_PORT"] = std::to_string(port);
   env["FA_MAPS"] = (kSource / "examples" / "maps").string();
-  fa_test::FaServer server(fs::temp_directory_path() / ("docker_tests_" + std::to_string(getpid())), environmentOnly(env));
+  const fs::path dir = fs::temp_directory_path() / ("docker_tests_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  if (env.count("FA_WRITE_TOKEN_FILE")) {  // the Secret's file, stood in for like the ConfigMap
+    std::ofstream(dir / "token") << "stand-in-for-the-secret\n";
+    env["FA_WRITE_TOKEN_FILE"] = (dir / "token").string();
+  }
+  fa_test::FaServer server(dir, environmentOnly(env));
   ASSERT_TRUE(server.ready()) << server.log();
   ASSERT_EQ(server.port(), port) << server.log();
   httplib::Client client("127.0.0.1", port);
@@ -418,6 +424,31 @@ TEST(DockerManifests, ProbePathsAnswerFromTheRealServer) {
 
   // What the preStop + grace period rely on: SIGTERM ends the server cleanly within 5 s.
   EXPECT_EQ(server.stop(SIGTERM, std::chrono::seconds(5)), 0) << server.log();
+}
+
+// Writes need a credential: the Deployment reads the token from a Secret's file; nothing opens writes to anyone.
+TEST(DockerManifests, TheWriteTokenComesFromASecretAndNothingAllowsAnonymousWrites) {
+  const YAML::Node d = ofKind("Deployment");
+  const YAML::Node c = serverContainer(d);
+  const auto env = containerEnv(c);
+  ASSERT_TRUE(env.count("FA_WRITE_TOKEN_FILE")) << "the Deployment sets no write token file";
+  const std::string file = env.at("FA_WRITE_TOKEN_FILE");
+  std::string volume;
+  for (const YAML::Node& m : c["volumeMounts"]) {
+    const std::string path = m["mountPath"].as<std::string>();
+    if (file.rfind(path + "/", 0) == 0) volume = m["name"].as<std::string>();
+  }
+  ASSERT_FALSE(volume.empty()) << file << " is on no mounted volume";
+  bool secret = false;
+  for (const YAML::Node& v : d["spec"]["template"]["spec"]["volumes"])
+    if (v["name"].as<std::string>() == volume && v["secret"]) secret = !v["secret"]["secretName"].as<std::string>().empty();
+  EXPECT_TRUE(secret) << "the token's volume " << volume << " is not a Secret";
+  EXPECT_FALSE(env.count("FA_ALLOW_ANONYMOUS_WRITES"));
+  EXPECT_FALSE(dockerfileEnv().count("FA_ALLOW_ANONYMOUS_WRITES"));
+  for (const auto& kv : YAML::LoadFile((kDocker / "compose.yaml").string())["services"]["fa-server"]["environment"])
+    EXPECT_NE(kv.first.as<std::string>(), "FA_ALLOW_ANONYMOUS_WRITES");
+  for (const char* f : {"Dockerfile", "compose.yaml", "k8s/deployment.yaml"})
+    EXPECT_EQ(readFile(kDocker / f).find("--allow-anonymous-writes"), std::string::npos) << f;
 }
 
 TEST(DockerManifests, ProbePathsAreInOpenApi) {

@@ -54,7 +54,7 @@ std::string infoJson(const ServiceState& s) {
   info.limits.queue = s.config.effectiveQueue();
   info.limits.map_cache_mb = static_cast<long long>(s.config.map_cache_mb);
   info.limits.max_connections = s.config.max_connections;
-  info.map_writes = s.auth.mode() != WriteAuth::Mode::ReadOnly;
+  info.map_writes = s.auth.writable();
   return api::toJson(info).dump();
 }
 
