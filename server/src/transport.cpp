@@ -99,19 +99,22 @@ class SessionBase : public std::enable_shared_from_this<SessionBase> {
 
 namespace {
 
+// One connection. Stream: tcp::socket, or ssl::stream<tcp::socket>. Every step runs on the socket's strand.
+// One timer serves every deadline of the connection (handshake, idle wait, request, answer, linger): arm()
+// moves the deadline; a later one only records it (the timer, when it fires early, re-arms itself), so a
+// request costs one timer change, not one per read.
 template <class Stream>
 class Session final : public SessionBase {
  public:
   Session(HttpTransport::Impl& t, Stream stream, bool rejecting)
       : t_(t),
         stream_(std::move(stream)),
-        deadline_(stream_.get_executor()),
+        timer_(stream_.get_executor()),
         rejecting_(rejecting),
         accepted_(Clock::now()) {
-    peer_ = peerOf(beast::get_lowest_layer(stream_).socket());
+    peer_ = peerOf(socket());
   }
   ~Session() override {
-    // The registration is removed by the transport (sessionEnded), which knows the lock.
     if (registered) {
       std::lock_guard lock(t_.sessions_mutex);
       t_.sessions.erase(registration);
@@ -136,13 +139,47 @@ class Session final : public SessionBase {
   }
 
  private:
+  // What the timer does when the deadline passes.
+  enum class Phase { Close, CancelRead };
+
   std::shared_ptr<Session> shared() { return std::static_pointer_cast<Session>(shared_from_this()); }
-  beast::tcp_stream& tcp() { return beast::get_lowest_layer(stream_); }
-  static constexpr bool kTls = !std::is_same_v<Stream, beast::tcp_stream>;
+  tcp::socket& socket() { return beast::get_lowest_layer(stream_); }
+  static constexpr bool kTls = !std::is_same_v<Stream, tcp::socket>;
+
+  void arm(Clock::time_point deadline, Phase phase) {
+    deadline_ = deadline;
+    phase_ = phase;
+    timed_out_ = false;
+    if (timer_running_ && timer_.expiry() <= deadline) return;  // fires early, sees the new deadline, re-arms
+    timer_.expires_at(deadline);
+    timer_running_ = true;
+    timer_.async_wait(
+        [self = shared(), generation = ++generation_](error_code ec) { self->onTimer(ec, generation); });
+  }
+
+  void onTimer(error_code ec, unsigned generation) {
+    if (generation != generation_) return;  // a newer wait replaced this one
+    timer_running_ = false;
+    if (ec || closed_) return;
+    if (Clock::now() < deadline_) {  // the deadline moved later meanwhile
+      timer_.expires_at(deadline_);
+      timer_running_ = true;
+      timer_.async_wait(
+          [self = shared(), generation = ++generation_](error_code e) { self->onTimer(e, generation); });
+      return;
+    }
+    timed_out_ = true;
+    if (phase_ == Phase::CancelRead) {
+      error_code ignored;
+      socket().cancel(ignored);  // the read ends with operation_aborted: readFailed answers 408
+    } else {
+      hardClose();
+    }
+  }
 
   void handshake() {
     if constexpr (kTls) {
-      tcp().expires_after(t_.limits.read_deadline);
+      arm(accepted_ + t_.limits.read_deadline, Phase::Close);
       stream_.async_handshake(ssl::stream_base::server, [self = shared()](error_code ec) {
         if (ec) return self->hardClose();
         self->afterHandshake();
@@ -166,7 +203,7 @@ class Session final : public SessionBase {
       return readHeader();
     }
     idle_.store(true);
-    tcp().expires_after(t_.limits.keep_alive);
+    arm(Clock::now() + t_.limits.keep_alive, Phase::Close);
     stream_.async_read_some(buffer_.prepare(4096), [self = shared()](error_code ec, std::size_t n) {
       self->idle_.store(false);
       if (ec) return self->hardClose();  // closed by the client, timed out, evicted or drained
@@ -176,20 +213,10 @@ class Session final : public SessionBase {
     });
   }
 
-  // The deadline of the request being read: the base deadline plus one second per min_rate bytes so far. A
-  // timer of our own cancels the read (tcp_stream's expiry would close the socket, and a 408 could not be
-  // sent).
-  void armReadDeadline() {
-    tcp().expires_never();
-    const auto allowance =
-        std::chrono::milliseconds(received_ * 1000 / std::max<std::size_t>(1, t_.limits.min_rate));
-    deadline_.expires_at(first_byte_ + t_.limits.read_deadline + allowance);
-    deadline_.async_wait([self = shared()](error_code ec) {
-      if (ec) return;  // re-armed or cancelled
-      self->timed_out_ = true;
-      error_code ignored;
-      self->tcp().socket().cancel(ignored);
-    });
+  // The deadline of the request being read: the base deadline plus one second per min_rate bytes so far.
+  Clock::time_point readDeadline() const {
+    return first_byte_ + t_.limits.read_deadline +
+           std::chrono::milliseconds(received_ * 1000 / std::max<std::size_t>(1, t_.limits.min_rate));
   }
 
   void readHeader() {
@@ -197,11 +224,10 @@ class Session final : public SessionBase {
     parser_->header_limit(static_cast<std::uint32_t>(t_.limits.max_header_bytes));
     parser_->body_limit(t_.limits.max_body_bytes);
     received_ = buffer_.size();
-    timed_out_ = false;
     version_ = 11;
     request_ = Request{};
     request_.remote = peer_;
-    armReadDeadline();
+    arm(readDeadline(), Phase::CancelRead);
     http::async_read_header(stream_, buffer_, *parser_, [self = shared()](error_code ec, std::size_t n) {
       self->received_ += n;
       self->onHeader(ec);
@@ -223,16 +249,14 @@ class Session final : public SessionBase {
     if (const auto length = parser_->content_length(); length && *length > t_.limits.max_body_bytes)
       return answerProblem(TransportProblem::BodyTooLarge);
     if (auto early = t_.handler.onHeaders(request_)) {
-      deadline_.cancel();
       request_.received = Clock::now();
       if (!parser_->is_done()) early->close = true;  // the body is not read: no next request can follow it
       return write(std::move(*early));
     }
     if (parser_->is_done()) return onRequest();
     if (beast::iequals(msg[http::field::expect], "100-continue")) {
-      deadline_.cancel();
       continue_.emplace(http::status::continue_, msg.version());
-      tcp().expires_after(t_.limits.write_deadline);
+      arm(Clock::now() + t_.limits.write_deadline, Phase::Close);
       return http::async_write(stream_, *continue_, [self = shared()](error_code wec, std::size_t) {
         self->continue_.reset();
         if (wec) return self->hardClose();
@@ -243,7 +267,7 @@ class Session final : public SessionBase {
   }
 
   void readBody() {
-    armReadDeadline();
+    arm(readDeadline(), Phase::CancelRead);
     http::async_read_some(stream_, buffer_, *parser_, [self = shared()](error_code ec, std::size_t n) {
       self->received_ += n;
       if (ec) return self->readFailed(ec);
@@ -253,7 +277,6 @@ class Session final : public SessionBase {
   }
 
   void readFailed(error_code ec) {
-    deadline_.cancel();
     if (timed_out_) {
       // Nothing of a request arrived: a quiet close, as for an idle keep-alive connection.
       if (received_ == 0 && buffer_.size() == 0 && !(parser_ && parser_->got_some())) return hardClose();
@@ -270,10 +293,12 @@ class Session final : public SessionBase {
   }
 
   void onRequest() {
-    deadline_.cancel();
     request_.received = Clock::now();
     request_.body = std::move(parser_->get().body());
     parser_.reset();
+    // While the handler works no read is pending: the deadline is the answer's, far enough for any plan
+    // (bounded by its own deadline_ms) to be written; the drain's timeout cuts it at SIGTERM.
+    arm(Clock::time_point::max(), Phase::Close);
     // The request goes to the handler; what onAnswered needs of it stays here.
     Request handed = std::move(request_);
     request_ = Request{};
@@ -285,11 +310,14 @@ class Session final : public SessionBase {
     request_.request_id = handed.request_id;
     request_.route = handed.route;
     // The handler answers through this, from any thread; the guard keeps run() going until it does.
+    // dispatch: an answer made on this connection's own strand is written at once; one made elsewhere (a plan
+    // on a planner thread) is posted to it.
     auto guard = net::make_work_guard(t_.ioc);
     t_.handler.onRequest(
         std::move(handed), [self = shared(), guard = std::move(guard)](Response response) mutable {
-          net::post(self->stream_.get_executor(),
-                    [self, response = std::move(response)]() mutable { self->write(std::move(response)); });
+          net::dispatch(self->stream_.get_executor(), [self, response = std::move(response)]() mutable {
+            self->write(std::move(response));
+          });
           guard.reset();
         });
   }
@@ -302,6 +330,7 @@ class Session final : public SessionBase {
   }
 
   void write(Response response) {
+    if (closed_) return;  // closed meanwhile (drain timeout): nothing to write to
     const bool head = request_.method == "HEAD";
     out_.emplace(static_cast<http::status>(response.status), version_);
     auto& res = *out_;
@@ -311,11 +340,10 @@ class Session final : public SessionBase {
     res.keep_alive(keep_alive_ && !response.close && !t_.stopping.load());
     res.prepare_payload();
     if (head) res.body().clear();  // HEAD: the headers of the GET answer, Content-Length included
-    const std::size_t bytes = res.body().size();
-    answered_bytes_ = bytes;
-    tcp().expires_after(
-        t_.limits.write_deadline +
-        std::chrono::milliseconds(bytes * 1000 / std::max<std::size_t>(1, t_.limits.min_rate)));
+    answered_bytes_ = res.body().size();
+    arm(Clock::now() + t_.limits.write_deadline +
+            std::chrono::milliseconds(answered_bytes_ * 1000 / std::max<std::size_t>(1, t_.limits.min_rate)),
+        Phase::Close);
     http::async_write(stream_, res, [self = shared()](error_code ec, std::size_t) { self->onWritten(ec); });
   }
 
@@ -332,20 +360,19 @@ class Session final : public SessionBase {
   // After the last answer: TLS close_notify, or shut the write side and drop what still arrives (kLinger).
   void gracefulClose() {
     idle_.store(false);
+    arm(Clock::now() + kLinger, Phase::Close);
     if constexpr (kTls) {
-      tcp().expires_after(kLinger);
       stream_.async_shutdown([self = shared()](error_code) { self->hardClose(); });
     } else {
       error_code ignored;
-      tcp().socket().shutdown(tcp::socket::shutdown_send, ignored);
-      tcp().expires_after(kLinger);
+      socket().shutdown(tcp::socket::shutdown_send, ignored);
       linger();
     }
   }
 
   void linger() {
     if (lingered_ > kLingerBytes) return hardClose();
-    tcp().async_read_some(net::buffer(drop_), [self = shared()](error_code ec, std::size_t n) {
+    socket().async_read_some(net::buffer(drop_), [self = shared()](error_code ec, std::size_t n) {
       self->lingered_ += n;
       if (ec) return self->hardClose();
       self->linger();
@@ -354,16 +381,23 @@ class Session final : public SessionBase {
 
   void hardClose() {
     idle_.store(false);
-    deadline_.cancel();
+    if (closed_) return;
+    closed_ = true;
+    timer_.cancel();
     error_code ignored;
-    tcp().socket().shutdown(tcp::socket::shutdown_both, ignored);
-    tcp().close();
+    socket().shutdown(tcp::socket::shutdown_both, ignored);
+    socket().close(ignored);
   }
 
   HttpTransport::Impl& t_;
   Stream stream_;
-  net::steady_timer deadline_;  ///< of the request being read (armReadDeadline)
+  net::steady_timer timer_;
+  Clock::time_point deadline_{};
+  Phase phase_ = Phase::Close;
+  bool timer_running_ = false;
+  unsigned generation_ = 0;
   bool timed_out_ = false;
+  bool closed_ = false;
   bool rejecting_;
   std::string peer_;
   beast::flat_buffer buffer_;
@@ -425,12 +459,11 @@ void HttpTransport::Impl::onAccepted(tcp::socket socket) {
     reject = true;
   }
   std::shared_ptr<SessionBase> session;
-  beast::tcp_stream stream(std::move(socket));
   if (tls) {
-    session = std::make_shared<Session<beast::ssl_stream<beast::tcp_stream>>>(
-        *this, beast::ssl_stream<beast::tcp_stream>(std::move(stream), *tls), reject);
+    session = std::make_shared<Session<ssl::stream<tcp::socket>>>(
+        *this, ssl::stream<tcp::socket>(std::move(socket), *tls), reject);
   } else {
-    session = std::make_shared<Session<beast::tcp_stream>>(*this, std::move(stream), reject);
+    session = std::make_shared<Session<tcp::socket>>(*this, std::move(socket), reject);
   }
   if (reject) {
     ++rejecting;
