@@ -387,10 +387,23 @@ std::string yamlText(const std::string& image, double resolution, const Pose2D& 
 
 }  // namespace
 
-std::shared_ptr<const LoadedMap> MapCache::putGrid(const std::string& id, const OccupancyGrid& grid) {
+std::shared_ptr<const LoadedMap> MapCache::upload(const std::string& id,
+                                                  const std::function<void(FolderCommit&)>& fill) {
   std::lock_guard write(write_mutex_);
   try {
     FolderCommit change(folder_, id);
+    fill(change);
+    commit(change);
+  } catch (const MapUnreadable&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw MapUnreadable(std::string("cannot store the map: ") + e.what());
+  }
+  return storeUploaded(id);
+}
+
+std::shared_ptr<const LoadedMap> MapCache::putGrid(const std::string& id, const OccupancyGrid& grid) {
+  return upload(id, [&](FolderCommit& change) {
     // saveMapServerMap writes YAML + PGM side by side: into the commit's scratch folder, then the PGM is
     // adopted and the YAML written again, naming the image relative to its own folder.
     const fs::path scratch = change.scratch();
@@ -402,13 +415,7 @@ std::shared_ptr<const LoadedMap> MapCache::putGrid(const std::string& id, const 
                                         yaml.occupied_thresh, yaml.free_thresh));
     change.write(id + ".version", std::to_string(nextVersion(id)) + "\n");
     for (const auto& name : otherFormatFiles(id, MapFormat::Yaml, image_name)) change.remove(name);
-    commit(change);
-  } catch (const MapUnreadable&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw MapUnreadable(std::string("cannot store the map: ") + e.what());
-  }
-  return storeUploaded(id);
+  });
 }
 
 std::shared_ptr<const LoadedMap> MapCache::putImage(const std::string& id, const std::string& image,
@@ -427,24 +434,16 @@ std::shared_ptr<const LoadedMap> MapCache::putImage(const std::string& id, const
   } catch (const std::exception& e) {
     throw MapUnreadable(std::string("the image is not a usable map: ") + e.what());
   }
-  std::lock_guard write(write_mutex_);
   const std::string image_name = id + "." + extension;
-  try {
-    // The image and the YAML that names it, and the version: one commit, so no crash leaves a new image under
-    // an old YAML (their renames were two steps, and the version a third).
-    FolderCommit change(folder_, id);
+  // The image and the YAML that names it, and the version: one commit, so no crash leaves a new image under
+  // an old YAML (their renames were two steps, and the version a third).
+  return upload(id, [&](FolderCommit& change) {
     change.write(image_name, image);
     change.write(id + ".yaml",
                  yamlText(image_name, resolution, origin, negate, occupied_thresh, free_thresh));
     change.write(id + ".version", std::to_string(nextVersion(id)) + "\n");
     for (const auto& name : otherFormatFiles(id, MapFormat::Yaml, image_name)) change.remove(name);
-    commit(change);
-  } catch (const MapUnreadable&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw MapUnreadable(std::string("cannot store the map: ") + e.what());
-  }
-  return storeUploaded(id);
+  });
 }
 
 std::shared_ptr<const LoadedMap> MapCache::putOctoMap(const std::string& id, const std::string& bt_bytes) {
@@ -462,19 +461,11 @@ std::shared_ptr<const LoadedMap> MapCache::putOctoMap(const std::string& id, con
   } catch (const std::exception& e) {
     throw MapUnreadable(std::string("the OctoMap is not a usable map: ") + e.what());
   }
-  std::lock_guard write(write_mutex_);
-  try {
-    FolderCommit change(folder_, id);
+  return upload(id, [&](FolderCommit& change) {
     change.write(id + ".bt", bt_bytes);
     change.write(id + ".version", std::to_string(nextVersion(id)) + "\n");
     for (const auto& name : otherFormatFiles(id, MapFormat::Bt, "")) change.remove(name);
-    commit(change);
-  } catch (const MapUnreadable&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw MapUnreadable(std::string("cannot store the map: ") + e.what());
-  }
-  return storeUploaded(id);
+  });
 }
 
 void MapCache::remove(const std::string& id) {

@@ -62,7 +62,10 @@ WriteAuth::WriteAuth(const ServerConfig& config)
 
 std::optional<Problem> WriteAuth::check(const Request& request) const {
   if (!folder_writable_ && mode_ != Mode::ReadOnly)
-    return Problem{ProblemKind::Forbidden, "the maps folder " + folder_ + " is read-only here: maps cannot be changed", {}, {}};
+    return Problem{ProblemKind::Forbidden,
+                   "the maps folder " + folder_ + " is read-only here: maps cannot be changed",
+                   {},
+                   {}};
   switch (mode_) {
     case Mode::Anonymous:
       return std::nullopt;

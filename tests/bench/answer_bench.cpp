@@ -1,6 +1,6 @@
-// fa-server's own work around a plan, without HTTP: decoding POST /v1/plan (parse, schema, checks) and writing
-// the answer for the full tree of examples/requests/plan_house.json at 364 expansions (the plan the server
-// benchmark times), against the plan itself. Run: build/tests/bench/fa_bench_answer
+// fa-server's own work around a plan, without HTTP: decoding POST /v1/plan (parse, schema, checks) and
+// writing the answer for the full tree of examples/requests/plan_house.json at 364 expansions (the plan the
+// server benchmark times), against the plan itself. Run: build/tests/bench/fa_bench_answer
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -88,7 +88,8 @@ void BM_WriteAnswerFullTree(benchmark::State& state) {
   Fixture& f = fixture();
   std::size_t bytes = 0;
   for (auto _ : state) {
-    const std::string out = server::planResponseJson(f.result, server::TreeOutput::Full, {"aws_small_house", 1, "hit"}, 0.5);
+    const std::string out =
+        server::planResponseJson(f.result, server::TreeOutput::Full, {"aws_small_house", 1, "hit"}, 0.5);
     bytes = out.size();
     benchmark::DoNotOptimize(out.data());
   }

@@ -58,12 +58,15 @@ class FaServer {
     std::filesystem::create_directories(workdir);
     static int started = 0;
     const std::string n = std::to_string(::getpid()) + "-" + std::to_string(++started);
-    log_ = workdir / ("fa-server-" + n + ".log");  // each start its own: a restart is never read from the old log
+    log_ = workdir /
+           ("fa-server-" + n + ".log");  // each start its own: a restart is never read from the old log
     std::vector<std::string> flags;
     if (options_.defaults) {
-      flags = {"--host", "127.0.0.1", "--weights", options_.weights.string(), "--maps", options_.maps.string()};
+      flags = {"--host", "127.0.0.1",           "--weights", options_.weights.string(),
+               "--maps", options_.maps.string()};
       if (options_.write_token) {
-        token_ = "test-token-" + n + "-" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
+        token_ = "test-token-" + n + "-" +
+                 std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
         const std::filesystem::path file = workdir / ("write-token-" + n);
         std::ofstream(file) << token_ << "\n";
         ::chmod(file.c_str(), 0600);
@@ -85,7 +88,8 @@ class FaServer {
       spawn(argv);
       if (!options_.wait_ready) return;
       waitReady();
-      if (ready_ || options_.port > 0 || running() || log().find("cannot listen") == std::string::npos) return;
+      if (ready_ || options_.port > 0 || running() || log().find("cannot listen") == std::string::npos)
+        return;
     }
   }
   FaServer(const FaServer&) = delete;

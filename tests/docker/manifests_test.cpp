@@ -1,5 +1,6 @@
-// The container files checked against each other and against the real fa-server binary: Dockerfile, compose.yaml
-// and the Kubernetes manifests must name ports, paths and FA_* variables that the server really has.
+// The container files checked against each other and against the real fa-server binary: Dockerfile,
+// compose.yaml and the Kubernetes manifests must name ports, paths and FA_* variables that the server really
+// has.
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -60,7 +61,8 @@ YAML::Node ofKind(const std::string& kind) {
       ++count;
     }
   }
-  if (count != 1) throw std::runtime_error("expected one " + kind + " in docker/k8s, found " + std::to_string(count));
+  if (count != 1)
+    throw std::runtime_error("expected one " + kind + " in docker/k8s, found " + std::to_string(count));
   return found;
 }
 
@@ -73,12 +75,14 @@ YAML::Node serverContainer(const YAML::Node& deployment) {
 
 std::map<std::string, std::string> containerEnv(const YAML::Node& container) {
   std::map<std::string, std::string> env;
-  for (const YAML::Node& e : container["env"]) env[e["name"].as<std::string>()] = e["value"].as<std::string>();
+  for (const YAML::Node& e : container["env"])
+    env[e["name"].as<std::string>()] = e["value"].as<std::string>();
   return env;
 }
 
 int namedPort(const YAML::Node& container, const YAML::Node& port) {
-  if (port.IsScalar() && std::regex_match(port.as<std::string>(), std::regex("[0-9]+"))) return port.as<int>();
+  if (port.IsScalar() && std::regex_match(port.as<std::string>(), std::regex("[0-9]+")))
+    return port.as<int>();
   for (const YAML::Node& p : container["ports"]) {
     if (p["name"].as<std::string>("") == port.as<std::string>()) return p["containerPort"].as<int>();
   }
@@ -86,7 +90,9 @@ int namedPort(const YAML::Node& container, const YAML::Node& port) {
 }
 
 // Kubernetes quantities: "500m" / "2" CPUs, "256Mi" / "1Gi" / bytes.
-double cpuOf(const std::string& q) { return q.back() == 'm' ? std::stod(q.substr(0, q.size() - 1)) / 1000.0 : std::stod(q); }
+double cpuOf(const std::string& q) {
+  return q.back() == 'm' ? std::stod(q.substr(0, q.size() - 1)) / 1000.0 : std::stod(q);
+}
 double mebibytesOf(const std::string& q) {
   if (q.ends_with("Mi")) return std::stod(q.substr(0, q.size() - 2));
   if (q.ends_with("Gi")) return std::stod(q.substr(0, q.size() - 2)) * 1024.0;
@@ -136,7 +142,8 @@ std::map<std::string, std::string> dockerfileEnv() {
   const std::regex pair(R"(([A-Za-z_][A-Za-z0-9_]*)=(\S+))");
   for (const Instruction& i : runtimeStage()) {
     if (i.keyword != "ENV") continue;
-    for (std::sregex_iterator it(i.args.begin(), i.args.end(), pair), end; it != end; ++it) env[(*it)[1]] = (*it)[2];
+    for (std::sregex_iterator it(i.args.begin(), i.args.end(), pair), end; it != end; ++it)
+      env[(*it)[1]] = (*it)[2];
   }
   return env;
 }
@@ -145,7 +152,8 @@ std::map<std::string, std::string> dockerfileEnv() {
 std::vector<std::pair<std::string, std::string>> urlsIn(const std::string& text) {
   std::vector<std::pair<std::string, std::string>> out;
   const std::regex url(R"(http://127\.0\.0\.1:(\$\{FA_PORT\}|[0-9]+)(/[A-Za-z0-9_/.-]*))");
-  for (std::sregex_iterator it(text.begin(), text.end(), url), end; it != end; ++it) out.emplace_back((*it)[1], (*it)[2]);
+  for (std::sregex_iterator it(text.begin(), text.end(), url), end; it != end; ++it)
+    out.emplace_back((*it)[1], (*it)[2]);
   return out;
 }
 
@@ -226,9 +234,11 @@ TEST(DockerManifests, ServiceAndHpaTargetTheDeployment) {
   const YAML::Node labels = d["spec"]["template"]["metadata"]["labels"];
   const YAML::Node svc = ofKind("Service");
   for (const auto& kv : svc["spec"]["selector"])
-    EXPECT_EQ(labels[kv.first.as<std::string>()].as<std::string>(""), kv.second.as<std::string>()) << kv.first;
+    EXPECT_EQ(labels[kv.first.as<std::string>()].as<std::string>(""), kv.second.as<std::string>())
+        << kv.first;
   for (const auto& kv : d["spec"]["selector"]["matchLabels"])
-    EXPECT_EQ(labels[kv.first.as<std::string>()].as<std::string>(""), kv.second.as<std::string>()) << kv.first;
+    EXPECT_EQ(labels[kv.first.as<std::string>()].as<std::string>(""), kv.second.as<std::string>())
+        << kv.first;
   const YAML::Node c = serverContainer(d);
   for (const YAML::Node& p : svc["spec"]["ports"]) EXPECT_EQ(namedPort(c, p["targetPort"]), 8080);
 
@@ -239,14 +249,16 @@ TEST(DockerManifests, ServiceAndHpaTargetTheDeployment) {
   EXPECT_LE(hpa["spec"]["minReplicas"].as<int>(), hpa["spec"]["maxReplicas"].as<int>());
   bool cpu = false;
   for (const YAML::Node& m : hpa["spec"]["metrics"])
-    cpu = cpu || (m["type"].as<std::string>() == "Resource" && m["resource"]["name"].as<std::string>() == "cpu");
+    cpu = cpu ||
+          (m["type"].as<std::string>() == "Resource" && m["resource"]["name"].as<std::string>() == "cpu");
   EXPECT_TRUE(cpu);
   // Utilisation is relative to the request: without a CPU request the HPA cannot scale.
   EXPECT_TRUE(c["resources"]["requests"]["cpu"]);
 
   const YAML::Node pdb = ofKind("PodDisruptionBudget");
   for (const auto& kv : pdb["spec"]["selector"]["matchLabels"])
-    EXPECT_EQ(labels[kv.first.as<std::string>()].as<std::string>(""), kv.second.as<std::string>()) << kv.first;
+    EXPECT_EQ(labels[kv.first.as<std::string>()].as<std::string>(""), kv.second.as<std::string>())
+        << kv.first;
   EXPECT_LT(pdb["spec"]["minAvailable"].as<int>(), hpa["spec"]["minReplicas"].as<int>())
       << "a PDB as large as the minimum replica count blocks every drain";
 }
@@ -265,9 +277,11 @@ TEST(DockerManifests, ResourcesGraceAndSecurity) {
   ASSERT_TRUE(env.count("FA_THREADS"));
   EXPECT_GE(std::stoi(env.at("FA_THREADS")), 1);
   EXPECT_LE(std::stoi(env.at("FA_THREADS")), cpuOf(res["limits"]["cpu"].as<std::string>()));
-  EXPECT_LT(std::stod(env.at("FA_MAP_CACHE_MB")), 0.75 * mebibytesOf(res["limits"]["memory"].as<std::string>()));
+  EXPECT_LT(std::stod(env.at("FA_MAP_CACHE_MB")),
+            0.75 * mebibytesOf(res["limits"]["memory"].as<std::string>()));
 
-  // preStop sleeps while the endpoints drop the pod, then SIGTERM must have its 5 s to finish in-flight plans.
+  // preStop sleeps while the endpoints drop the pod, then SIGTERM must have its 5 s to finish in-flight
+  // plans.
   const YAML::Node pre = c["lifecycle"]["preStop"]["exec"]["command"];
   ASSERT_TRUE(pre && pre.size() >= 2);
   EXPECT_EQ(pre[pre.size() - 2].as<std::string>(), "sleep");
@@ -309,7 +323,8 @@ TEST(DockerManifests, ComposeMatchesImage) {
   EXPECT_TRUE(published) << "no published port maps to container port " << port;
   bool maps_volume = false;
   const std::string maps = env["FA_MAPS"].as<std::string>(dockerfileEnv().at("FA_MAPS"));
-  for (const YAML::Node& v : s["volumes"]) maps_volume = maps_volume || v.as<std::string>().ends_with(":" + maps);
+  for (const YAML::Node& v : s["volumes"])
+    maps_volume = maps_volume || v.as<std::string>().ends_with(":" + maps);
   EXPECT_TRUE(maps_volume);
   std::string test;
   for (const YAML::Node& t : s["healthcheck"]["test"]) test += t.as<std::string>() + " ";
@@ -325,7 +340,8 @@ TEST(DockerManifests, ComposeBridgeRunsTheImagesBridgeAgainstThePublishedServer)
   const YAML::Node s = compose["services"]["fa-server"];
   const YAML::Node b = compose["services"]["fa-bridge"];
   ASSERT_TRUE(b) << "compose.yaml has no fa-bridge service";
-  EXPECT_EQ(b["image"].as<std::string>(), s["image"].as<std::string>()) << "the bridge ships in the server's image";
+  EXPECT_EQ(b["image"].as<std::string>(), s["image"].as<std::string>())
+      << "the bridge ships in the server's image";
   ASSERT_TRUE(b["entrypoint"].IsSequence());
   EXPECT_EQ(b["entrypoint"][0].as<std::string>(), "/usr/local/bin/fa-bridge");
   // The Dockerfile builds and stages that binary.
@@ -359,7 +375,8 @@ TEST(DockerManifests, DockerfileDeclaresPortUserVolumeHealthcheck) {
   const auto env = dockerfileEnv();
   EXPECT_EQ(last["EXPOSE"], env.at("FA_PORT"));
   EXPECT_EQ(env.at("FA_HOST"), "0.0.0.0");
-  ASSERT_TRUE(std::regex_match(last["USER"], std::regex("[0-9]+(:[0-9]+)?"))) << "USER must be numeric (runAsNonRoot)";
+  ASSERT_TRUE(std::regex_match(last["USER"], std::regex("[0-9]+(:[0-9]+)?")))
+      << "USER must be numeric (runAsNonRoot)";
   EXPECT_NE(std::stoi(last["USER"]), 0);
   EXPECT_NE(last["VOLUME"].find("\"" + env.at("FA_MAPS") + "\""), std::string::npos);
   EXPECT_NE(last["ENTRYPOINT"].find("fa-server"), std::string::npos);
@@ -377,7 +394,8 @@ TEST(DockerManifests, EveryFaVariableIsAServerFlag) {
   for (const auto& [k, v] : dockerfileEnv())
     if (k.starts_with("FA_")) used.insert(k);
   for (const auto& [k, v] : containerEnv(serverContainer(ofKind("Deployment")))) used.insert(k);
-  for (const auto& kv : YAML::LoadFile((kDocker / "compose.yaml").string())["services"]["fa-server"]["environment"])
+  for (const auto& kv :
+       YAML::LoadFile((kDocker / "compose.yaml").string())["services"]["fa-server"]["environment"])
     used.insert(kv.first.as<std::string>());
   for (const std::string& v : used) EXPECT_TRUE(known.count(v)) << v << " is not read by fa-server";
 }
@@ -407,7 +425,8 @@ TEST(DockerManifests, ProbePathsAnswerFromTheRealServer) {
   for (const char* probe : {"readinessProbe", "livenessProbe", "startupProbe"})
     if (c[probe]) paths.insert(c[probe]["httpGet"]["path"].as<std::string>());
   std::string health;
-  for (const YAML::Node& t : YAML::LoadFile((kDocker / "compose.yaml").string())["services"]["fa-server"]["healthcheck"]["test"])
+  for (const YAML::Node& t :
+       YAML::LoadFile((kDocker / "compose.yaml").string())["services"]["fa-server"]["healthcheck"]["test"])
     health += t.as<std::string>() + " ";
   for (const Instruction& i : runtimeStage())
     if (i.keyword == "HEALTHCHECK") health += i.args;
@@ -426,7 +445,8 @@ TEST(DockerManifests, ProbePathsAnswerFromTheRealServer) {
   EXPECT_EQ(server.stop(SIGTERM, std::chrono::seconds(5)), 0) << server.log();
 }
 
-// Writes need a credential: the Deployment reads the token from a Secret's file; nothing opens writes to anyone.
+// Writes need a credential: the Deployment reads the token from a Secret's file; nothing opens writes to
+// anyone.
 TEST(DockerManifests, TheWriteTokenComesFromASecretAndNothingAllowsAnonymousWrites) {
   const YAML::Node d = ofKind("Deployment");
   const YAML::Node c = serverContainer(d);
@@ -441,11 +461,13 @@ TEST(DockerManifests, TheWriteTokenComesFromASecretAndNothingAllowsAnonymousWrit
   ASSERT_FALSE(volume.empty()) << file << " is on no mounted volume";
   bool secret = false;
   for (const YAML::Node& v : d["spec"]["template"]["spec"]["volumes"])
-    if (v["name"].as<std::string>() == volume && v["secret"]) secret = !v["secret"]["secretName"].as<std::string>().empty();
+    if (v["name"].as<std::string>() == volume && v["secret"])
+      secret = !v["secret"]["secretName"].as<std::string>().empty();
   EXPECT_TRUE(secret) << "the token's volume " << volume << " is not a Secret";
   EXPECT_FALSE(env.count("FA_ALLOW_ANONYMOUS_WRITES"));
   EXPECT_FALSE(dockerfileEnv().count("FA_ALLOW_ANONYMOUS_WRITES"));
-  for (const auto& kv : YAML::LoadFile((kDocker / "compose.yaml").string())["services"]["fa-server"]["environment"])
+  for (const auto& kv :
+       YAML::LoadFile((kDocker / "compose.yaml").string())["services"]["fa-server"]["environment"])
     EXPECT_NE(kv.first.as<std::string>(), "FA_ALLOW_ANONYMOUS_WRITES");
   for (const char* f : {"Dockerfile", "compose.yaml", "k8s/deployment.yaml"})
     EXPECT_EQ(readFile(kDocker / f).find("--allow-anonymous-writes"), std::string::npos) << f;

@@ -22,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const GridInfo& info = grid.info();
     const std::size_t cells = static_cast<std::size_t>(info.width) * static_cast<std::size_t>(info.height);
     if (cells == 0) std::abort();
-    if (grid.count(CellState::Free) + grid.count(CellState::Occupied) + grid.count(CellState::Unknown) != cells)
+    if (grid.count(CellState::Free) + grid.count(CellState::Occupied) + grid.count(CellState::Unknown) !=
+        cells)
       std::abort();
     const Eigen::Vector2d mid = grid.cellCenter(info.width / 2, info.height / 2);
     const double c = grid.clearance(mid.x(), mid.y());

@@ -1,6 +1,6 @@
 // Fuzzes PUT /v1/maps/{id} end to end: a real fa-server Service (the server library, in this process) on a
-// loopback port with a private map folder, driven over real HTTP. The OccupancyGrid JSON decoding lives in the
-// route handler, so this reaches it without duplicating it. The first input byte picks the body's kind:
+// loopback port with a private map folder, driven over real HTTP. The OccupancyGrid JSON decoding lives in
+// the route handler, so this reaches it without duplicating it. The first input byte picks the body's kind:
 // 0 OccupancyGrid JSON, 1 PNG, 2 PGM, 3 OctoMap .bt; the rest is the body.
 // Properties: never a 5xx; every answer is JSON (a listing) or problem+json; a refused upload leaves the
 // map that was there before intact (same version, still loadable).
@@ -11,14 +11,15 @@
 #include <filesystem>
 #include <thread>
 
-// The project's headers (Eigen) before httplib.h: in the other order clang 14 rejects Eigen's product kernels.
+// The project's headers (Eigen) before httplib.h: in the other order clang 14 rejects Eigen's product
+// kernels.
 #include "followahead/io/weights_io.hpp"
 #include "followahead/server/service.hpp"
 #include "fuzz_common.hpp"
 
 #include <httplib.h>
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 using namespace followahead;
 namespace fs = std::filesystem;
@@ -69,7 +70,8 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   g->client = std::make_unique<httplib::Client>("127.0.0.1", port);
   g->client->set_tcp_nodelay(true);
   g->client->set_read_timeout(30, 0);
-  for (int i = 0; i < 500 && !g->service->ready(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 500 && !g->service->ready(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   const std::string base = R"({"resolution":0.1,"width":3,"height":2,"origin":{"x":0,"y":0,"theta":0},)"
                            R"("data":[0,0,100,0,-1,0]})";
   auto res = g->client->Put("/v1/maps/base", base, "application/json");
@@ -110,7 +112,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (onto_base) g->version = versionOf("base");
   } else {
     if (type.rfind("application/problem+json", 0) != 0) fail("an error that is not problem+json: " + type);
-    if (!doc.contains("status") || doc["status"] != res->status) fail("problem status mismatch: " + res->body);
+    if (!doc.contains("status") || doc["status"] != res->status)
+      fail("problem status mismatch: " + res->body);
     if (onto_base && versionOf("base") != g->version) fail("a refused upload changed the base map");
   }
   return 0;

@@ -1,5 +1,5 @@
-// Fuzzes io::readOcTreeBinary, the reader behind PUT /v1/maps/{id}?format=bt, then the OctoMapWorld built from
-// the tree (its 2D collision slice and clearance map) and one clearance / line-of-sight query, as the
+// Fuzzes io::readOcTreeBinary, the reader behind PUT /v1/maps/{id}?format=bt, then the OctoMapWorld built
+// from the tree (its 2D collision slice and clearance map) and one clearance / line-of-sight query, as the
 // map cache does for an upload.
 #include <cstdlib>
 #include <iostream>

@@ -4,8 +4,8 @@
 // Properties: decodePlanRequest never throws; an accepted query plans without std::invalid_argument (the
 // server would answer 422 for a request it had already accepted); every 200 answer is valid JSON that
 // satisfies schemas/plan-response.schema.json; a problem is a 400 or 422 with at least a detail.
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -77,7 +77,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   nlohmann::json doc;
   if (auto p = parseJsonBody(body, doc)) fail("the 200 answer is not JSON", p->detail + "\n" + body);
   const auto errors = g->validator.validate("plan-response.schema.json", doc);
-  if (!errors.empty()) fail("the 200 answer breaks the schema", errors.front().pointer + ": " +
-                                                                    errors.front().detail + "\n" + body);
+  if (!errors.empty())
+    fail("the 200 answer breaks the schema",
+         errors.front().pointer + ": " + errors.front().detail + "\n" + body);
   return 0;
 }

@@ -23,7 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::abort();
   }
   for (std::size_t l = 0; l < w.layers.size(); ++l) {
-    if (again.layers[l].weight != w.layers[l].weight || again.layers[l].bias != w.layers[l].bias) std::abort();
+    if (again.layers[l].weight != w.layers[l].weight || again.layers[l].bias != w.layers[l].bias)
+      std::abort();
   }
   try {
     const QNet net(std::move(w));

@@ -6,8 +6,8 @@
 #include <sstream>
 #include <thread>
 
-// Eigen (through the planner headers) before httplib.h: httplib pulls in <resolv.h>, whose `_res` macro breaks
-// Eigen's parameter names.
+// Eigen (through the planner headers) before httplib.h: httplib pulls in <resolv.h>, whose `_res` macro
+// breaks Eigen's parameter names.
 #include "../common/fa_server.hpp"
 #include "followahead/io/plan_render.hpp"
 #include "followahead/io/weights_io.hpp"
@@ -117,7 +117,8 @@ TEST_F(RenderRoute, OctoMapImageIsItsCollisionSlice) {
   auto r = client_->Get("/v1/maps/geb079/image");
   ASSERT_TRUE(r);
   ASSERT_EQ(r->status, 200) << r->body;
-  const cv::Mat img = cv::imdecode(std::vector<std::uint8_t>(r->body.begin(), r->body.end()), cv::IMREAD_UNCHANGED);
+  const cv::Mat img =
+      cv::imdecode(std::vector<std::uint8_t>(r->body.begin(), r->body.end()), cv::IMREAD_UNCHANGED);
   ASSERT_FALSE(img.empty());
   EXPECT_GT(cv::countNonZero(img == 0), 0) << "the slice has obstacles";
 }
@@ -137,7 +138,8 @@ TEST_F(RenderRoute, PlanPictureHasTheMapsAspectRatioAndTheGoalStarAtTheGoal) {
   ASSERT_EQ(r->status, 200) << r->body;
   EXPECT_EQ(r->get_header_value("Content-Type"), "image/png");
   EXPECT_EQ(r->get_header_value("X-Plan-Status"), "ok");
-  const cv::Mat img = cv::imdecode(std::vector<std::uint8_t>(r->body.begin(), r->body.end()), cv::IMREAD_COLOR);
+  const cv::Mat img =
+      cv::imdecode(std::vector<std::uint8_t>(r->body.begin(), r->body.end()), cv::IMREAD_COLOR);
   ASSERT_FALSE(img.empty());
   cv::imwrite(std::string(FA_BINARY_DIR) + "/tests/viewer/render_route_house.png", img);
 
@@ -150,14 +152,17 @@ TEST_F(RenderRoute, PlanPictureHasTheMapsAspectRatioAndTheGoalStarAtTheGoal) {
   const double px = (gx - ox) / res * (double(img.cols) / w);
   const double py = img.rows - (gy - oy) / res * (double(img.rows) / h);
   ASSERT_TRUE(px >= 0 && py >= 0 && px < img.cols && py < img.rows);
-  EXPECT_EQ(img.at<cv::Vec3b>(int(py), int(px)), bgrOf(followahead::io::kGoalColor)) << "at " << px << "," << py;
+  EXPECT_EQ(img.at<cv::Vec3b>(int(py), int(px)), bgrOf(followahead::io::kGoalColor))
+      << "at " << px << "," << py;
 }
 
 TEST_F(RenderRoute, FreeSpacePlansRenderToo) {
-  auto r = client_->Post("/v1/plan/render?max_size=900&min_size=500&legend=0", planBody("").dump(), "application/json");
+  auto r = client_->Post("/v1/plan/render?max_size=900&min_size=500&legend=0", planBody("").dump(),
+                         "application/json");
   ASSERT_TRUE(r);
   ASSERT_EQ(r->status, 200) << r->body;
-  const cv::Mat img = cv::imdecode(std::vector<std::uint8_t>(r->body.begin(), r->body.end()), cv::IMREAD_COLOR);
+  const cv::Mat img =
+      cv::imdecode(std::vector<std::uint8_t>(r->body.begin(), r->body.end()), cv::IMREAD_COLOR);
   ASSERT_FALSE(img.empty());
   EXPECT_EQ(std::max(img.cols, img.rows), 500);
   cv::Mat star;
@@ -186,7 +191,8 @@ TEST_F(RenderRoute, BadRequestsGetTheSameProblemsAsPlan) {
   ASSERT_TRUE(text);
   EXPECT_EQ(text->status, 415);
   for (const char* query : {"max_size=huge", "max_size=100000", "legend=maybe"}) {
-    auto bad_param = client_->Post(std::string("/v1/plan/render?") + query, planBody("").dump(), "application/json");
+    auto bad_param =
+        client_->Post(std::string("/v1/plan/render?") + query, planBody("").dump(), "application/json");
     ASSERT_TRUE(bad_param);
     EXPECT_EQ(bad_param->status, 400) << query;
     EXPECT_EQ(bad_param->get_header_value("Content-Type"), "application/problem+json");
@@ -221,7 +227,8 @@ TEST_F(RenderRoute, ThePageIsServedFromTheBinary) {
     ASSERT_EQ(r->status, 200) << name;
     EXPECT_EQ(r->body, readFile(src / name)) << name << ": the embedded copy is stale";
   }
-  for (const char* path : {"/viewer/README.md", "/viewer/../CMakeLists.txt", "/viewer/%2e%2e/CMakeLists.txt"}) {
+  for (const char* path :
+       {"/viewer/README.md", "/viewer/../CMakeLists.txt", "/viewer/%2e%2e/CMakeLists.txt"}) {
     auto r = client_->Get(path);
     ASSERT_TRUE(r) << path;
     EXPECT_EQ(r->status, 404) << path;

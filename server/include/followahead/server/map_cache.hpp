@@ -146,6 +146,9 @@ class MapCache {
   std::vector<std::string> otherFormatFiles(const std::string& id, MapFormat keep,
                                             const std::string& keep_image) const;
   void commit(FolderCommit& change);
+  /// One upload: `fill` adds the new files and removals to a commit, made under the write lock; then cached.
+  std::shared_ptr<const LoadedMap> upload(const std::string& id,
+                                          const std::function<void(FolderCommit&)>& fill);
   std::shared_ptr<const LoadedMap> storeUploaded(const std::string& id);
 
   std::filesystem::path folder_;

@@ -14,7 +14,8 @@ namespace followahead::server {
 ///   - a token file (--write-token-file): writes must carry `Authorization: Bearer <token>`; the token is
 ///     compared in constant time (SHA-256 of both, CRYPTO_memcmp), so neither its bytes nor its length leak;
 ///   - no token file: writes are refused (403) unless --allow-anonymous-writes;
-///   - a maps folder the server cannot write (a read-only mount): writes are refused (403) whatever the token.
+///   - a maps folder the server cannot write (a read-only mount): writes are refused (403) whatever the
+///   token.
 /// Immutable after construction; thread-safe.
 class WriteAuth {
  public:
