@@ -67,7 +67,8 @@ class BridgeNdjson : public ::testing::Test {
   }
   void startBridge(std::vector<std::string> extra = {}) {
     std::vector<std::string> argv = {std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "ndjson",
-                                     "--server", server_->url(), "--attempts", "2"};
+                                     "--server", server_->url(), "--write-token-file", server_->tokenFile(),
+                                     "--attempts", "2"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     bridge_.start(argv, dir_ / "bridge.err", /*pipes=*/true);
   }

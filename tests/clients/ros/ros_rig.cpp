@@ -94,8 +94,10 @@ void Rig::start(const std::map<std::string, std::string>& params, const std::vec
                 const std::vector<std::string>& server_args) {
   server_ = std::make_unique<fa_test::Server>(dir_);
   server_->start(0, (dir_ / "maps").string(), server_args);
-  std::map<std::string, std::string> all = {
-      {"server", server_->url()}, {"map_frame", frame("map")}, {"base_frame", frame("base_link")}};
+  std::map<std::string, std::string> all = {{"server", server_->url()},
+                                            {"map_frame", frame("map")},
+                                            {"base_frame", frame("base_link")},
+                                            {"write_token_file", server_->tokenFile()}};
   for (const auto& [k, v] : params) all[k] = v;
   std::vector<std::string> argv = {std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "ros",
                                    "__ns:=/" + name_};
@@ -179,6 +181,8 @@ void Rig::launch(const std::vector<std::string>& args) {
   for (auto& a : argv) {
     const auto at = a.find("$SERVER");
     if (at != std::string::npos) a.replace(at, 7, server_->url());
+    const auto tok = a.find("$TOKEN");
+    if (tok != std::string::npos) a.replace(tok, 6, server_->tokenFile());
   }
   launched_ = true;
   launch_.start(argv, dir_ / "bridge.err", false,

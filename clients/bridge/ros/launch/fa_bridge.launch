@@ -5,6 +5,8 @@
   <arg name="params" default="$(find fa_bridge)/config/fa_bridge.yaml"/>
   <arg name="server" default="" doc="fa-server's URL (default: the parameter file's)"/>
   <arg name="map_id" default="" doc="the service's id for the robot's map (default: the parameter file's)"/>
+  <arg name="write_token_file" default=""
+       doc="a file holding the service's write token (fa-server --write-token-file): uploading /map needs it"/>
   <arg name="person_pose" default="person_pose" doc="geometry_msgs/PoseStamped: one person"/>
   <arg name="people" default="people" doc="geometry_msgs/PoseArray: several people"/>
   <arg name="map" default="map" doc="nav_msgs/OccupancyGrid (latched)"/>
@@ -16,6 +18,7 @@
     <rosparam command="load" file="$(arg params)"/>
     <param if="$(eval server != '')" name="server" value="$(arg server)"/>
     <param if="$(eval map_id != '')" name="map_id" value="$(arg map_id)"/>
+    <param if="$(eval write_token_file != '')" name="write_token_file" value="$(arg write_token_file)"/>
     <remap from="person_pose" to="$(arg person_pose)"/>
     <remap from="people" to="$(arg people)"/>
     <remap from="map" to="$(arg map)"/>
