@@ -3,24 +3,35 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(CLI11 REQUIRED)
 
+# The API's types and their one JSON codec (cpp/include/followahead/api/): fa-server links it too.
+add_library(followahead_api cpp/src/api/codec.cpp)
+target_include_directories(followahead_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
+target_link_libraries(followahead_api PUBLIC nlohmann_json::nlohmann_json)
+
 add_library(followahead_client cpp/src/client.cpp cpp/src/json.cpp)
-target_include_directories(followahead_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
-target_link_libraries(followahead_client PUBLIC nlohmann_json::nlohmann_json PRIVATE PkgConfig::HTTPLIB Threads::Threads)
+target_link_libraries(followahead_client PUBLIC followahead_api PRIVATE PkgConfig::HTTPLIB Threads::Threads)
 
 # The bridge's logic and its NDJSON/UDP adapters, free of ROS so the unit tests need none.
-add_library(followahead_bridge bridge/src/bridge_core.cpp bridge/src/messages.cpp bridge/src/stream_adapters.cpp)
+add_library(followahead_bridge bridge/src/bridge_core.cpp bridge/src/map_sync.cpp bridge/src/messages.cpp
+                              bridge/src/settings.cpp
+                              bridge/src/stream_adapters.cpp)
 target_include_directories(followahead_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bridge/include)
 target_link_libraries(followahead_bridge PUBLIC followahead_client)
 
 add_executable(fa-bridge bridge/src/main.cpp)
 target_link_libraries(fa-bridge PRIVATE followahead_bridge CLI11::CLI11)
+install(TARGETS fa-bridge RUNTIME DESTINATION bin)
 
 set(FA_BRIDGE_ROS OFF PARENT_SCOPE)
 if(NOT FA_ROS STREQUAL "OFF")
+  # tf2_ros / tf2_geometry_msgs: the robot pose is the transform map -> base_link, person poses are
+  # transformed from their sensor's frame (Debian: libtf2-ros-dev, libtf2-geometry-msgs-dev).
+  set(FA_ROS_MODULES roscpp std_msgs geometry_msgs nav_msgs visualization_msgs actionlib_msgs tf2_ros
+                     tf2_geometry_msgs)
   if(FA_ROS STREQUAL "ON")
-    pkg_check_modules(ROS REQUIRED IMPORTED_TARGET GLOBAL roscpp std_msgs geometry_msgs nav_msgs visualization_msgs)
+    pkg_check_modules(ROS REQUIRED IMPORTED_TARGET GLOBAL ${FA_ROS_MODULES})
   else()
-    pkg_check_modules(ROS IMPORTED_TARGET GLOBAL roscpp std_msgs geometry_msgs nav_msgs visualization_msgs)
+    pkg_check_modules(ROS IMPORTED_TARGET GLOBAL ${FA_ROS_MODULES})
   endif()
   if(ROS_FOUND)
     add_library(followahead_bridge_ros bridge/src/ros_adapter.cpp)
@@ -31,8 +42,28 @@ if(NOT FA_ROS STREQUAL "OFF")
     target_link_libraries(fa-bridge PRIVATE followahead_bridge_ros)
     target_compile_definitions(fa-bridge PRIVATE FA_BRIDGE_HAVE_ROS=1)
     set(FA_BRIDGE_ROS ON PARENT_SCOPE)
+
+    # A ROS package folder in the build tree (what catkin's devel space would be): with
+    # ROS_PACKAGE_PATH=<build>/ros, roslaunch and rosrun find fa_bridge, its launch, parameter and rviz files,
+    # the node and the bag tool.
+    set(pkg ${CMAKE_BINARY_DIR}/ros/fa_bridge)
+    file(MAKE_DIRECTORY ${pkg}/bin)
+    foreach(item package.xml launch config rviz)
+      file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/bridge/ros/${item} ${pkg}/${item} SYMBOLIC)
+    endforeach()
+    file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/bridge/tools/fa-bag-to-ndjson ${pkg}/bin/fa-bag-to-ndjson SYMBOLIC)
+    add_custom_command(TARGET fa-bridge POST_BUILD
+                       COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:fa-bridge> ${pkg}/bin/fa-bridge)
+    # Installed like a Debian ROS package: <prefix>/share/fa_bridge (found by rospack under /usr, or with
+    # ROS_PACKAGE_PATH=<prefix>/share), the node linked into it.
+    install(PROGRAMS bridge/tools/fa-bag-to-ndjson DESTINATION bin)
+    install(FILES bridge/ros/package.xml DESTINATION share/fa_bridge)
+    install(DIRECTORY bridge/ros/launch bridge/ros/config bridge/ros/rviz DESTINATION share/fa_bridge)
+    install(CODE "file(MAKE_DIRECTORY \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/share/fa_bridge/bin)
+                  file(CREATE_LINK ../../../bin/fa-bridge \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/share/fa_bridge/bin/fa-bridge SYMBOLIC)
+                  file(CREATE_LINK ../../../bin/fa-bag-to-ndjson \$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/share/fa_bridge/bin/fa-bag-to-ndjson SYMBOLIC)")
     message(STATUS "fa-bridge: ROS 1 adapter enabled (roscpp ${ROS_roscpp_VERSION})")
   else()
-    message(STATUS "fa-bridge: roscpp not found, building without the ROS 1 adapter")
+    message(STATUS "fa-bridge: roscpp or tf2 not found, building without the ROS 1 adapter")
   endif()
 endif()

@@ -8,14 +8,16 @@ what=${1:-all}
 
 core=(build-essential cmake ninja-build pkg-config git ca-certificates curl
   libeigen3-dev liboctomap-dev libyaml-cpp-dev nlohmann-json3-dev libvalijson-dev rapidjson-dev
-  libcli11-dev libspdlog-dev libcpp-httplib-dev
+  libcli11-dev libspdlog-dev libcpp-httplib-dev libboost-dev libssl-dev prometheus-cpp-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libgtest-dev libgmock-dev libbenchmark-dev)
-extra=(clang-14 libclang-rt-14-dev wrk python3 jq
+extra=(clang-14 libclang-rt-14-dev clang-format-14 wrk python3 jq
   libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
-  python3-rosmaster
+  libactionlib-msgs-dev libtf2-ros-dev libtf2-geometry-msgs-dev tf2-tools
+  python3-rosmaster python3-roslaunch python3-rostopic python3-rosbag python3-tf2-ros python3-tf2-msgs
+  python3-geometry-msgs python3-nav-msgs python3-std-msgs python3-yaml
   chromium
-  podman runc mmdebstrap uidmap python3-jsonschema)
+  podman runc mmdebstrap uidmap python3-jsonschema strace openssl)
 
 pkgs=("${core[@]}")
 [ "$what" = all ] && pkgs+=("${extra[@]}")

@@ -1,238 +1,11 @@
 // Integration tests: the real build/server/fa-server on a free loopback port, real HTTP (cpp-httplib client),
-// every answer checked against schemas/ with the same valijson schemas the server embeds.
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <chrono>
-#include <filesystem>
-#include <fstream>
-#include <random>
-#include <regex>
-#include <sstream>
-#include <thread>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-// Before httplib.h: it pulls in <resolv.h>, whose `_res` macro breaks Eigen's headers.
-#include "followahead/io/weights_io.hpp"
-#include "followahead/server/schema_validator.hpp"
-
-#include <httplib.h>
-
-namespace fs = std::filesystem;
-using nlohmann::json;
-using namespace std::chrono_literals;
+// every answer checked against schemas/ with the same valijson schemas the server embeds
+// (server_fixture.hpp).
+#include "server_fixture.hpp"
 
 namespace {
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path binaryDir() {
-  const char* env = std::getenv("FA_BINARY_DIR");
-  return env ? fs::path(env) : fs::path(FA_BINARY_DIR);
-}
-
-const followahead::server::SchemaValidator& schemas() {
-  static const followahead::server::SchemaValidator v;
-  return v;
-}
-
-void expectValid(const std::string& schema, const json& doc) {
-  const auto errors = schemas().validate(schema, doc);
-  for (const auto& e : errors) ADD_FAILURE() << schema << ": " << e.pointer << ": " << e.message;
-}
-
-// A small, valid, seeded random Q-net (until the bundled models/qnet-default.json exists on this branch).
-fs::path makeWeights(const fs::path& dir) {
-  followahead::QNetWeights w;
-  w.observation = followahead::ObservationKind::RobotFramePoseSinCos;
-  w.input_mean = Eigen::VectorXf::Zero(4);
-  w.input_scale = Eigen::VectorXf::Ones(4);
-  w.action_turns = {-std::numbers::pi / 4, 0.0, std::numbers::pi / 4};
-  std::mt19937 gen(42);
-  std::normal_distribution<float> n(0.0f, 0.3f);
-  auto layer = [&](int out, int in, followahead::Activation a) {
-    followahead::DenseLayer l;
-    l.weight = Eigen::MatrixXf::NullaryExpr(out, in, [&] { return n(gen); });
-    l.bias = Eigen::VectorXf::NullaryExpr(out, [&] { return n(gen); });
-    l.activation = a;
-    return l;
-  };
-  w.layers = {layer(16, 4, followahead::Activation::Tanh), layer(3, 16, followahead::Activation::Identity)};
-  const fs::path p = dir / "weights.json";
-  followahead::io::writeWeightsFile(w, p);
-  return p;
-}
-
-// One fa-server process. Starts with --port 0 and reads the bound port from its log line.
-class ServerProcess {
- public:
-  // Each process gets its own log file: a restarted server must never be found through the old one's
-  // "listening on" line.
-  ServerProcess(const fs::path& workdir, std::vector<std::string> args)
-      : log_(workdir / ("server-" + std::to_string(++started_) + ".log")) {
-    std::vector<std::string> argv{(binaryDir() / "server" / "fa-server").string(), "--port", "0"};
-    argv.insert(argv.end(), args.begin(), args.end());
-    std::fflush(stdout);  // else the child re-flushes the parent's buffered output
-    std::fflush(stderr);
-    pid_ = fork();
-    if (pid_ == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the test process, even if it crashes
-      FILE* f = std::freopen(log_.c_str(), "w", stdout);
-      (void)f;
-      dup2(fileno(stdout), fileno(stderr));
-      std::vector<char*> cargs;
-      for (auto& a : argv) cargs.push_back(a.data());
-      cargs.push_back(nullptr);
-      execv(cargs[0], cargs.data());
-      _exit(127);
-    }
-    const auto until = std::chrono::steady_clock::now() + 20s;
-    const std::regex listening("listening on http://127\\.0\\.0\\.1:([0-9]+)");
-    while (std::chrono::steady_clock::now() < until) {
-      std::smatch m;
-      const std::string text = readFile(log_);
-      if (std::regex_search(text, m, listening)) {
-        port_ = std::stoi(m[1]);
-        break;
-      }
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        return;
-      }
-      std::this_thread::sleep_for(10ms);
-    }
-    while (port_ > 0 && std::chrono::steady_clock::now() < until) {
-      if (auto r = client().Get("/readyz"); r && r->status == 200) return;
-      std::this_thread::sleep_for(10ms);
-    }
-  }
-  ~ServerProcess() {
-    if (!exited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-
-  httplib::Client client() const {
-    httplib::Client c("127.0.0.1", port_);
-    c.set_tcp_nodelay(true);
-    c.set_read_timeout(30, 0);
-    return c;
-  }
-  int port() const { return port_; }
-  std::string log() const { return readFile(log_); }
-
-  /// Sends `sig` and waits up to `timeout` for the exit; returns the exit code (or -1 on timeout).
-  int signalAndWait(int sig, std::chrono::milliseconds timeout, std::chrono::milliseconds* took = nullptr) {
-    const auto start = std::chrono::steady_clock::now();
-    kill(pid_, sig);
-    while (std::chrono::steady_clock::now() - start < timeout) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        if (took) *took = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start);
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(5ms);
-    }
-    return -1;
-  }
-  /// For a process that should fail at start: its exit code.
-  int exitCode() {
-    if (!exited_) {
-      int status = 0;
-      waitpid(pid_, &status, 0);
-      exited_ = true;
-      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    }
-    return exit_code_;
-  }
-  bool exited() const { return exited_; }
-
- private:
-  static inline int started_ = 0;
-  fs::path log_;
-  pid_t pid_ = -1;
-  int port_ = -1;
-  bool exited_ = false;
-  int exit_code_ = -1;
-};
-
-class ServerTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("fa_server_test_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "maps");
-    for (const char* f : {"aws_small_house.yaml", "aws_small_house.pgm", "aws_bookstore.yaml", "aws_bookstore.pgm",
-                          "willow_garage.yaml", "willow_garage.pgm", "geb079.bt"})
-      fs::copy_file(fs::path(FA_SOURCE_DIR) / "examples/maps" / f, dir_ / "maps" / f);
-    weights_ = makeWeights(dir_);
-  }
-  void TearDown() override {
-    server_.reset();
-    fs::remove_all(dir_);
-  }
-  ServerProcess& start(std::vector<std::string> extra = {}) {
-    std::vector<std::string> args{"--weights", weights_.string(), "--maps", (dir_ / "maps").string()};
-    args.insert(args.end(), extra.begin(), extra.end());
-    server_ = std::make_unique<ServerProcess>(dir_, args);
-    EXPECT_GT(server_->port(), 0) << server_->log();
-    return *server_;
-  }
-  static json request(const char* name) {
-    return json::parse(readFile(fs::path(FA_SOURCE_DIR) / "examples/requests" / name));
-  }
-  static httplib::Result post(httplib::Client& c, const json& body, const char* path = "/v1/plan") {
-    return c.Post(path, body.dump(), "application/json");
-  }
-  // Checks a problem+json answer: status, content type, schema, request id, and (optionally) the pointer.
-  static json expectProblem(const httplib::Result& r, int status, const std::string& pointer = "\x01") {
-    EXPECT_TRUE(r);
-    if (!r) return {};
-    EXPECT_EQ(r->status, status) << r->body.substr(0, 400);
-    EXPECT_EQ(r->get_header_value("Content-Type"), "application/problem+json");
-    const json body = json::parse(r->body);
-    expectValid("problem.schema.json", body);
-    EXPECT_EQ(body["status"], status);
-    EXPECT_EQ(body["request_id"], r->get_header_value("X-Request-ID"));
-    EXPECT_FALSE(r->get_header_value("X-Request-ID").empty());
-    if (pointer != "\x01") {
-      bool found = false;
-      for (const auto& e : body.value("errors", json::array()))
-        if (e["pointer"] == pointer) found = true;
-      EXPECT_TRUE(found) << "no error at " << pointer << " in " << body.dump();
-    }
-    return body;
-  }
-  static double metric(httplib::Client& c, const std::string& line_prefix) {
-    auto r = c.Get("/metrics");
-    EXPECT_TRUE(r);
-    std::istringstream in(r->body);
-    std::string line;
-    while (std::getline(in, line))
-      if (line.rfind(line_prefix + " ", 0) == 0) return std::stod(line.substr(line_prefix.size() + 1));
-    return 0.0;
-  }
-
-  fs::path dir_;
-  fs::path weights_;
-  std::unique_ptr<ServerProcess> server_;
-};
+using namespace server_test;
 
 TEST_F(ServerTest, OperationsRoutesAndRequestIds) {
   auto& s = start();
@@ -285,8 +58,9 @@ TEST_F(ServerTest, OperationsRoutesAndRequestIds) {
   EXPECT_THAT(metrics->body, ::testing::HasSubstr(R"(route="/v1/maps/{id}/image",status="404"} 1)"));
   EXPECT_THAT(metrics->body, ::testing::Not(::testing::HasSubstr("aws_bookstore")));
   EXPECT_THAT(metrics->get_header_value("Content-Type"), ::testing::StartsWith("text/plain"));
-  EXPECT_THAT(metrics->body, ::testing::HasSubstr(
-                                 R"(followahead_http_requests_total{method="GET",route="/livez",status="200"} 4)"));
+  EXPECT_THAT(
+      metrics->body,
+      ::testing::HasSubstr(R"(followahead_http_requests_total{method="GET",route="/livez",status="200"} 4)"));
   EXPECT_THAT(metrics->body, ::testing::HasSubstr("# TYPE followahead_plan_duration_seconds histogram"));
   EXPECT_THAT(s.log(), ::testing::HasSubstr("id=abc-123"));  // the access log line carries the request id
   EXPECT_THAT(s.log(), ::testing::HasSubstr(followahead::io::sha256Hex(readFile(weights_))));
@@ -466,6 +240,60 @@ TEST_F(ServerTest, MapCacheHitMissReloadAndEviction) {
   }
 }
 
+// The cache keeps the most recently used maps: with room for three of four equal maps, the one evicted is the
+// least recently used (neither the oldest upload nor the newest). A budget that holds one map cannot tell.
+TEST_F(ServerTest, MapCacheEvictsTheLeastRecentlyUsedOfSeveralMaps) {
+  auto& s = start({"--map-cache-mb", "1"});
+  auto c = s.client();
+  // 300 x 200 cells: 60000 cell states + 60000 float clearances, about 300 KB each; three fit in 1 MiB, four
+  // not.
+  json grid = {{"resolution", 0.05},
+               {"width", 300},
+               {"height", 200},
+               {"origin", {{"x", 0.0}, {"y", 0.0}, {"theta", 0.0}}}};
+  grid["data"] = std::vector<int>(300 * 200, 0);
+  const std::string body = grid.dump();
+  auto loaded = [&] {
+    std::map<std::string, bool> out;
+    const json list = json::parse(c.Get("/v1/maps")->body);  // a named document: the loop must not outlive it
+    for (const auto& m : list["maps"]) out[m["id"].get<std::string>()] = m["loaded"].get<bool>();
+    return out;
+  };
+  for (const char* id : {"a", "b", "c"})
+    ASSERT_EQ(c.Put(std::string("/v1/maps/") + id, body, "application/json")->status, 201);
+  const json info = json::parse(c.Get("/v1/maps/c")->body);
+  ASSERT_GT(info["memory_bytes"].get<double>() * 3, 0.8 * 1024 * 1024) << info.dump();
+  ASSERT_LT(info["memory_bytes"].get<double>() * 3, 1024 * 1024) << info.dump();
+  EXPECT_EQ(metric(c, "followahead_map_cache_evictions_total"), 0);
+  EXPECT_EQ(metric(c, "followahead_map_cache_entries"), 3);
+
+  ASSERT_EQ(c.Get("/v1/maps/a")->status, 200);  // use a: b is now the least recently used
+  ASSERT_EQ(c.Put("/v1/maps/d", body, "application/json")->status, 201);
+  auto now = loaded();
+  EXPECT_TRUE(now["a"]);
+  EXPECT_FALSE(now["b"]) << "b was the least recently used";
+  EXPECT_TRUE(now["c"]);
+  EXPECT_TRUE(now["d"]);
+  EXPECT_EQ(metric(c, "followahead_map_cache_evictions_total"), 1);
+
+  // A plan uses c (a hit), then b comes back (a miss): a is now the least recently used and goes.
+  json req = request("plan_free_space.json");
+  req["robot"] = {{"x", 7.5}, {"y", 5.0}, {"theta", 0.0}};
+  req["human"]["history"] =
+      json::array({{{"t", 0.0}, {"x", 5.5}, {"y", 5.0}}, {{"t", 0.5}, {"x", 5.8}, {"y", 5.0}}});
+  req["map"] = {{"id", "c"}};
+  EXPECT_EQ(json::parse(post(c, req)->body)["stats"]["map_cache"], "hit");
+  req["map"] = {{"id", "b"}};
+  EXPECT_EQ(json::parse(post(c, req)->body)["stats"]["map_cache"], "miss");
+  now = loaded();
+  EXPECT_FALSE(now["a"]) << "a was the least recently used";
+  EXPECT_TRUE(now["b"]);
+  EXPECT_TRUE(now["c"]);
+  EXPECT_TRUE(now["d"]);
+  EXPECT_EQ(metric(c, "followahead_map_cache_evictions_total"), 2);
+  EXPECT_EQ(metric(c, "followahead_map_cache_entries"), 3);
+}
+
 TEST_F(ServerTest, ConcurrentFirstLoadsLoadOnce) {
   auto& s = start({"--threads", "2", "--queue", "64"});
   json req = request("plan_house.json");
@@ -553,8 +381,8 @@ TEST_F(ServerTest, SigtermFinishesThePlanInFlightAndExitsZero) {
   std::chrono::milliseconds took{};
   EXPECT_EQ(s.signalAndWait(SIGTERM, 5000ms, &took), 0) << s.log();
   inflight.join();
-  EXPECT_EQ(status, 200);             // the plan in flight was finished and answered...
-  EXPECT_GT(answered, signalled);     // ...after the signal (so it really was in flight)
+  EXPECT_EQ(status, 200);          // the plan in flight was finished and answered...
+  EXPECT_GT(answered, signalled);  // ...after the signal (so it really was in flight)
   EXPECT_LT(took.count(), 5000);
   EXPECT_THAT(s.log(), ::testing::HasSubstr("SIGTERM"));
 }
@@ -578,11 +406,12 @@ TEST_F(ServerTest, UploadEveryFormatPersistsAcrossRestartAndDelete) {
 
     // PGM and PNG bodies with the geometry in the query.
     r = c.Put("/v1/maps/shop?resolution=0.05&origin_x=-1&origin_y=-2",
-              readFile(fs::path(FA_SOURCE_DIR) / "examples/maps/aws_bookstore.pgm"), "image/x-portable-graymap");
+              readFile(fs::path(FA_SOURCE_DIR) / "examples/maps/aws_bookstore.pgm"),
+              "image/x-portable-graymap");
     ASSERT_EQ(r->status, 201) << r->body;
     EXPECT_EQ(json::parse(r->body)["origin"]["x"], -1.0);
-    r = c.Put("/v1/maps/hall?resolution=0.05", readFile(fs::path(FA_SOURCE_DIR) / "examples/maps/aws_small_warehouse.png"),
-              "image/png");
+    r = c.Put("/v1/maps/hall?resolution=0.05",
+              readFile(fs::path(FA_SOURCE_DIR) / "examples/maps/aws_small_warehouse.png"), "image/png");
     ASSERT_EQ(r->status, 201) << r->body;
     // An OctoMap replaces the grid of the same id.
     r = c.Put("/v1/maps/room?format=bt", readFile(dir_ / "maps/geb079.bt"), "application/octet-stream");
@@ -623,12 +452,13 @@ TEST_F(ServerTest, UploadEveryFormatPersistsAcrossRestartAndDelete) {
 
 TEST_F(ServerTest, StartupFailsFastOnBadWeights) {
   std::ofstream(dir_ / "broken.json") << "{\"layers\": 3}";
-  server_ = std::make_unique<ServerProcess>(
-      dir_, std::vector<std::string>{"--weights", (dir_ / "broken.json").string(), "--maps", (dir_ / "maps").string()});
+  auto o = options();
+  o.weights = dir_ / "broken.json";
+  server_ = std::make_unique<ServerProcess>(dir_, o);
   EXPECT_EQ(server_->exitCode(), 2);
   EXPECT_THAT(server_->log(), ::testing::HasSubstr("broken.json"));
-  server_ = std::make_unique<ServerProcess>(
-      dir_, std::vector<std::string>{"--weights", (dir_ / "missing.json").string(), "--maps", (dir_ / "maps").string()});
+  o.weights = dir_ / "missing.json";
+  server_ = std::make_unique<ServerProcess>(dir_, o);
   EXPECT_EQ(server_->exitCode(), 2);
   EXPECT_THAT(server_->log(), ::testing::HasSubstr("cannot be opened"));
 }
@@ -695,7 +525,10 @@ TEST_F(ServerTest, ARobotInsideItsSafetyMarginIsPlannedOutOfIt) {
 TEST_F(ServerTest, DefaultWeightsAreTheBundledFile) {
   const fs::path bundled = fs::path(FA_SOURCE_DIR) / "models/qnet-default.json";
   if (!fs::exists(bundled)) GTEST_SKIP() << bundled << " is not on this branch yet";
-  server_ = std::make_unique<ServerProcess>(dir_, std::vector<std::string>{"--maps", (dir_ / "maps").string()});
+  fa_test::FaServerOptions o = options();
+  o.defaults = false;  // no --weights: the bundled file
+  o.args = {"--host", "127.0.0.1", "--port", "0", "--maps", (dir_ / "maps").string()};
+  server_ = std::make_unique<ServerProcess>(dir_, o);
   ASSERT_GT(server_->port(), 0) << server_->log();
   auto c = server_->client();
   const json info = json::parse(c.Get("/v1/info")->body);

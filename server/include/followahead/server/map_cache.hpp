@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <shared_mutex>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@
 #include "followahead/world.hpp"
 
 namespace followahead::server {
+
+class FolderCommit;
 
 enum class MapKind { Grid, OctoMap };
 enum class MapFormat { Yaml, Bt, Ot };
@@ -28,7 +31,8 @@ bool validMapId(const std::string& id);
 
 /// Size and modification time of every file a map was loaded from; a difference means "reload".
 struct FileSignature {
-  std::vector<std::pair<std::filesystem::path, std::pair<std::int64_t, std::uintmax_t>>> files;  ///< mtime ns, size
+  std::vector<std::pair<std::filesystem::path, std::pair<std::int64_t, std::uintmax_t>>>
+      files;  ///< mtime ns, size
   bool operator==(const FileSignature&) const = default;
 };
 
@@ -82,10 +86,10 @@ class MapUnreadable : public std::runtime_error {
 /// The map folder and a byte-bounded LRU cache of its loaded maps.
 ///
 /// get(id) answers from the cache when the files are unchanged (same mtime and size), else loads (once, even
-/// when many threads ask for the same id at the same time: the others wait for that load). Maps are handed out
-/// as shared_ptr<const LoadedMap>, so eviction never pulls a map from under a running plan. Uploads are written
-/// atomically (temporary file in the folder, then rename) with a version sidecar `<id>.version`, so a restart
-/// keeps both the map and its version. All members are thread-safe.
+/// when many threads ask for the same id at the same time: the others wait for that load). Maps are handed
+/// out as shared_ptr<const LoadedMap>, so eviction never pulls a map from under a running plan. Uploads are
+/// written atomically (temporary file in the folder, then rename) with a version sidecar `<id>.version`, so a
+/// restart keeps both the map and its version. All members are thread-safe.
 class MapCache {
  public:
   /// `max_image_pixels` bounds the images putImage accepts (checked from the header, before decoding).
@@ -104,8 +108,8 @@ class MapCache {
   /// Throws MapNotFound.
   MapListing describe(const std::string& id);
 
-  /// Upload bodies. Each validates by loading, writes atomically, bumps the version, replaces other formats of
-  /// the same id and returns the new map (cached). Throw MapUnreadable for a body that is not a valid map.
+  /// Upload bodies. Each validates by loading, writes atomically, bumps the version, replaces other formats
+  /// of the same id and returns the new map (cached). Throw MapUnreadable for a body that is not a valid map.
   std::shared_ptr<const LoadedMap> putGrid(const std::string& id, const OccupancyGrid& grid);
   /// `image` is PNG or PGM bytes; `extension` "png" or "pgm"; map_server semantics.
   std::shared_ptr<const LoadedMap> putImage(const std::string& id, const std::string& image,
@@ -120,6 +124,8 @@ class MapCache {
   const std::filesystem::path& folder() const { return folder_; }
   std::size_t budgetBytes() const { return budget_; }
   long long maxImagePixels() const { return max_image_pixels_; }
+  /// What the start-up recovery of the folder did (FolderCommit): finished commits, removed leftovers.
+  const std::vector<std::string>& recovered() const { return recovered_; }
 
  private:
   struct Slot {
@@ -133,10 +139,16 @@ class MapCache {
   FileSignature signatureOf(const std::vector<std::filesystem::path>& files) const;
   std::vector<std::filesystem::path> filesOf(const LoadedMap& map) const;
   std::uint64_t readVersion(const std::string& id) const;
-  std::uint64_t bumpVersion(const std::string& id);
+  std::uint64_t nextVersion(const std::string& id) const;
   void insertLocked(const std::shared_ptr<const LoadedMap>& map);
   void evictLocked();
-  void removeOtherFormats(const std::string& id, MapFormat keep, const std::string& keep_image);
+  /// The files of `id` in other formats than `keep` (a new format replaces them).
+  std::vector<std::string> otherFormatFiles(const std::string& id, MapFormat keep,
+                                            const std::string& keep_image) const;
+  void commit(FolderCommit& change);
+  /// One upload: `fill` adds the new files and removals to a commit, made under the write lock; then cached.
+  std::shared_ptr<const LoadedMap> upload(const std::string& id,
+                                          const std::function<void(FolderCommit&)>& fill);
   std::shared_ptr<const LoadedMap> storeUploaded(const std::string& id);
 
   std::filesystem::path folder_;
@@ -147,6 +159,10 @@ class MapCache {
   std::map<std::string, Slot> slots_;
   std::list<std::string> lru_;  ///< most recently used first
   std::mutex write_mutex_;      ///< serialises uploads and deletes
+  /// Readers of the folder's files hold it shared; a commit holds it alone while it renames (microseconds),
+  /// so no load sees half of a change.
+  mutable std::shared_mutex files_mutex_;
+  std::vector<std::string> recovered_;
   MapCacheCounters counters_;
 };
 
