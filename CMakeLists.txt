@@ -14,6 +14,9 @@ option(FA_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OF
 option(FA_BUILD_TESTS "Build the tests" ON)
 option(FA_BUILD_BENCH "Build the Google Benchmark programs" ON)
 set(FA_ROS "AUTO" CACHE STRING "Build the ROS 1 bridge node: AUTO (when roscpp is found), ON, OFF")
+set(FA_ROS2 "AUTO" CACHE STRING "Build fa-bridge's ROS 2 mode on Cyclone DDS: AUTO (when CycloneDDS and idlc are found), ON, OFF")
+set_property(CACHE FA_ROS PROPERTY STRINGS AUTO ON OFF)
+set_property(CACHE FA_ROS2 PROPERTY STRINGS AUTO ON OFF)
 
 add_compile_options(-Wall -Wextra)
 if(FA_WERROR)

@@ -8,11 +8,12 @@ target_include_directories(followahead_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(followahead_client PUBLIC nlohmann_json::nlohmann_json PRIVATE PkgConfig::HTTPLIB Threads::Threads)
 
 # The bridge's logic and its NDJSON/UDP adapters, free of ROS so the unit tests need none.
-add_library(followahead_bridge bridge/src/bridge_core.cpp bridge/src/map_sync.cpp bridge/src/messages.cpp
-                              bridge/src/settings.cpp
-                              bridge/src/stream_adapters.cpp)
+add_library(followahead_bridge bridge/src/bridge_core.cpp bridge/src/map_sync.cpp bridge/src/markers.cpp
+                              bridge/src/messages.cpp bridge/src/ros2_names.cpp bridge/src/ros2_params.cpp
+                              bridge/src/settings.cpp bridge/src/stream_adapters.cpp bridge/src/tf_buffer.cpp
+                              bridge/src/tf_inputs.cpp)
 target_include_directories(followahead_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bridge/include)
-target_link_libraries(followahead_bridge PUBLIC followahead_client)
+target_link_libraries(followahead_bridge PUBLIC followahead_client Eigen3::Eigen PRIVATE yaml-cpp)
 
 add_executable(fa-bridge bridge/src/main.cpp)
 target_link_libraries(fa-bridge PRIVATE followahead_bridge CLI11::CLI11)
@@ -61,5 +62,55 @@ if(NOT FA_ROS STREQUAL "OFF")
     message(STATUS "fa-bridge: ROS 1 adapter enabled (roscpp ${ROS_roscpp_VERSION})")
   else()
     message(STATUS "fa-bridge: roscpp or tf2 not found, building without the ROS 1 adapter")
+  endif()
+endif()
+
+# The ROS 2 mode (--adapter ros2): Cyclone DDS's C API and the types idlc generates from bridge/idl/*.idl, the
+# ROS 2 messages as DDS sees them. Generated at build time into <build>/clients/ros2_msgs (never committed).
+set(FA_BRIDGE_ROS2 OFF PARENT_SCOPE)
+if(NOT FA_ROS2 STREQUAL "OFF")
+  if(FA_ROS2 STREQUAL "ON")
+    find_package(CycloneDDS 0.10 REQUIRED)
+    find_program(FA_IDLC idlc REQUIRED)
+  else()
+    find_package(CycloneDDS 0.10 QUIET)
+    find_program(FA_IDLC idlc)
+  endif()
+  if(CycloneDDS_FOUND AND FA_IDLC)
+    enable_language(C)
+    set(FA_ROS2_IDL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/bridge/idl)
+    set(FA_ROS2_IDL_DIR ${FA_ROS2_IDL_DIR} PARENT_SCOPE)
+    set(FA_ROS2_MSGS builtin_interfaces std_msgs geometry_msgs sensor_msgs nav_msgs tf2_msgs visualization_msgs
+                     rosgraph_msgs)
+    set(FA_ROS2_MSGS ${FA_ROS2_MSGS} PARENT_SCOPE)
+    set(gen ${CMAKE_CURRENT_BINARY_DIR}/ros2_msgs)
+    file(MAKE_DIRECTORY ${gen})
+    set(idl_files "")
+    foreach(m ${FA_ROS2_MSGS})
+      list(APPEND idl_files ${FA_ROS2_IDL_DIR}/${m}.idl)
+    endforeach()
+    set(gen_sources "")
+    foreach(m ${FA_ROS2_MSGS})
+      # -t: no XTypes type information, as rmw_cyclonedds sends none (ROS 2 peers compare type names only).
+      add_custom_command(OUTPUT ${gen}/${m}.c ${gen}/${m}.h
+                         COMMAND ${FA_IDLC} -t -I ${FA_ROS2_IDL_DIR} -o ${gen} ${FA_ROS2_IDL_DIR}/${m}.idl
+                         DEPENDS ${idl_files}
+                         COMMENT "idlc ${m}.idl"
+                         VERBATIM)
+      list(APPEND gen_sources ${gen}/${m}.c)
+    endforeach()
+    add_library(followahead_ros2_msgs STATIC ${gen_sources})
+    target_include_directories(followahead_ros2_msgs SYSTEM PUBLIC ${gen})
+    target_link_libraries(followahead_ros2_msgs PUBLIC CycloneDDS::ddsc)
+
+    add_library(followahead_bridge_ros2 bridge/src/ros2_adapter.cpp)
+    target_link_libraries(followahead_bridge_ros2 PUBLIC followahead_bridge followahead_ros2_msgs)
+    target_link_libraries(fa-bridge PRIVATE followahead_bridge_ros2)
+    target_compile_definitions(fa-bridge PRIVATE FA_BRIDGE_HAVE_ROS2=1)
+    set(FA_BRIDGE_ROS2 ON PARENT_SCOPE)
+    install(FILES bridge/ros2/fa_bridge.yaml DESTINATION share/fa_bridge/ros2)
+    message(STATUS "fa-bridge: ROS 2 mode enabled (Cyclone DDS ${CycloneDDS_VERSION})")
+  else()
+    message(STATUS "fa-bridge: Cyclone DDS or idlc not found, building without the ROS 2 mode")
   endif()
 endif()

@@ -2,7 +2,9 @@
 # Installs every Debian package followahead needs to build, test and run. Idempotent: packages already
 # present are skipped by apt. Usage: scripts/install-deps.sh [core|all]   (default: all)
 #   core: compiler toolchain and the libraries the binaries link against
-#   all:  core plus what the test suite drives for real: ROS 1 master, wrk, Chromium, podman, clang/libFuzzer
+#   all:  core plus what the test suite drives for real: ROS 1 master, the DDS middleware of ROS 2 (Cyclone DDS
+#         for fa-bridge's ros2 mode, Fast DDS for its test peer), wrk, Chromium, podman, clang/libFuzzer
+#   ros2: core plus Cyclone DDS, what fa-bridge's ros2 mode builds on (the container image uses it)
 set -euo pipefail
 what=${1:-all}
 
@@ -11,16 +13,24 @@ core=(build-essential cmake ninja-build pkg-config git ca-certificates curl
   libcli11-dev libspdlog-dev libcpp-httplib-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libgtest-dev libgmock-dev libbenchmark-dev)
+# fa-bridge --adapter ros2: Cyclone DDS (the C library and idlc, its IDL compiler).
+ros2=(cyclonedds-dev cyclonedds-tools)
 extra=(clang-14 libclang-rt-14-dev wrk python3 jq
   libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
   libactionlib-msgs-dev libtf2-ros-dev libtf2-geometry-msgs-dev tf2-tools
   python3-rosmaster python3-roslaunch python3-rostopic python3-rosbag python3-tf2-ros python3-tf2-msgs
   python3-geometry-msgs python3-nav-msgs python3-std-msgs python3-yaml
+  "${ros2[@]}" libfastrtps-dev libfastcdr-dev fastddsgen iproute2 util-linux
   chromium
   podman runc mmdebstrap uidmap python3-jsonschema)
 
 pkgs=("${core[@]}")
-[ "$what" = all ] && pkgs+=("${extra[@]}")
+case $what in
+  core) ;;
+  ros2) pkgs+=("${ros2[@]}") ;;
+  all) pkgs+=("${extra[@]}") ;;
+  *) echo "usage: install-deps.sh [core|ros2|all]" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${pkgs[@]}"; do

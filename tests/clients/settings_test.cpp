@@ -10,6 +10,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "followahead/bridge/ros2_params.hpp"
 #include "followahead/bridge/settings.hpp"
 
 namespace {
@@ -125,6 +126,55 @@ TEST(Settings, TheParameterFileMatchesTheTable) {
     ++checked;
   }
   EXPECT_GT(checked, 40);
+}
+
+// The ROS 2 parameter file: only parameters the ros2 mode reads, each with the ros2 mode's default, and it
+// loads through the --ros-args path for a node in any namespace.
+TEST(Settings, TheRos2ParameterFileMatchesTheTable) {
+  const std::string path = std::string(FA_SOURCE_DIR) + "/clients/bridge/ros2/fa_bridge.yaml";
+  const YAML::Node section = YAML::LoadFile(path)["/**/fa_bridge"]["ros__parameters"];
+  ASSERT_TRUE(section.IsMap());
+  BridgeSettings defaults;
+  defaults.adapter = "ros2";
+  applyAdapterDefaults(defaults, {});
+  std::map<std::string, Setting::Value> table;
+  for (const auto& row : settingTable(defaults)) {
+    if (row.scope != Setting::Scope::Streams && row.scope != Setting::Scope::Ros1)
+      table.emplace(row.key(), row.value);
+  }
+  const std::set<std::string> on_purpose = {"robot_radius", "safety_margin", "goal_min_turn_deg"};
+  int checked = 0;
+  for (const auto& kv : section) {
+    const std::string key = kv.first.as<std::string>();
+    auto it = table.find(key);
+    ASSERT_NE(it, table.end()) << "the ROS 2 parameter file names '" << key
+                               << "', which the ros2 mode does not read";
+    std::visit(
+        [&](auto* field) {
+          using T = std::remove_pointer_t<decltype(field)>;
+          T value{};
+          ASSERT_NO_THROW(value = kv.second.as<T>()) << key;
+          if (!on_purpose.count(key)) {
+            EXPECT_EQ(value, *field) << key << ": the file and the built-in default differ";
+          }
+        },
+        it->second);
+    ++checked;
+  }
+  EXPECT_GT(checked, 40);
+  for (const auto& row : settingTable(defaults)) {
+    if (row.scope == Setting::Scope::Ros2 && row.key() != "node_name" && row.key() != "namespace") {
+      EXPECT_TRUE(section[row.key()]) << "the ROS 2 parameter file does not show " << row.key();
+    }
+  }
+  BridgeSettings loaded;
+  loaded.adapter = "ros2";
+  applyAdapterDefaults(loaded, {});
+  const auto warnings = ros2::applyRosArguments(
+      ros2::parseRosArguments({"-r", "__ns:=/robot1", "--params-file", path}), loaded, {});
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_EQ(loaded.ros.goal_topic, "goal_pose");
+  EXPECT_EQ(loaded.ros.state_topic, "~/state");
 }
 
 // The rviz view shows what the node publishes (node fa_bridge in the root namespace, the file's topics).

@@ -1,5 +1,6 @@
 // fa-bridge: asks fa-server for a follow-ahead goal every period and hands it to the robot base through one
-// of three adapters (NDJSON on stdin/stdout, UDP datagrams, a ROS 1 node). See clients/README.md.
+// of four adapters (NDJSON on stdin/stdout, UDP datagrams, a ROS 1 node, ROS 2 over DDS). See
+// clients/README.md.
 #include <unistd.h>
 
 #include <atomic>
@@ -19,6 +20,9 @@
 #include "followahead/client/client.hpp"
 #ifdef FA_BRIDGE_HAVE_ROS
 #include "followahead/bridge/ros_adapter.hpp"
+#endif
+#ifdef FA_BRIDGE_HAVE_ROS2
+#include "followahead/bridge/ros2_adapter.hpp"
 #endif
 
 namespace {
@@ -44,28 +48,54 @@ constexpr bool kHaveRos = true;
 #else
 constexpr bool kHaveRos = false;
 #endif
+#ifdef FA_BRIDGE_HAVE_ROS2
+constexpr bool kHaveRos2 = true;
+#else
+constexpr bool kHaveRos2 = false;
+#endif
+
+// Settings of an adapter this build does not have are left out of --help.
+bool built(followahead::bridge::Setting::Scope scope) {
+  using S = followahead::bridge::Setting::Scope;
+  switch (scope) {
+    case S::Ros:
+      return kHaveRos || kHaveRos2;
+    case S::Ros1:
+      return kHaveRos;
+    case S::Ros2:
+      return kHaveRos2;
+    default:
+      return true;
+  }
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace followahead;
-  // ROS remapping arguments (a:=b, _param:=value) are for ros::init only.
+  // ROS 1 remapping arguments (a:=b, _param:=value) are for ros::init only; ROS 2's --ros-args ... [--]
+  // (what ros2 launch passes: remaps, parameters, parameter files) for the ros2 mode.
   std::vector<char*> cli_args;
+  std::vector<std::string> ros_args;
   for (int i = 0; i < argc; ++i) {
+    if (i > 0 && std::string(argv[i]) == "--ros-args") {
+      for (++i; i < argc && std::string(argv[i]) != "--"; ++i) ros_args.emplace_back(argv[i]);
+      continue;
+    }
     if (i == 0 || std::string(argv[i]).find(":=") == std::string::npos) cli_args.push_back(argv[i]);
   }
 
   CLI::App app{"fa-bridge: the follow-ahead receding-horizon loop between fa-server and a robot base"};
   bridge::BridgeSettings settings;
-  app.add_option("--adapter", settings.adapter, "ndjson | udp | ros")
-      ->check(CLI::IsMember({"ndjson", "udp", "ros"}))
+  app.add_option("--adapter", settings.adapter, "ndjson | udp | ros (ROS 1) | ros2 (ROS 2 over DDS)")
+      ->check(CLI::IsMember({"ndjson", "udp", "ros", "ros2"}))
       ->envname("FA_BRIDGE_ADAPTER")
       ->capture_default_str();
   // Every other setting comes from the one table (the ROS node reads the same names as private parameters).
   auto table = bridge::settingTable(settings);
   std::vector<std::pair<std::string, CLI::Option*>> options;
   for (auto& s : table) {
-    if (s.scope == bridge::Setting::Scope::Ros && !kHaveRos) continue;
+    if (!built(s.scope)) continue;
     CLI::Option* o = std::visit(
         [&](auto* field) -> CLI::Option* {
           using T = std::remove_pointer_t<decltype(field)>;
@@ -92,7 +122,7 @@ int main(int argc, char** argv) {
   bridge::applyAdapterDefaults(settings, explicit_keys);
 
   std::signal(SIGTERM, onSignal);
-  if (settings.adapter != "ros") std::signal(SIGINT, onSignal);
+  if (settings.adapter != "ros") std::signal(SIGINT, onSignal);  // roscpp handles SIGINT itself
   std::signal(SIGPIPE, SIG_IGN);
   if (settings.adapter == "ros") {
 #ifdef FA_BRIDGE_HAVE_ROS
@@ -101,6 +131,19 @@ int main(int argc, char** argv) {
     std::cerr << "fa-bridge: built without ROS (roscpp was not found at configure time)\n";
     return 2;
 #endif
+  }
+  if (settings.adapter == "ros2") {
+#ifdef FA_BRIDGE_HAVE_ROS2
+    return bridge::runRos2(settings, explicit_keys, ros_args, std::cerr, g_stop);
+#else
+    std::cerr
+        << "fa-bridge: built without ROS 2 (Cyclone DDS was not found at configure time: -DFA_ROS2=ON)\n";
+    return 2;
+#endif
+  }
+  if (!ros_args.empty()) {
+    std::cerr << "fa-bridge: --ros-args is for --adapter ros2\n";
+    return 2;
   }
   try {
     const bridge::BridgeSetup setup = bridge::makeSetup(settings);

@@ -9,7 +9,6 @@
 #include <optional>
 #include <thread>
 #include <type_traits>
-#include <unordered_map>
 
 #include <actionlib_msgs/GoalID.h>
 #include <geometry_msgs/PointStamped.h>
@@ -26,6 +25,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "followahead/bridge/bridge_core.hpp"
+#include "followahead/bridge/markers.hpp"
 #include "followahead/bridge/wait_queue.hpp"
 #include "followahead/client/client.hpp"
 
@@ -60,111 +60,34 @@ std_msgs::ColorRGBA colour(float r, float g, float b, float a = 1.0f) {
   return c;
 }
 
-visualization_msgs::Marker marker(const std::string& frame, const ros::Time& stamp, const std::string& ns,
-                                  int type, const std_msgs::ColorRGBA& c, double lifetime, int id = 0) {
-  visualization_msgs::Marker m;
-  m.header.frame_id = frame;
-  m.header.stamp = stamp;
-  m.ns = ns;
-  m.id = id;
-  m.type = type;
-  m.action = visualization_msgs::Marker::ADD;
-  m.pose.orientation.w = 1.0;
-  m.scale.x = 0.02;
-  m.color = c;
-  m.lifetime = ros::Duration(lifetime);
-  return m;
-}
-
-visualization_msgs::MarkerArray deleteAll(const std::string& frame, const ros::Time& stamp) {
+/// The ROS-free markers (markers.hpp) as ROS 1 messages in `frame` at `stamp`, each living `lifetime` s (so a
+/// tree that is not renewed, after a hold or a dead node, vanishes from rviz).
+visualization_msgs::MarkerArray toMessage(const std::vector<MarkerSpec>& specs, const std::string& frame,
+                                          const ros::Time& stamp, double lifetime) {
   visualization_msgs::MarkerArray out;
-  visualization_msgs::Marker clear;
-  clear.header.frame_id = frame;
-  clear.header.stamp = stamp;
-  clear.action = visualization_msgs::Marker::DELETEALL;
-  out.markers.push_back(clear);
-  return out;
-}
-
-/// The search tree as the paper's Fig. 1: edges to collision children red, to occluded children blue, the
-/// rest grey; the chosen path and the goal green; the person's prediction yellow; the robot's footprint.
-/// Every marker lives `lifetime` s, so a tree that is not renewed (a hold, a dead node) vanishes from rviz.
-visualization_msgs::MarkerArray treeMarkers(const client::PlanAnswer& a, const std::string& frame,
-                                            const ros::Time& stamp, double lifetime, double robot_radius) {
-  visualization_msgs::MarkerArray out = deleteAll(frame, stamp);
-  using visualization_msgs::Marker;
-  auto ok = marker(frame, stamp, "edges_ok", Marker::LINE_LIST, colour(0.6f, 0.6f, 0.6f, 0.6f), lifetime);
-  auto collision = marker(frame, stamp, "edges_collision", Marker::LINE_LIST, colour(1, 0, 0), lifetime);
-  auto occluded = marker(frame, stamp, "edges_occluded", Marker::LINE_LIST, colour(0, 0, 1), lifetime);
-  std::unordered_map<int, const client::TreeNode*> by_id;
-  for (const auto& n : a.tree) by_id[n.id] = &n;
-  for (const auto& n : a.tree) {
-    auto parent = by_id.find(n.parent);
-    if (parent == by_id.end()) continue;
-    auto& m = n.status == client::NodeStatus::Collision  ? collision
-              : n.status == client::NodeStatus::Occluded ? occluded
-                                                         : ok;
-    m.points.push_back(point(parent->second->robot.x, parent->second->robot.y));
-    m.points.push_back(point(n.robot.x, n.robot.y));
+  for (const auto& s : specs) {
+    visualization_msgs::Marker m;
+    m.header.frame_id = frame;
+    m.header.stamp = stamp;
+    m.ns = s.ns;
+    m.id = s.id;
+    m.type = s.type;
+    m.action = s.action;
+    if (s.action == MarkerSpec::DeleteAll) {
+      out.markers.push_back(m);
+      continue;
+    }
+    m.pose.position = point(s.position.x, s.position.y, s.position.z);
+    m.pose.orientation = quaternionOf(s.yaw);
+    m.scale.x = s.scale.x;
+    m.scale.y = s.scale.y;
+    m.scale.z = s.scale.z;
+    m.color = colour(s.colour.r, s.colour.g, s.colour.b, s.colour.a);
+    m.lifetime = ros::Duration(lifetime);
+    for (const auto& p : s.points) m.points.push_back(point(p.x, p.y, p.z));
+    m.text = s.text;
+    out.markers.push_back(m);
   }
-  for (auto* m : {&ok, &collision, &occluded}) {
-    if (!m->points.empty()) out.markers.push_back(*m);
-  }
-  if (!a.path.empty()) {
-    auto robot = marker(frame, stamp, "robot", Marker::CYLINDER, colour(0.2f, 0.4f, 1.0f, 0.5f), lifetime);
-    robot.pose.position = point(a.path.front().x, a.path.front().y, 0.01);
-    robot.scale.x = robot.scale.y = 2.0 * robot_radius;
-    robot.scale.z = 0.02;
-    out.markers.push_back(robot);
-  }
-  if (a.path.size() >= 2) {
-    auto path = marker(frame, stamp, "path", Marker::LINE_STRIP, colour(0, 0.8f, 0), lifetime);
-    path.scale.x = 0.04;
-    for (const auto& p : a.path) path.points.push_back(point(p.x, p.y, 0.06));
-    out.markers.push_back(path);
-  }
-  if (a.human_prediction.size() >= 2) {
-    auto pred = marker(frame, stamp, "human_prediction", Marker::LINE_STRIP, colour(1, 0.8f, 0), lifetime);
-    pred.scale.x = 0.03;
-    for (const auto& p : a.human_prediction) pred.points.push_back(point(p.x, p.y, 0.06));
-    out.markers.push_back(pred);
-  }
-  if (a.goal) {
-    auto goal = marker(frame, stamp, "goal", Marker::ARROW, colour(0, 1, 0), lifetime);
-    goal.pose.position = point(a.goal->x, a.goal->y, 0.1);
-    goal.pose.orientation = quaternionOf(a.goal->theta);
-    goal.scale.x = 0.4;
-    goal.scale.y = 0.08;
-    goal.scale.z = 0.08;
-    out.markers.push_back(goal);
-  }
-  return out;
-}
-
-/// Who is followed: a green column and label for the followed person, grey ones for the others in view.
-visualization_msgs::MarkerArray peopleMarkers(const BridgeCore& core, const std::string& frame,
-                                              const ros::Time& stamp, double lifetime) {
-  visualization_msgs::MarkerArray out = deleteAll(frame, stamp);
-  using visualization_msgs::Marker;
-  int id = 0;
-  auto add = [&](const client::HumanSample& s, const std::string& label, const std_msgs::ColorRGBA& c) {
-    auto body = marker(frame, stamp, "people", Marker::CYLINDER, c, lifetime, id++);
-    body.pose.position = point(s.x, s.y, 0.85);
-    body.scale.x = body.scale.y = 0.35;
-    body.scale.z = 1.7;
-    out.markers.push_back(body);
-    auto text = marker(frame, stamp, "labels", Marker::TEXT_VIEW_FACING, colour(1, 1, 1), lifetime, id++);
-    text.pose.position = point(s.x, s.y, 1.95);
-    text.scale.z = 0.25;
-    text.text = label;
-    out.markers.push_back(text);
-  };
-  if (auto followed = core.followedPerson(); followed && core.state().mode != Mode::Waiting) {
-    const auto track = core.lockedTrack().value_or("");
-    add(*followed, track.empty() ? "followed" : "followed (" + track + ")", colour(0.1f, 0.9f, 0.2f, 0.6f));
-  }
-  for (const auto& o : core.others())
-    add(o.last, o.id.empty() ? "person" : o.id, colour(0.6f, 0.6f, 0.6f, 0.5f));
   return out;
 }
 
@@ -218,7 +141,9 @@ void readParameters(const ros::NodeHandle& pnh, BridgeSettings& s,
   for (auto& row : settingTable(s)) {
     const std::string key = row.key();
     known.insert(key);
-    if (row.scope == Setting::Scope::Streams || explicit_keys.count(key) || !pnh.hasParam(key)) continue;
+    if (row.scope == Setting::Scope::Streams || row.scope == Setting::Scope::Ros2 ||
+        explicit_keys.count(key) || !pnh.hasParam(key))
+      continue;
     XmlRpc::XmlRpcValue v;
     pnh.getParam(key, v);
     std::visit(
@@ -239,19 +164,6 @@ void readParameters(const ros::NodeHandle& pnh, BridgeSettings& s,
     const std::string key = n.substr(prefix.size());
     if (!known.count(key)) ROS_WARN("fa_bridge: unknown parameter %s (ignored)", n.c_str());
   }
-}
-
-/// The default map id: the node's full name, e.g. /robot1/fa_bridge -> robot1.fa_bridge (one per robot).
-std::string mapIdFromNodeName(const std::string& node) {
-  std::string id;
-  for (char c : node) {
-    if (c == '/') {
-      if (!id.empty()) id += '.';
-    } else {
-      id += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' ? c : '_';
-    }
-  }
-  return id.empty() ? "fa_bridge" : id.substr(0, 64);
 }
 
 // --- the node ---------------------------------------------------------------------------------------------
@@ -546,7 +458,7 @@ void RosNode::tick(double now) {
   if (answers_seen_ != before && core_.lastAnswer()) answer = *core_.lastAnswer();
   const ros::Time stamp(now);
   const double lifetime = s_.ros.marker_lifetime;
-  pub_people_.publish(peopleMarkers(core_, map_frame_, stamp, lifetime));
+  pub_people_.publish(toMessage(peopleMarkers(core_), map_frame_, stamp, lifetime));
   lock.unlock();
 
   if (out.map_event) {
@@ -562,7 +474,7 @@ void RosNode::tick(double now) {
   }
   if (out.hold) {
     if (pub_cancel_) pub_cancel_.publish(actionlib_msgs::GoalID{});
-    pub_tree_.publish(deleteAll(map_frame_, stamp));  // a held robot has no plan to show
+    pub_tree_.publish(toMessage(deleteAllMarkers(), map_frame_, stamp, lifetime));  // a held robot: no plan
   }
   if (out.goal) {
     geometry_msgs::PoseStamped g;
@@ -574,8 +486,8 @@ void RosNode::tick(double now) {
     pub_goal_.publish(g);
   }
   if (answer && !out.hold) {
-    pub_tree_.publish(
-        treeMarkers(*answer, map_frame_, stamp, lifetime, setup_.core.options.robot_radius.value_or(0.3)));
+    pub_tree_.publish(toMessage(treeMarkers(*answer, setup_.core.options.robot_radius.value_or(0.3)),
+                                map_frame_, stamp, lifetime));
   }
 }
 

@@ -1,5 +1,6 @@
 #include "followahead/bridge/settings.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -96,7 +97,7 @@ std::vector<Setting> settingTable(BridgeSettings& s) {
       {"--map-topic", &r.map_topic, "nav_msgs/OccupancyGrid in (latched)", "", S::Ros},
       {"--goal-topic", &r.goal_topic, "geometry_msgs/PoseStamped out", "", S::Ros},
       {"--cancel-topic", &r.cancel_topic, "actionlib_msgs/GoalID out on hold (\"\" = do not cancel)", "",
-       S::Ros},
+       S::Ros1},
       {"--tree-topic,--markers-topic", &r.tree_topic, "visualization_msgs/MarkerArray out: the search tree",
        "", S::Ros},
       {"--people-markers-topic", &r.people_markers_topic, "visualization_msgs/MarkerArray out: the people",
@@ -106,13 +107,53 @@ std::vector<Setting> settingTable(BridgeSettings& s) {
        "std_msgs/String in: follow this track id (\"\": nearest)", "", S::Ros},
       {"--select-target-point-topic", &r.select_target_point_topic,
        "geometry_msgs/PointStamped in: follow the person nearest to it (rviz's Publish Point)", "", S::Ros},
+      {"--node-name", &r.node_name, "ros2: the node's name (private ~/ topics live under it)", "", S::Ros2},
+      {"--namespace", &r.ros_namespace, "ros2: the node's namespace (relative topics resolve in it)", "",
+       S::Ros2},
+      {"--domain-id", &r.domain_id, "ros2: the DDS domain id", "ROS_DOMAIN_ID", S::Ros2},
+      {"--tf-topic", &r.tf_topic, "ros2: tf2_msgs/TFMessage in", "", S::Ros2},
+      {"--tf-static-topic", &r.tf_static_topic, "ros2: tf2_msgs/TFMessage in (transient local)", "", S::Ros2},
+      {"--use-sim-time", &r.use_sim_time, "ros2: run on the clock topic's time (rosgraph_msgs/Clock)", "",
+       S::Ros2},
+      {"--clock-topic", &r.clock_topic, "ros2: rosgraph_msgs/Clock in (--use-sim-time)", "", S::Ros2},
+      {"--sensor-qos", &r.sensor_qos,
+       "ros2: read person poses best effort (SensorDataQoS), which also matches best-effort trackers", "",
+       S::Ros2},
+      {"--start-goal-topic", &r.start_goal_topic,
+       "ros2: the first goal after waiting or a hold also goes here (nav2 follow-point: goal_pose)", "",
+       S::Ros2},
   };
 }
 
 void applyAdapterDefaults(BridgeSettings& s, const std::set<std::string>& explicit_keys) {
-  if (s.adapter != "ros") return;
+  if (s.adapter != "ros" && s.adapter != "ros2") return;
   if (!explicit_keys.count("upload_map")) s.upload_map = true;
   if (!explicit_keys.count("tree") && s.tree.empty()) s.tree = "full";
+  if (s.adapter != "ros2") return;
+  // nav2's bt_navigator takes goals on goal_pose; there is no move_base to cancel.
+  if (!explicit_keys.count("goal_topic")) s.ros.goal_topic = "goal_pose";
+  if (!explicit_keys.count("cancel_topic")) s.ros.cancel_topic.clear();
+  // ROS 2 writes private names "~/x" (ROS 1's "~x" is accepted too).
+  for (auto [key, topic] : {std::pair{"tree_topic", &s.ros.tree_topic},
+                            {"people_markers_topic", &s.ros.people_markers_topic},
+                            {"state_topic", &s.ros.state_topic},
+                            {"select_target_topic", &s.ros.select_target_topic},
+                            {"select_target_point_topic", &s.ros.select_target_point_topic}}) {
+    if (!explicit_keys.count(key) && topic->rfind("~", 0) == 0 && topic->rfind("~/", 0) != 0)
+      *topic = "~/" + topic->substr(1);
+  }
+}
+
+std::string mapIdFromNodeName(const std::string& node) {
+  std::string id;
+  for (char c : node) {
+    if (c == '/') {
+      if (!id.empty()) id += '.';
+    } else {
+      id += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' ? c : '_';
+    }
+  }
+  return id.empty() ? "fa_bridge" : id.substr(0, 64);
 }
 
 std::string readTokenFile(const std::string& path) {
@@ -185,7 +226,9 @@ BridgeSetup makeSetup(const BridgeSettings& s) {
     fail("transform_wait must be >= 0");
   if (!(s.ros.marker_lifetime >= 0) || !std::isfinite(s.ros.marker_lifetime))
     fail("marker_lifetime must be >= 0");
-  if (s.adapter == "ros" && s.ros.base_frame.empty()) fail("base_frame must not be empty");
+  if ((s.adapter == "ros" || s.adapter == "ros2") && s.ros.base_frame.empty())
+    fail("base_frame must not be empty");
+  if (s.ros.domain_id < 0 || s.ros.domain_id > 232) fail("domain_id must be in [0, 232]");
   out.map_upload_timeout = s.map_upload_timeout;
   cfg.validate();
 

@@ -14,9 +14,18 @@
 // parameters named here.
 namespace followahead::bridge {
 
-/// The ROS node's own settings (names and numbers only; no ROS types).
+/// The ROS nodes' own settings (names and numbers only; no ROS types). Shared by the ROS 1 node and the
+/// ROS 2 mode; the ROS 2 defaults that differ are set by applyAdapterDefaults.
 struct RosSettings {
   std::string node_name = "fa_bridge";
+  std::string ros_namespace;                   ///< ROS 2: the node's namespace ("" = "/"); ROS 1 uses __ns:=
+  int domain_id = 0;                           ///< ROS 2: the DDS domain (ROS_DOMAIN_ID)
+  std::string tf_topic = "/tf";                ///< ROS 2: tf2_msgs/TFMessage in
+  std::string tf_static_topic = "/tf_static";  ///< ROS 2: tf2_msgs/TFMessage in, latched
+  bool use_sim_time = false;           ///< ROS 2: the clock is /clock (rosgraph_msgs/Clock), not the system's
+  std::string clock_topic = "/clock";  ///< ROS 2: rosgraph_msgs/Clock in (use_sim_time)
+  bool sensor_qos = false;             ///< ROS 2: person/people readers best effort (match any tracker)
+  std::string start_goal_topic;        ///< ROS 2: the first goal of a run also goes here ("" = none)
   std::string base_frame = "base_link";  ///< the robot's frame (REP-105): robot pose = tf map_frame -> this
   std::string robot_pose = "tf";         ///< "tf" (map_frame -> base_frame) | "odom" (odometry in map_frame)
   double transform_wait = 0.2;           ///< s a person pose may wait for the transform at its stamp
@@ -62,7 +71,8 @@ struct BridgeSettings {
 
 /// One row of the table.
 struct Setting {
-  enum class Scope { All, Ros, Streams };  ///< Ros: the ROS adapter only; Streams: NDJSON / UDP only
+  /// Ros: both ROS adapters; Ros1 / Ros2: only that one; Streams: NDJSON / UDP only.
+  enum class Scope { All, Ros, Ros1, Ros2, Streams };
   using Value = std::variant<double*, int*, std::int64_t*, std::string*, bool*>;
   Setting(std::string names_, Value value_, std::string help_, std::string env_ = {},
           Scope scope_ = Scope::All)
@@ -83,8 +93,8 @@ struct Setting {
 /// The table, pointing into `s`.
 std::vector<Setting> settingTable(BridgeSettings& s);
 
-/// Per-adapter defaults, applied to the settings not given on the command line: the ROS node uploads the
-/// robot's map and plans with the full tree (for rviz).
+/// Per-adapter defaults, applied to the settings not given on the command line: the ROS nodes upload the
+/// robot's map and plan with the full tree (for rviz); ROS 2 sends goals to nav2's goal_pose.
 void applyAdapterDefaults(BridgeSettings& s, const std::set<std::string>& explicit_keys);
 
 /// The checked configuration of a run.
@@ -97,6 +107,10 @@ struct BridgeSetup {
 /// Turns settings into a setup: derived fields (degrees, optional ids, options), the token file read, every
 /// value checked. Throws std::invalid_argument with a message naming the setting.
 BridgeSetup makeSetup(const BridgeSettings& s);
+
+/// The default map id of a ROS node: its full name, e.g. /robot1/fa_bridge -> robot1.fa_bridge (one per
+/// robot, so robots sharing a server do not overwrite each other's maps).
+std::string mapIdFromNodeName(const std::string& node);
 
 /// The token in a token file: its content without surrounding whitespace. Throws std::invalid_argument when
 /// the file cannot be read or holds no token.
