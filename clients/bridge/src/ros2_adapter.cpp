@@ -372,6 +372,18 @@ void Ros2Node::publishState(const State& state) {
 }
 
 void Ros2Node::tick(double now) {
+  // The map upload first: a large one takes a while, and the robot pose looked up before it would have aged
+  // by then (a SLAM map updated every few seconds would flash "stale" at each upload).
+  std::optional<std::string> map_event;
+  if (const client::OccupancyGridMap* grid = core_.mapUploadDue(now)) {
+    client::CallOptions call;
+    call.deadline = setup_.map_upload_timeout;
+    const auto r = client_.putMap(core_.mapSync()->id(), *grid, call);
+    now = std::max(now, this->now());
+    core_.finishMapUpload(r, now);
+    map_event = core_.mapSync()->detail();
+    takeInputs(now);  // what arrived meanwhile (tf above all)
+  }
   if (s_.ros.robot_pose == "tf") inputs_.lookUpRobotPose(now);
   bool answered = false;
   PlanFunction plan = [&](const client::PlanRequest& r) {
@@ -381,13 +393,8 @@ void Ros2Node::tick(double now) {
     answered = static_cast<bool>(res);
     return res;
   };
-  PutMapFunction put = [&](const std::string& id, const client::OccupancyGridMap& g) {
-    client::CallOptions call;
-    call.deadline = setup_.map_upload_timeout;
-    return client_.putMap(id, g, call);
-  };
-  const TickOutput out = core_.tick(
-      now, plan, [this] { return this->now(); }, put);
+  TickOutput out = core_.tick(now, plan, [this] { return this->now(); });
+  out.map_event = map_event;
   const double lifetime = s_.ros.marker_lifetime;
   if (wr_people_) {
     const auto specs = peopleMarkers(core_);

@@ -1,5 +1,7 @@
 #include "ros_rig.hpp"
 
+#include "../room_map.hpp"
+
 namespace fa_ros_test {
 
 namespace {
@@ -49,16 +51,7 @@ nav_msgs::OccupancyGrid roomMap(const std::string& frame, int cells, double reso
   m.info.width = m.info.height = static_cast<std::uint32_t>(cells);
   m.info.origin.position.x = m.info.origin.position.y = -0.5 * cells * resolution;
   m.info.origin.orientation.w = 1.0;
-  m.data.assign(static_cast<std::size_t>(cells) * cells, 0);
-  for (int r = 0; r < cells; ++r) {
-    for (int c = 0; c < cells; ++c) {
-      const double x = m.info.origin.position.x + (c + 0.5) * resolution;
-      const double y = m.info.origin.position.y + (r + 0.5) * resolution;
-      const bool border = r < 2 || c < 2 || r >= cells - 2 || c >= cells - 2;
-      const bool pillar = std::abs(x - 4.0) < 0.4 && std::abs(y - 1.0) < 0.4;
-      if (border || pillar) m.data[static_cast<std::size_t>(r) * cells + c] = 100;
-    }
-  }
+  m.data = fa_test::roomCells(cells, resolution);
   return m;
 }
 

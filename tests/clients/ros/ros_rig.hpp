@@ -26,6 +26,7 @@
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include "../pose2.hpp"
 #include "../process.hpp"
 
 namespace fa_ros_test {
@@ -44,18 +45,7 @@ inline double yawOf(const geometry_msgs::Quaternion& q) {
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
 }
 
-/// A planar pose and composition: a * b is b expressed in a's parent frame.
-struct Pose2 {
-  double x = 0, y = 0, yaw = 0;
-  Pose2 operator*(const Pose2& b) const {
-    const double c = std::cos(yaw), s = std::sin(yaw);
-    return {x + c * b.x - s * b.y, y + s * b.x + c * b.y, std::remainder(yaw + b.yaw, 2 * M_PI)};
-  }
-  Pose2 inverse() const {
-    const double c = std::cos(yaw), s = std::sin(yaw);
-    return {-(c * x + s * y), -(-s * x + c * y), -yaw};
-  }
-};
+using fa_test::Pose2;
 
 /// The master and ros::init, once per process.
 class RosEnvironment : public ::testing::Environment {
