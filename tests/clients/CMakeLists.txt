@@ -62,7 +62,8 @@ if(TARGET followahead_bridge_ros2)
                        VERBATIM)
     # Generated code: not ours to warn about.
     set_source_files_properties(${gen_sources} PROPERTIES COMPILE_OPTIONS "-w")
-    fa_ros2_peer_tests(clients_ros2_fastdds_tests Ros2FastDds ros2/peer_fastdds.cpp ${gen_sources})
+    fa_ros2_peer_tests(clients_ros2_fastdds_tests Ros2FastDds ros2/peer_fastdds.cpp ros2/wire_format_test.cpp
+                       ${gen_sources})
     target_include_directories(clients_ros2_fastdds_tests SYSTEM PRIVATE ${gen})
     target_link_libraries(clients_ros2_fastdds_tests PRIVATE fastrtps fastcdr)
   elseif(FA_ROS2 STREQUAL "ON")
