@@ -343,4 +343,39 @@ TEST(BridgeRos2, ANamespacedRobotOnItsDomainWithTheShippedParameterFileAndNav2sF
   EXPECT_TRUE(stranger->seen().goals.empty() && stranger->seen().states.empty());
 }
 
+TEST(BridgeRos2, SimulationTimeAndMapFrameOdometry) {
+  // A simulator's robot: /clock from 1000 s (best effort, ClockQoS), odometry already in the map frame (a
+  // global EKF: robot_pose odom), everything stamped in simulation time.
+  Rig rig("t5");
+  PeerTopics t;
+  t.odom = "/odom";
+  t.clock = "/clock";
+  t.tf = t.tf_static = t.people = t.map = t.select_target = t.select_point = "";
+  auto peer = makePeer(rig.domain(), t);
+  rig.start({"--use-sim-time", "--robot-pose", "odom", "--no-upload-map", "--expansions", "100"});
+  rig.waitMatched(*peer, {"/clock", "/odom", "/person_pose", "/goal_pose", "/fa_bridge/state"});
+  const auto t0 = Clock::now();
+  double sim = 0.0;
+  auto step = [&] {
+    sim = 1000.0 + std::chrono::duration<double>(Clock::now() - t0).count();
+    const Stamp now{static_cast<std::int32_t>(sim),
+                    static_cast<std::uint32_t>((sim - std::floor(sim)) * 1e9)};
+    peer->sendClock(now);
+    peer->sendOdom(now, "map", pose3(kRobot));
+    peer->sendPerson(now, "map", pose3(kRobot * Pose2{-1.2, 0.0, 0.0}));
+  };
+  ASSERT_TRUE(Rig::runUntil(
+      step, [&] { return !peer->seen().goals.empty(); }, 20s))
+      << lastState(*peer) << "\n"
+      << rig.bridgeLog();
+  const GoalSeen g = peer->seen().goals.front();
+  EXPECT_EQ(g.frame, "map");
+  EXPECT_GE(g.stamp.seconds(), 1000.0) << "stamped in simulation time";
+  EXPECT_LE(g.stamp.seconds(), sim + 1e-6);
+  const fc::Pose want = expectedGoal(rig, std::nullopt, kRobot * Pose2{-1.2, 0.0, 0.0}, 100);
+  EXPECT_NEAR(g.pose.x, want.x, 1e-5);
+  EXPECT_NEAR(g.pose.y, want.y, 1e-5);
+  EXPECT_NE(rig.bridgeLog().find("(sim time on /clock)"), std::string::npos) << rig.bridgeLog();
+}
+
 }  // namespace

@@ -10,6 +10,7 @@
 #include "geometry_msgs.h"
 #include "nav_msgs.h"
 #include "ros2_rig.hpp"
+#include "rosgraph_msgs.h"
 #include "std_msgs.h"
 #include "tf2_msgs.h"
 #include "visualization_msgs.h"
@@ -45,6 +46,8 @@ class CyclonePeer : public Peer {
     select_ = endpoint(std_msgs_msg_dds__String__desc, t.select_target, {10, true, false}, true);
     select_point_ =
         endpoint(geometry_msgs_msg_dds__PointStamped__desc, t.select_point, {10, true, false}, true);
+    odom_ = endpoint(nav_msgs_msg_dds__Odometry__desc, t.odom, {10, true, false}, true);
+    clock_ = endpoint(rosgraph_msgs_msg_dds__Clock__desc, t.clock, {1, false, false}, true);
     goal_ = endpoint(geometry_msgs_msg_dds__PoseStamped__desc, t.goal, {10, true, false}, false);
     start_goal_ = endpoint(geometry_msgs_msg_dds__PoseStamped__desc, t.start_goal, {10, true, false}, false);
     tree_ = endpoint(visualization_msgs_msg_dds__MarkerArray__desc, t.tree, {10, true, false}, false);
@@ -94,6 +97,17 @@ class CyclonePeer : public Peer {
   void sendSelectPoint(const Stamp& s, const std::string& frame, double x, double y) override {
     geometry_msgs_msg_dds__PointStamped_ m{{msgTime(s), mut(frame)}, {x, y, 0.0}};
     dds_write(select_point_, &m);
+  }
+  void sendOdom(const Stamp& s, const std::string& frame, const Pose3& p) override {
+    nav_msgs_msg_dds__Odometry_ m{};
+    m.header = {msgTime(s), mut(frame)};
+    m.child_frame_id = const_cast<char*>("base_link");
+    m.pose.pose = msgPose(p);
+    dds_write(odom_, &m);
+  }
+  void sendClock(const Stamp& s) override {
+    rosgraph_msgs_msg_dds__Clock_ m{msgTime(s)};
+    dds_write(clock_, &m);
   }
   int matched(const std::string& topic) override {
     auto it = by_topic_.find(topic);
@@ -207,7 +221,7 @@ class CyclonePeer : public Peer {
   dds_entity_t pp_;
   dds_entity_t waitset_ = 0;
   dds_entity_t tf_ = 0, tf_static_ = 0, person_ = 0, people_ = 0, map_ = 0, select_ = 0, select_point_ = 0;
-  dds_entity_t goal_ = 0, start_goal_ = 0, tree_ = 0, people_markers_ = 0, state_ = 0;
+  dds_entity_t odom_ = 0, clock_ = 0, goal_ = 0, start_goal_ = 0, tree_ = 0, people_markers_ = 0, state_ = 0;
   std::map<std::string, std::pair<dds_entity_t, bool>> by_topic_;
   std::atomic<bool> stop_{false};
   std::thread thread_;

@@ -21,6 +21,7 @@
 #include "geometry_msgsPubSubTypes.h"
 #include "nav_msgsPubSubTypes.h"
 #include "ros2_rig.hpp"
+#include "rosgraph_msgsPubSubTypes.h"
 #include "std_msgsPubSubTypes.h"
 #include "tf2_msgsPubSubTypes.h"
 #include "visualization_msgsPubSubTypes.h"
@@ -122,6 +123,8 @@ class FastDdsPeer : public Peer {
     map_ = writer<nav_msgs::msg::dds_::OccupancyGrid_PubSubType>(t.map, {1, true, true});
     select_ = writer<std_msgs::msg::dds_::String_PubSubType>(t.select_target, {10, true, false});
     select_point_ = writer<gm::PointStamped_PubSubType>(t.select_point, {10, true, false});
+    odom_ = writer<nav_msgs::msg::dds_::Odometry_PubSubType>(t.odom, {10, true, false});
+    clock_ = writer<rosgraph_msgs::msg::dds_::Clock_PubSubType>(t.clock, {1, false, false});
     auto goal = [this](std::vector<GoalSeen>& into) {
       return [this, &into](const gm::PoseStamped_& m) {
         std::lock_guard l(mutex_);
@@ -192,6 +195,18 @@ class FastDdsPeer : public Peer {
     m.point().x(x);
     m.point().y(y);
     select_point_->write(&m);
+  }
+  void sendOdom(const Stamp& s, const std::string& frame, const Pose3& p) override {
+    nav_msgs::msg::dds_::Odometry_ m;
+    m.header(header(s, frame));
+    m.child_frame_id("base_link");
+    m.pose().pose(msgPose(p));
+    odom_->write(&m);
+  }
+  void sendClock(const Stamp& s) override {
+    rosgraph_msgs::msg::dds_::Clock_ m;
+    m.clock(msgTime(s));
+    clock_->write(&m);
   }
   int matched(const std::string& topic) override {
     if (auto w = writers_.find(topic); w != writers_.end()) {
@@ -281,7 +296,7 @@ class FastDdsPeer : public Peer {
   dds::Subscriber* sub_ = nullptr;
   dds::DataWriter *tf_ = nullptr, *tf_static_ = nullptr, *person_ = nullptr, *people_ = nullptr,
                   *map_ = nullptr;
-  dds::DataWriter *select_ = nullptr, *select_point_ = nullptr;
+  dds::DataWriter *select_ = nullptr, *select_point_ = nullptr, *odom_ = nullptr, *clock_ = nullptr;
   std::map<std::string, dds::DataWriter*> writers_;
   std::map<std::string, dds::DataReader*> readers_;
   std::vector<std::unique_ptr<dds::DataReaderListener>> listeners_;

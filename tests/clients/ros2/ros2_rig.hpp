@@ -84,6 +84,7 @@ struct PeerTopics {
   std::string goal = "/goal_pose", start_goal;
   std::string tree = "/fa_bridge/tree", people_markers = "/fa_bridge/people", state = "/fa_bridge/state";
   std::string select_target = "/fa_bridge/select_target", select_point = "/fa_bridge/select_target_point";
+  std::string odom, clock;  ///< nav_msgs/Odometry and rosgraph_msgs/Clock (a simulator's /clock)
 };
 
 /// What the peer received.
@@ -95,7 +96,8 @@ struct Seen {
 
 /// A ROS 2 robot on one DDS vendor, with the QoS ROS 2 nodes use: tf2_ros's broadcasters (/tf keep last 100,
 /// /tf_static latched), map_server's latched /map, a tracker's QoS(10) poses; goal, markers and state read
-/// with QoS(10) (the state transient local, as `ros2 topic echo` matches a latched publisher).
+/// with QoS(10) (the state transient local, as `ros2 topic echo` matches a latched publisher); /clock best
+/// effort, as rclcpp's ClockQoS.
 class Peer {
  public:
   virtual ~Peer() = default;
@@ -107,6 +109,8 @@ class Peer {
   virtual void sendMap(const Grid& grid) = 0;
   virtual void sendSelectTarget(const std::string& id) = 0;
   virtual void sendSelectPoint(const Stamp& stamp, const std::string& frame, double x, double y) = 0;
+  virtual void sendOdom(const Stamp& stamp, const std::string& frame, const Pose3& pose) = 0;
+  virtual void sendClock(const Stamp& stamp) = 0;
   /// How many remote endpoints the peer's endpoint on `topic` has matched (a writer's readers, a reader's
   /// writers).
   virtual int matched(const std::string& topic) = 0;
