@@ -2,7 +2,8 @@
 #   docker build -f docker/Dockerfile -t followahead/fa-server .
 #   podman build --format docker --pull=never -f docker/Dockerfile -t followahead/fa-server .
 #
-# deps: the -dev packages, from the project's own scripts/install-deps.sh, plus a static busybox.
+# deps: the -dev packages, from the project's own scripts/install-deps.sh (core + Cyclone DDS for fa-bridge's
+#   ros2 mode), plus a static busybox.
 # build: compiles fa-server, fa-bridge and the planner unit tests, runs the tests, and stages the runtime root: the
 #   stripped binaries and every shared library they load (its ldd closure, copied from the Debian packages), busybox,
 #   passwd/group (docker/stage-runtime.sh).
@@ -20,7 +21,7 @@ FROM ${DEBIAN_IMAGE} AS deps
 ENV DEBIAN_FRONTEND=noninteractive
 WORKDIR /src
 COPY scripts/install-deps.sh scripts/install-deps.sh
-RUN scripts/install-deps.sh core \
+RUN scripts/install-deps.sh ros2 \
  && apt-get install -y --no-install-recommends -o DPkg::Lock::Timeout=300 busybox-static \
  && rm -rf /var/lib/apt/lists/*
 
@@ -32,7 +33,7 @@ COPY . .
 # (--build-arg WERROR=OFF to relax), the same flags as the host CI. The host's shared data folder does not exist
 # here: the unit tests use examples/.
 RUN test -f models/qnet-default.json || { echo "models/qnet-default.json missing: the image bundles the default weights" >&2; exit 1; } \
- && cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFA_WERROR=${WERROR} -DFA_BUILD_BENCH=OFF -DFA_ROS=OFF \
+ && cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFA_WERROR=${WERROR} -DFA_BUILD_BENCH=OFF -DFA_ROS=OFF -DFA_ROS2=ON \
           -DFA_DATA_DIR=/nonexistent -DCMAKE_INSTALL_PREFIX=/usr/local \
  && cmake --build /build -j "${JOBS}" --target fa-server fa-bridge planner_tests \
  && /build/tests/planner_tests --gtest_brief=1
@@ -56,8 +57,8 @@ USER 10001:10001
 WORKDIR /maps
 VOLUME ["/maps"]
 EXPOSE 8080
-# The image also carries fa-bridge (UDP and NDJSON adapters; the ROS adapter needs ROS, see clients/README.md):
-# --entrypoint /usr/local/bin/fa-bridge, as docker/compose.yaml does.
+# The image also carries fa-bridge (UDP, NDJSON and ROS 2 over Cyclone DDS; the ROS 1 adapter needs ROS, see
+# clients/README.md): --entrypoint /usr/local/bin/fa-bridge, as docker/compose.yaml does.
 # fa-server handles SIGTERM itself as PID 1: it stops accepting, finishes the plans in flight and exits 0.
 STOPSIGNAL SIGTERM
 HEALTHCHECK --interval=10s --timeout=3s --start-period=10s --retries=3 \

@@ -5,6 +5,9 @@
 # FA_BRIDGE_UDP_LISTEN and sends goals to FA_BRIDGE_UDP_SEND, the robot base's controller on the LAN
 # (clients/README.md has the messages). Set them, and FA_BRIDGE_MAP, in the shell or an .env file:
 #   FA_BRIDGE_UDP_SEND=192.168.1.20:47801 FA_BRIDGE_MAP=aws_small_house docker compose -f docker/compose.yaml up -d
+# fa-bridge-ros2 (profile "ros2", same image): the bridge as a ROS 2 participant for a ROS 2 robot with nav2, on
+# the host's network (clients/README.md, "On a ROS 2 robot"). Instead of the UDP bridge:
+#   ROS_DOMAIN_ID=7 docker compose -f docker/compose.yaml --profile ros2 up -d fa-server fa-bridge-ros2
 name: followahead
 services:
   fa-server:
@@ -69,6 +72,39 @@ services:
     security_opt:
       - no-new-privileges:true
     # fa-bridge stops on SIGTERM; a robot base left without goals holds on its own timeout.
+    stop_signal: SIGTERM
+    stop_grace_period: 5s
+    restart: unless-stopped
+  fa-bridge-ros2:
+    image: followahead/fa-server:latest
+    profiles: ["ros2"]
+    entrypoint: ["/usr/local/bin/fa-bridge"]
+    # Host networking: DDS discovers its peers by multicast (SPDP to 239.255.0.1) and then talks unicast UDP on
+    # ports derived from the domain id (7400 + 250 * domain and up); behind Docker's NAT bridge no ROS 2 node on
+    # the robot would see it. CYCLONEDDS_URI picks the interface or lists unicast peers where multicast does
+    # not pass (Wi-Fi), e.g. file:///etc/cyclonedds.xml with a volume, or the XML inline.
+    network_mode: host
+    environment:
+      FA_SERVER: http://127.0.0.1:8080
+      FA_BRIDGE_ADAPTER: ros2
+      # the robot's ROS_DOMAIN_ID (0 when unset)
+      ROS_DOMAIN_ID: ${ROS_DOMAIN_ID:-0}
+      # empty: Cyclone's defaults (the interface with the default route, multicast discovery)
+      CYCLONEDDS_URI: ${CYCLONEDDS_URI:-}
+      # empty: the node's name (fa_bridge); the robot's /map is uploaded as it
+      FA_BRIDGE_MAP: ${FA_BRIDGE_MAP:-}
+      FA_BRIDGE_ROBOT_RADIUS: ${FA_BRIDGE_ROBOT_RADIUS:-}
+      FA_BRIDGE_SAFETY_MARGIN: ${FA_BRIDGE_SAFETY_MARGIN:-}
+    # Settings as arguments, e.g. a namespaced robot with nav2's follow-point tree (or any --ros-args):
+    # command: ["--namespace", "/robot1", "--goal-topic", "goal_update", "--start-goal-topic", "goal_pose"]
+    depends_on:
+      fa-server:
+        condition: service_healthy
+    read_only: true
+    cap_drop:
+      - ALL
+    security_opt:
+      - no-new-privileges:true
     stop_signal: SIGTERM
     stop_grace_period: 5s
     restart: unless-stopped

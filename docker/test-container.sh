@@ -34,7 +34,7 @@ done
 name=fa-test-$$
 work=$(mktemp -d /tmp/fa-test-container.XXXXXX)
 cleanup() {
-  podman rm -f -t 0 "$name" "$name-bridge" >/dev/null 2>&1 || true
+  podman rm -f -t 0 "$name" "$name-bridge" "$name-ros2" >/dev/null 2>&1 || true
   podman image prune -f >/dev/null 2>&1 || true
   if [ $clean = 1 ]; then
     podman rmi -f "$image" "$deps_cache" >/dev/null 2>&1 || true
@@ -144,6 +144,25 @@ podman stop -t 10 "$name-bridge" >/dev/null
 [ "$(podman inspect --format '{{.State.ExitCode}}' "$name-bridge")" = 0 ] \
   || { podman logs "$name-bridge" >&2; fail "fa-bridge exit code after SIGTERM"; }
 say "fa-bridge: SIGTERM: exit 0"
+
+# The image's fa-bridge in its ros2 mode (Cyclone DDS), configured as compose's fa-bridge-ros2 but with
+# --network none: the container's own namespace has only loopback, so no DDS discovery packet can leave the
+# machine. It must create its participant on the domain asked, publish its first state, and stop cleanly.
+# (The DDS interoperability itself is tested by ctest's Ros2FastDds/Ros2Cyclone tests.)
+podman run -d --name "$name-ros2" --network none --read-only --cap-drop ALL --security-opt no-new-privileges \
+  --entrypoint /usr/local/bin/fa-bridge -e FA_SERVER=http://127.0.0.1:9 -e FA_BRIDGE_ADAPTER=ros2 \
+  -e ROS_DOMAIN_ID=7 -e CYCLONEDDS_URI= "$image" >/dev/null || fail "podman run fa-bridge --adapter ros2"
+for _ in $(seq 1 100); do
+  podman logs "$name-ros2" 2>&1 | grep -q 'state: waiting: no transform map -> base_link' && break
+  sleep 0.1
+done
+podman logs "$name-ros2" 2>&1 | grep -q '^fa-bridge: ROS 2 node /fa_bridge on DDS domain 7' \
+  && podman logs "$name-ros2" 2>&1 | grep -q 'state: waiting: no transform map -> base_link' \
+  || { podman logs "$name-ros2" >&2; fail "fa-bridge's ros2 mode did not start on domain 7"; }
+podman stop -t 10 "$name-ros2" >/dev/null
+[ "$(podman inspect --format '{{.State.ExitCode}}' "$name-ros2")" = 0 ] \
+  || { podman logs "$name-ros2" >&2; fail "fa-bridge ros2 exit code after SIGTERM"; }
+say "fa-bridge --adapter ros2: participant on domain 7, state published, SIGTERM: exit 0"
 
 # SIGTERM to PID 1: a clean exit (0) well inside podman's 10 s before SIGKILL.
 t_stop=$(date +%s%N)

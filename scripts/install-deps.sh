@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs every Debian package followahead needs to build, test and run. Idempotent: packages already
-# present are skipped by apt. Usage: scripts/install-deps.sh [core|all]   (default: all)
+# present are skipped by apt. Usage: scripts/install-deps.sh [core|ros2|all]   (default: all)
 #   core: compiler toolchain and the libraries the binaries link against
 #   all:  core plus what the test suite drives for real: ROS 1 master, the DDS middleware of ROS 2 (Cyclone DDS
 #         for fa-bridge's ros2 mode, Fast DDS for its test peer), wrk, Chromium, podman, clang/libFuzzer
@@ -20,7 +20,7 @@ extra=(clang-14 libclang-rt-14-dev wrk python3 jq
   libactionlib-msgs-dev libtf2-ros-dev libtf2-geometry-msgs-dev tf2-tools
   python3-rosmaster python3-roslaunch python3-rostopic python3-rosbag python3-tf2-ros python3-tf2-msgs
   python3-geometry-msgs python3-nav-msgs python3-std-msgs python3-yaml
-  "${ros2[@]}" libfastrtps-dev libfastcdr-dev fastddsgen iproute2 util-linux
+  "${ros2[@]}" libfastrtps-dev libfastcdr-dev fastddsgen
   chromium
   podman runc mmdebstrap uidmap python3-jsonschema)
 

@@ -393,6 +393,35 @@ TEST(DockerManifests, ComposeBridgeRunsTheImagesBridgeAgainstThePublishedServer)
   EXPECT_EQ(b["environment"]["FA_BRIDGE_ADAPTER"].as<std::string>(), "udp");
 }
 
+// The ROS 2 bridge (compose profile "ros2"): the image's fa-bridge in its ros2 mode on the host's network
+// (DDS discovery is multicast), built into the image (-DFA_ROS2=ON), reading only variables it or Cyclone
+// knows.
+TEST(DockerManifests, ComposeRos2BridgeIsTheImagesBridgeOnTheHostNetwork) {
+  const YAML::Node compose = YAML::LoadFile((kDocker / "compose.yaml").string());
+  const YAML::Node b = compose["services"]["fa-bridge-ros2"];
+  ASSERT_TRUE(b) << "compose.yaml has no fa-bridge-ros2 service";
+  EXPECT_EQ(b["image"].as<std::string>(), compose["services"]["fa-server"]["image"].as<std::string>());
+  EXPECT_EQ(b["entrypoint"][0].as<std::string>(), "/usr/local/bin/fa-bridge");
+  EXPECT_EQ(b["network_mode"].as<std::string>(""), "host");
+  EXPECT_EQ(b["profiles"][0].as<std::string>(""), "ros2")
+      << "only with --profile ros2, not next to the UDP bridge";
+  EXPECT_EQ(b["environment"]["FA_BRIDGE_ADAPTER"].as<std::string>(), "ros2");
+  std::set<std::string> known = variablesOf(FA_BRIDGE_BIN);
+  const bool domain = runCapture(std::string(FA_BRIDGE_BIN) + " --help 2>&1").find("(Env:ROS_DOMAIN_ID)") !=
+                      std::string::npos;
+  ASSERT_TRUE(domain) << "fa-bridge --help lists no ROS_DOMAIN_ID (built without FA_ROS2?)";
+  known.insert("ROS_DOMAIN_ID");
+  for (const auto& kv : b["environment"]) {
+    const std::string k = kv.first.as<std::string>();
+    EXPECT_TRUE(known.count(k) || k == "CYCLONEDDS_URI")
+        << k << " is read neither by fa-bridge nor by Cyclone DDS";
+  }
+  bool ros2 = false;
+  for (const Instruction& i : dockerfile())
+    ros2 = ros2 || (i.keyword == "RUN" && i.args.find("-DFA_ROS2=ON") != std::string::npos);
+  EXPECT_TRUE(ros2) << "the Dockerfile does not build the ros2 mode";
+}
+
 TEST(DockerManifests, DockerfileDeclaresPortUserVolumeHealthcheck) {
   std::map<std::string, std::string> last;
   for (const Instruction& i : runtimeStage()) last[i.keyword] = i.args;
