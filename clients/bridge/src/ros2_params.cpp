@@ -46,18 +46,6 @@ std::pair<std::string, std::string> rule(const std::string& word, const char* fl
   return {word.substr(0, at), word.substr(at + 2)};
 }
 
-template <class T>
-const char* typeName() {
-  if constexpr (std::is_same_v<T, bool>)
-    return "a boolean";
-  else if constexpr (std::is_same_v<T, std::string>)
-    return "a string";
-  else if constexpr (std::is_same_v<T, double>)
-    return "a number";
-  else
-    return "an integer";
-}
-
 // One parameter's YAML value into its setting; false if the type is wrong.
 template <class T>
 bool assign(const YAML::Node& v, T& field) {
@@ -141,7 +129,8 @@ std::vector<std::string> applyRosArguments(const RosArguments& args, BridgeSetti
         [&](auto* field) {
           using T = std::remove_pointer_t<decltype(field)>;
           if (!assign(v, *field)) {
-            throw std::invalid_argument("parameter " + key + " (" + where + ") must be " + typeName<T>());
+            throw std::invalid_argument("parameter " + key + " (" + where + ") must be " +
+                                        settingTypeName<T>());
           }
         },
         it->second->value);

@@ -121,18 +121,6 @@ bool fromXmlRpc(const XmlRpc::XmlRpcValue& v, std::string& out) {
   return false;
 }
 
-template <class T>
-const char* typeName() {
-  if constexpr (std::is_same_v<T, bool>)
-    return "a boolean";
-  else if constexpr (std::is_same_v<T, std::string>)
-    return "a string";
-  else if constexpr (std::is_same_v<T, double>)
-    return "a number";
-  else
-    return "an integer";
-}
-
 /// Fills every setting not given on the command line from the node's private parameter of the same name.
 /// Throws std::invalid_argument for a parameter of the wrong type.
 void readParameters(const ros::NodeHandle& pnh, BridgeSettings& s,
@@ -150,7 +138,8 @@ void readParameters(const ros::NodeHandle& pnh, BridgeSettings& s,
         [&](auto* field) {
           using T = std::remove_pointer_t<decltype(field)>;
           if (!fromXmlRpc(v, *field)) {
-            throw std::invalid_argument("parameter " + pnh.resolveName(key) + " must be " + typeName<T>());
+            throw std::invalid_argument("parameter " + pnh.resolveName(key) + " must be " +
+                                        settingTypeName<T>());
           }
         },
         row.value);

@@ -9,6 +9,7 @@
 #include <nav_msgs/Odometry.h>
 #include <nlohmann/json.hpp>
 
+#include "../expected_goal.hpp"
 #include "followahead/client/client.hpp"
 #include "map_spot.hpp"
 #include "ros_rig.hpp"
@@ -59,22 +60,9 @@ geometry_msgs::Pose poseOf(const Pose2& p, double z = 0.0) {
   return g;
 }
 
-// The service asked directly, with the poses the bridge should have sent: a standing person (any history
-// length gives the same prediction) on the uploaded map, with the bridge's options.
-fc::Pose expectedGoal(Rig& rig, const std::string& map_id, const Pose2& person, int expansions) {
-  fc::ClientConfig c;
-  c.base_url = rig.server().url();
-  fc::Client client(c);
-  fc::PlanRequest r;
-  r.robot = {kRobot.x, kRobot.y, kRobot.yaw};
-  r.history = {{100.0, person.x, person.y, person.yaw}, {100.5, person.x, person.y, person.yaw}};
-  r.map_id = map_id;
-  r.options.expansions = expansions;
-  r.options.tree = "full";
-  auto a = client.plan(r);
-  EXPECT_TRUE(a) << a.error().message();
-  EXPECT_TRUE(a->ok) << a->reason;
-  return a->goal.value_or(fc::Pose{});
+fc::Pose expectedGoal(Rig& rig, const std::optional<std::string>& map_id, const Pose2& person,
+                      int expansions) {
+  return fa_test::expectedGoal(rig.server().url(), map_id, kRobot, person, expansions);
 }
 
 TEST(BridgeRos, TfRobotPoseAndACameraFramePersonGiveTheExpectedGoalOnTheRobotsMap) {

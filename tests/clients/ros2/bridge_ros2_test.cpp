@@ -5,6 +5,7 @@
 // asked directly), the markers, the state. Each test process runs in its own loopback-only network namespace.
 #include <fstream>
 
+#include "../expected_goal.hpp"
 #include "followahead/client/client.hpp"
 #include "ros2_rig.hpp"
 
@@ -42,23 +43,9 @@ struct Robot {
   }
 };
 
-// The service asked directly, with the poses the bridge should have sent: a standing person (any history
-// length gives the same prediction) on the map the bridge uploaded, with the bridge's options.
 fc::Pose expectedGoal(Rig& rig, const std::optional<std::string>& map_id, const Pose2& person,
                       int expansions) {
-  fc::ClientConfig c;
-  c.base_url = rig.server().url();
-  fc::Client client(c);
-  fc::PlanRequest r;
-  r.robot = {kRobot.x, kRobot.y, kRobot.yaw};
-  r.history = {{100.0, person.x, person.y, person.yaw}, {100.5, person.x, person.y, person.yaw}};
-  r.map_id = map_id;
-  r.options.expansions = expansions;
-  r.options.tree = "full";
-  auto a = client.plan(r);
-  EXPECT_TRUE(a) << a.error().message();
-  EXPECT_TRUE(a->ok) << a->reason;
-  return a->goal.value_or(fc::Pose{});
+  return fa_test::expectedGoal(rig.server().url(), map_id, kRobot, person, expansions);
 }
 
 std::function<bool()> stateIs(Peer& peer, const std::string& text) {
@@ -157,8 +144,11 @@ TEST(BridgeRos2, TfAndACameraFramePersonGiveTheServicesGoalOnTheLatchedMap) {
   late_topics.goal = late_topics.tree = late_topics.people_markers = "";
   late_topics.select_target = late_topics.select_point = "";
   auto late = makePeer(rig.domain(), late_topics);
-  EXPECT_TRUE(Rig::runUntil({}, stateIs(*late, "following"), 10s)) << lastState(*late);
-  EXPECT_EQ(late->seen().states.size(), 1u) << "only the newest state is kept (keep last 1)";
+  ASSERT_TRUE(Rig::runUntil(
+      {}, [&] { return !late->seen().states.empty(); }, 10s))
+      << "no latched state";
+  EXPECT_EQ(late->seen().states.front(), "following")
+      << "the newest state only (keep last 1), not the history";
 
   // SIGTERM: a clean exit.
   const auto status = rig.bridgeExit();

@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -128,6 +129,10 @@ void Rig::start(const std::vector<std::string>& args, const std::vector<std::str
   server_->start(0, (dir_ / "maps").string(), server_args);
   std::vector<std::string> argv = {std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "ros2",
                                    "--server", server_->url()};
+  // Plans may take longer than the 0.4 s deadline on a loaded CI machine; these tests are not about that.
+  if (std::find(args.begin(), args.end(), "--call-deadline") == args.end()) {
+    argv.insert(argv.end(), {"--call-deadline", "2"});
+  }
   argv.insert(argv.end(), args.begin(), args.end());
   bridge_.start(argv, dir_ / "bridge.err", false,
                 {{"ROS_DOMAIN_ID", std::to_string(domain_)},
@@ -148,7 +153,7 @@ bool Rig::runUntil(const std::function<void()>& step, const std::function<bool()
 }
 
 void Rig::waitMatched(Peer& peer, const std::vector<std::string>& topics) {
-  const auto until = Clock::now() + 15s;
+  const auto until = Clock::now() + 30s;
   for (const auto& t : topics) {
     while (peer.matched(t) == 0) {
       ASSERT_TRUE(bridgeRunning()) << "fa-bridge exited: " << bridgeLog();

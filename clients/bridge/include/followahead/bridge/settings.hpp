@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -89,6 +90,20 @@ struct Setting {
   /// The canonical name with underscores: "map_id", the ROS parameter ~map_id.
   std::string key() const;
 };
+
+/// "a number", "a string", ... for a setting's field type T (in the messages about a parameter of the wrong
+/// type).
+template <class T>
+const char* settingTypeName() {
+  if constexpr (std::is_same_v<T, bool>)
+    return "a boolean";
+  else if constexpr (std::is_same_v<T, std::string>)
+    return "a string";
+  else if constexpr (std::is_same_v<T, double>)
+    return "a number";
+  else
+    return "an integer";
+}
 
 /// The table, pointing into `s`.
 std::vector<Setting> settingTable(BridgeSettings& s);
