@@ -75,14 +75,27 @@ TEST(BridgeRos2, TfAndACameraFramePersonGiveTheServicesGoalOnTheLatchedMap) {
   const Pose2 in_camera{1.3, 0.1, M_PI};
   const Pose2 person = kRobot * kBaseToCamera * in_camera;
   const Stamp first = stampNow();
+  auto step = [&] {
+    robot.step();
+    peer->sendPerson(stampNow(), "camera", pose3(in_camera, -0.3));
+  };
   ASSERT_TRUE(Rig::runUntil(
-      [&] {
-        robot.step();
-        peer->sendPerson(stampNow(), "camera", pose3(in_camera, -0.3));
-      },
-      [&] { return !peer->seen().goals.empty() && !peer->seen().trees.empty(); }, 20s))
+      step, [&] { return !peer->seen().goals.empty() && !peer->seen().trees.empty(); }, 20s))
       << peer->vendor() << " peer: no goal; state '" << lastState(*peer) << "'\n"
       << rig.bridgeLog();
+  EXPECT_EQ(lastState(*peer), "following");
+
+  // A subscriber that comes late (`ros2 topic echo` on the latched state) gets the current state, not the
+  // history (keep last 1). The robot keeps publishing: without tf the state would change under it.
+  PeerTopics late_topics;
+  late_topics.tf = late_topics.tf_static = late_topics.person = late_topics.people = late_topics.map = "";
+  late_topics.goal = late_topics.tree = late_topics.people_markers = "";
+  late_topics.select_target = late_topics.select_point = "";
+  auto late = makePeer(rig.domain(), late_topics);
+  ASSERT_TRUE(Rig::runUntil(
+      step, [&] { return !late->seen().states.empty(); }, 10s))
+      << "no latched state";
+  EXPECT_EQ(late->seen().states.front(), "following") << "the newest state only, not the history";
 
   const Seen seen = peer->seen();
   const GoalSeen& g = seen.goals.front();
@@ -98,7 +111,6 @@ TEST(BridgeRos2, TfAndACameraFramePersonGiveTheServicesGoalOnTheLatchedMap) {
   EXPECT_NEAR(g.pose.yaw(), want.theta, 1e-5);
   EXPECT_NEAR(g.pose.qx * g.pose.qx + g.pose.qy * g.pose.qy + g.pose.qz * g.pose.qz + g.pose.qw * g.pose.qw,
               1.0, 1e-12);
-  EXPECT_EQ(lastState(*peer), "following");
 
   // The tree (Humble/Jazzy Marker layout, decoded by the other vendor): a DELETEALL first, then markers in
   // the map frame that expire, rooted at the robot pose composed from tf, the prediction starting at the
@@ -137,18 +149,6 @@ TEST(BridgeRos2, TfAndACameraFramePersonGiveTheServicesGoalOnTheLatchedMap) {
   ASSERT_TRUE(info) << info.error().message();
   EXPECT_EQ(info->width, 240);
   EXPECT_EQ(info->version, 1);
-
-  // A subscriber that comes late (`ros2 topic echo` on the latched state) still gets the state.
-  PeerTopics late_topics;
-  late_topics.tf = late_topics.tf_static = late_topics.person = late_topics.people = late_topics.map = "";
-  late_topics.goal = late_topics.tree = late_topics.people_markers = "";
-  late_topics.select_target = late_topics.select_point = "";
-  auto late = makePeer(rig.domain(), late_topics);
-  ASSERT_TRUE(Rig::runUntil(
-      {}, [&] { return !late->seen().states.empty(); }, 10s))
-      << "no latched state";
-  EXPECT_EQ(late->seen().states.front(), "following")
-      << "the newest state only (keep last 1), not the history";
 
   // SIGTERM: a clean exit.
   const auto status = rig.bridgeExit();
