@@ -10,7 +10,7 @@
 # runtime: FROM scratch plus that tree, the bundled weights and the example maps. Installing the runtime packages
 #   with apt on bookworm-slim instead measured 280 MB: libopencv-imgcodecs406 depends on GDAL and its data,
 #   libopencv-core406 on libglx0 (-> Mesa -> LLVM 15); the closure leaves out their data files and what is
-#   only ever dlopen()ed (Mesa drivers, LLVM), and the image stays under 200 MB.
+#   only ever dlopen()ed (Mesa drivers, LLVM), and the image stays about 200 MB.
 #   The packages and versions the files came from: /usr/share/doc/followahead/runtime-packages.txt; their
 #   copyright files: /usr/share/doc/<package>/copyright.
 ARG DEBIAN_IMAGE=docker.io/library/debian:bookworm-slim
