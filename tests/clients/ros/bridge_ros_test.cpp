@@ -188,7 +188,8 @@ TEST(BridgeRos, APoseArrayOfTwoPeopleFollowsTheNearestAndATargetCanBePicked) {
   ASSERT_TRUE(rig.runUntil(
       step, [](const Seen& s) { return s.people.size() >= 2; }, 5s));
   bool labelled = false;
-  for (const auto& m : rig.seen().people.back().markers) {
+  const Seen with_people = rig.seen();  // a copy: a range-for over a temporary's member would dangle
+  for (const auto& m : with_people.people.back().markers) {
     if (m.ns == "labels" && m.text == "followed (" + near_id + ")") {
       labelled = true;
       EXPECT_NEAR(m.pose.position.x, near_map.x, 1e-5);

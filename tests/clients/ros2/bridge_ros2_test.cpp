@@ -193,7 +193,8 @@ TEST(BridgeRos2, APoseArrayFollowsTheNearestAndAPointOrAnIdPicksTheTarget) {
   ASSERT_TRUE(Rig::runUntil(
       step, [&] { return peer->seen().people.size() >= 2; }, 5s));
   bool labelled = false;
-  for (const auto& m : peer->seen().people.back()) {
+  const Seen with_people = peer->seen();
+  for (const auto& m : with_people.people.back()) {
     if (m.ns == "labels" && m.text == "followed (" + near_id + ")") {
       labelled = true;
       EXPECT_NEAR(m.pose.x, near_map.x, 1e-5);

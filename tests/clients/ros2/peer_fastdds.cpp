@@ -309,3 +309,8 @@ std::unique_ptr<Peer> makePeer(int domain, const PeerTopics& topics) {
 }
 
 }  // namespace fa_ros2_test
+
+// Debian's Fast DDS 2.9 deletes its statistics readers with the wrong size (RTPSReader::~RTPSReader on a
+// StatisticsReaderImpl: ASan's new-delete-type-mismatch, inside libfastrtps). Not ours to fix; the check
+// stays on for everything else in sanitizer builds (scripts/sanitize.sh's ASAN_OPTIONS do not set it).
+extern "C" const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
