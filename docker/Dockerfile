@@ -32,7 +32,8 @@ COPY . .
 # Only the two binaries and the unit tests are built (-j2 by default: CI machines have 2 cores). Release and -Werror
 # (--build-arg WERROR=OFF to relax), the same flags as the host CI. The host's shared data folder does not exist
 # here: the unit tests use examples/.
-RUN test -f models/qnet-default.json || { echo "models/qnet-default.json missing: the image bundles the default weights" >&2; exit 1; } \
+RUN for w in models/qnet-default.json models/qnet-lead.json; do \
+      test -f "$w" || { echo "$w missing: the image bundles the default weights" >&2; exit 1; }; done \
  && cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFA_WERROR=${WERROR} -DFA_BUILD_BENCH=OFF -DFA_ROS=OFF -DFA_ROS2=ON \
           -DFA_DATA_DIR=/nonexistent -DCMAKE_INSTALL_PREFIX=/usr/local \
  && cmake --build /build -j "${JOBS}" --target fa-server fa-bridge planner_tests \
@@ -42,7 +43,7 @@ RUN stage-runtime /stage /build/server/fa-server /build/clients/fa-bridge
 
 FROM scratch AS runtime
 COPY --from=build /stage/ /
-COPY models/qnet-default.json /usr/local/share/followahead/models/qnet-default.json
+COPY models/qnet-default.json models/qnet-lead.json /usr/local/share/followahead/models/
 # The example maps seed the volume; uploads (PUT /v1/maps/{id}) are written here, so the user owns it.
 COPY --chown=10001:10001 examples/maps/ /maps/
 # Every fa-server flag is also an FA_* variable (fa-server --help lists them). Inside the container it listens on
@@ -51,6 +52,7 @@ ENV FA_HOST=0.0.0.0 \
     FA_PORT=8080 \
     FA_MAPS=/maps \
     FA_WEIGHTS=/usr/local/share/followahead/models/qnet-default.json \
+    FA_LEAD_WEIGHTS=/usr/local/share/followahead/models/qnet-lead.json \
     FA_LOG_LEVEL=info \
     PATH=/usr/local/bin:/usr/bin
 USER 10001:10001
@@ -64,5 +66,5 @@ STOPSIGNAL SIGTERM
 HEALTHCHECK --interval=10s --timeout=3s --start-period=10s --retries=3 \
   CMD ["/usr/bin/busybox", "sh", "-c", "exec wget -q -O /dev/null \"http://127.0.0.1:${FA_PORT}/livez\""]
 LABEL org.opencontainers.image.title="followahead fa-server" \
-      org.opencontainers.image.description="MCTS-DRL follow-ahead planning service (HTTP/JSON API v1)"
+      org.opencontainers.image.description="follow-ahead planning service: lead, and the paper's MCTS-DRL (HTTP/JSON API v1)"
 ENTRYPOINT ["/usr/local/bin/fa-server"]

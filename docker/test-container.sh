@@ -105,6 +105,17 @@ print(f"test-container: plan ok: {answer['stats']['nodes']} nodes, {answer['stat
       f"goal ({answer['goal']['x']:.2f}, {answer['goal']['y']:.2f})")
 PY
 
+# The image's default is method lead with its own bundled net (FA_LEAD_WEIGHTS), and the paper's net beside it.
+curl -fsS -o "$work/info.json" "$url/v1/info" || fail "GET /v1/info"
+/usr/bin/python3 - "$work/info.json" <<'PY' || fail "/v1/info: lead or its weights missing"
+import json, sys
+info = json.load(open(sys.argv[1]))
+assert info["planner"]["method"] == "lead", info["planner"]
+assert info["lead_weights"]["path"].endswith("models/qnet-lead.json"), info.get("lead_weights")
+assert info["weights"]["path"].endswith("models/qnet-default.json"), info["weights"]
+print(f"test-container: default method lead, lead weights {info['lead_weights']['sha256'][:12]}")
+PY
+
 # fa-bridge from the same image, configured by environment as in compose.yaml: a person walks along +x at
 # 0.5 m/s with the robot 1.2 m ahead; datagrams carry wall-clock stamps (the UDP adapter runs on a live clock).
 bridge_in=$(freeport DGRAM)

@@ -2,10 +2,12 @@ openapi: 3.1.0
 info:
   title: followahead planning service (fa-server)
   version: 0.1.0
-  summary: Plans a robot's goal 1-2 m ahead of a walking person (MCTS over robot moves, valued by a Q-network).
+  summary: Plans a robot's goal 1-2 m ahead of a walking person, clear of obstacles and in sight of them.
   description: |
     A robot walks ahead of a person. POST the robot pose, the person's recent poses and a map id; get a goal
-    and the Monte Carlo search tree. Units: metres, radians counter-clockwise, seconds, map frame (REP-103).
+    and the search tree. The default method, lead, searches navigation goals, each valued by the drive the
+    robot's own navigation stack would make to it against a map-aware prediction of the person; mcts_drl is
+    the IROS 2023 paper's Monte Carlo search over robot moves valued by a Q-network. Units: metres, radians counter-clockwise, seconds, map frame (REP-103).
     The JSON Schemas next to this file are the contract; the server embeds and enforces them.
 
     Every answer carries X-Request-ID (the caller's, echoed, or a new one). Every 4xx/5xx answer is

@@ -57,3 +57,6 @@ add_executable(fa-server main.cpp)
 target_link_libraries(fa-server PRIVATE followahead_server CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(fa-server PRIVATE FA_SOURCE_DIR="${FA_SOURCE_DIR}")
 install(TARGETS fa-server RUNTIME DESTINATION bin)
+# Where fa-server looks for its default weights next to an installed binary (server/main.cpp).
+install(FILES ${PROJECT_SOURCE_DIR}/models/qnet-default.json ${PROJECT_SOURCE_DIR}/models/qnet-lead.json
+        DESTINATION share/followahead/models)

@@ -34,15 +34,21 @@ fs::path bundled(const fs::path& relative) {
 int main(int argc, char** argv) {
   followahead::server::ServerConfig config;
   config.weights = bundled("models/qnet-default.json");
+  config.lead_weights = bundled("models/qnet-lead.json");
   config.maps = fs::exists("examples/maps") ? fs::path("examples/maps") : bundled("examples/maps");
   std::string weights = config.weights.string(), maps = config.maps.string();
+  std::string lead_weights = config.lead_weights.string();
   bool no_access_log = false;
 
   CLI::App app{"fa-server: the follow-ahead planning service (HTTP/JSON, API v1)"};
   app.option_defaults()->always_capture_default();
   app.add_option("--host", config.host, "address to listen on")->envname("FA_HOST");
   app.add_option("--port", config.port, "TCP port (0 = any free port)")->envname("FA_PORT");
-  app.add_option("--weights", weights, "Q-net weights JSON")->envname("FA_WEIGHTS");
+  app.add_option("--weights", weights, "the paper's Q-net weights JSON (methods mcts_drl, drl)")
+      ->envname("FA_WEIGHTS");
+  app.add_option("--lead-weights", lead_weights,
+                 "method lead's leaf net (fa-train --actions lead); empty: lead uses --weights")
+      ->envname("FA_LEAD_WEIGHTS");
   app.add_option("--maps", maps, "map folder: <id>.yaml (+ image), <id>.bt, <id>.ot")->envname("FA_MAPS");
   app.add_option("--map-cache-mb", config.map_cache_mb, "byte budget of the map cache, MiB")
       ->envname("FA_MAP_CACHE_MB");
@@ -87,6 +93,7 @@ int main(int argc, char** argv) {
       ->envname("FA_NO_ACCESS_LOG");
   CLI11_PARSE(app, argc, argv);
   config.weights = weights;
+  config.lead_weights = lead_weights;
   config.maps = maps;
   config.access_log = !no_access_log;
   config.write_token_file = token_file;
@@ -112,6 +119,8 @@ int main(int argc, char** argv) {
   try {
     followahead::server::Service service(config);
     spdlog::info("weights {} sha256 {}", config.weights.string(), service.weightsSha256());
+    if (!config.lead_weights.empty())
+      spdlog::info("lead weights {} sha256 {}", config.lead_weights.string(), service.leadWeightsSha256());
     spdlog::info("maps from {}", fs::absolute(config.maps).string());
     service.bind();
     std::thread watcher([&] {

@@ -69,11 +69,21 @@ std::optional<Problem> planQueryFrom(const api::PlanRequest& r, int max_expansio
   out.request.prediction.reserve(r.prediction.size());
   for (const auto& s : r.prediction) out.request.prediction.push_back({s.t, s.x, s.y, s.theta});
   out.map_id = r.map_id;
+  if (r.now) {
+    if (!r.history.empty() && *r.now > r.history.back().t + kMaxHistoryAge)
+      return unprocessable("/now", "the newest history sample is more than " +
+                                       std::to_string(static_cast<int>(kMaxHistoryAge)) +
+                                       " s older than now: the person's track is stale");
+    out.request.now = *r.now;
+  }
 
   const api::PlanOptions& o = r.options;
   SearchConfig& c = out.config;
+  c = SearchConfig::lead();
   if (o.method && !parseSearchMethod(*o.method, c.method))
     return unprocessable("/options/method", "no method '" + *o.method + "' (GET /v1/info lists them)");
+  // The paper's methods keep the paper's predictor unless one is asked for.
+  if (c.method != SearchMethod::Lead) c.predictor = PredictorKind::Linear;
   if (o.predictor && !parsePredictorKind(*o.predictor, c.predictor))
     return unprocessable("/options/predictor", "no predictor '" + *o.predictor + "'");
   if (o.expansions) {
@@ -91,6 +101,12 @@ std::optional<Problem> planQueryFrom(const api::PlanRequest& r, int max_expansio
   if (o.robot_radius) c.robot_radius = *o.robot_radius;
   if (o.safety_margin) c.safety_margin = *o.safety_margin;
   if (o.seed) c.seed = *o.seed;
+  if (o.max_speed) c.max_speed = *o.max_speed;
+  if (o.acceleration) c.acceleration = *o.acceleration;
+  if (o.lead_distance) c.lead_distance = *o.lead_distance;
+  if (o.map_aware_prediction) c.map_aware_prediction = *o.map_aware_prediction;
+  if (o.leaf && !parseLeafValue(*o.leaf, c.leaf))
+    return unprocessable("/options/leaf", "leaf is one of net, zero, rollout");
   if (o.tree) {
     if (*o.tree == "none") {
       out.tree = TreeOutput::None;

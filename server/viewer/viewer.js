@@ -121,8 +121,10 @@
 
   function options() {
     const int = (id) => { const v = Number($(id).value); return Number.isFinite(v) ? v : $(id).value; };
-    return { method: $('opt-method').value, expansions: int('opt-expansions'), depth: int('opt-depth'),
-             predictor: $('opt-predictor').value, seed: int('opt-seed'), tree: 'full' };
+    const o = { method: $('opt-method').value, expansions: int('opt-expansions'), depth: int('opt-depth'),
+                seed: int('opt-seed'), tree: 'full' };
+    if ($('opt-predictor').value) o.predictor = $('opt-predictor').value;  // "": the method's own
+    return o;
   }
 
   function buildRequest() {

@@ -27,7 +27,7 @@ std::string readFile(const std::string& path) {
 }
 
 struct Fixture {
-  std::string body;  // plan_house.json with options {expansions 364, tree full}
+  std::string body;  // plan_house.json with options {method mcts_drl, expansions 364, tree full}
   server::SchemaValidator validator;
   server::PlanQuery query;
   OccupancyGrid map = io::loadMapServerMap(FA_SOURCE_DIR "/examples/maps/aws_small_house.yaml");
@@ -37,7 +37,7 @@ struct Fixture {
 
   Fixture() {
     nlohmann::json req = nlohmann::json::parse(readFile(FA_SOURCE_DIR "/examples/requests/plan_house.json"));
-    req["options"] = {{"expansions", 364}, {"tree", "full"}};
+    req["options"] = {{"method", "mcts_drl"}, {"expansions", 364}, {"tree", "full"}};
     body = req.dump();
     if (server::decodePlanRequest(body, validator, 20000, query)) throw std::runtime_error("request refused");
     plan();

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # End-to-end benchmark of fa-server over loopback with keep-alive (wrk):
 #   1. latency p50/p99 of POST /v1/plan at 364 expansions with tree=full, one connection (no queueing);
-#   2. plans/s at 100 expansions with tree=none, 8 connections on 2 wrk threads.
+#   2. plans/s at 100 expansions with tree=none, 8 connections on 2 wrk threads;
+#   3. the default method (lead) with tree=path, on 1 and on 8 connections.
+# 1 and 2 pin the paper's method (mcts_drl) so their figures compare with the earlier runs.
 # It also reads the server's plan-time histogram from /metrics and the server process's CPU time before and
 # after each run: the server's own overhead (HTTP + parse + validation + serialisation, kernel socket work
 # included) = its CPU time per request - the mean plan time. Server-Timing splits the handler's part of it.
@@ -37,10 +39,12 @@ for _ in $(seq 100); do curl -fs "http://127.0.0.1:$port/readyz" > /dev/null && 
 python3 - "$src/examples/requests/plan_house.json" "$tmp" << 'PY'
 import json, sys
 req = json.load(open(sys.argv[1]))
-req["options"] = {"expansions": 364, "tree": "full"}
+req["options"] = {"method": "mcts_drl", "expansions": 364, "tree": "full"}
 json.dump(req, open(sys.argv[2] + "/full.json", "w"))
-req["options"] = {"expansions": 100, "tree": "none"}
+req["options"] = {"method": "mcts_drl", "expansions": 100, "tree": "none"}
 json.dump(req, open(sys.argv[2] + "/none.json", "w"))
+req["options"] = {"tree": "path"}
+json.dump(req, open(sys.argv[2] + "/lead.json", "w"))
 PY
 
 plan_stats() {  # "<count> <sum seconds>" of followahead_plan_duration_seconds
@@ -89,7 +93,10 @@ PY
 }
 run full "$tmp/full.json" -t1 -c1
 run none "$tmp/none.json" -t2 -c8
+run lead "$tmp/lead.json" -t1 -c1
+run lead8 "$tmp/lead.json" -t2 -c8
 echo "== Server-Timing (python http.client, one keep-alive connection)"
 timing full "$tmp/full.json"
 timing none "$tmp/none.json"
+timing lead "$tmp/lead.json"
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), load $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -213,10 +213,14 @@ TEST(BridgeCore, ShortOcclusionPlansOnTheShiftedPredictionThenHolds) {
   for (double t = 1.1; t <= 2.0 + 1e-9; t += 0.1) h.odom(t);
   h.tick(1.45);  // 0.45 s: not yet occluded, plans on the history
   EXPECT_TRUE(h.last_request->prediction.empty());
+  // ... and tells the service when the robot pose is, so it predicts the person forward to it.
+  EXPECT_EQ(h.last_request->now, std::optional<double>(1.45));
+  EXPECT_LT(h.last_request->history.back().t, 1.45);
   auto out = h.tick(2.0);  // 1.0 s unseen: the prediction shifted to now
   EXPECT_EQ(h.calls, 3);
   EXPECT_EQ(h.core.state().mode, Mode::Following);
   const auto& p = h.last_request->prediction;
+  EXPECT_FALSE(h.last_request->now);  // the prediction is already at now
   ASSERT_EQ(p.size(), 7u);
   for (int k = 0; k < 7; ++k) {
     EXPECT_NEAR(p[k].t, 2.0 + 0.5 * k, 1e-9);

@@ -64,6 +64,14 @@ TEST(Settings, MakeSetupChecksAndDerives) {
   EXPECT_EQ(setup.core.options.robot_radius, std::optional<double>(0.25));
   EXPECT_FALSE(setup.core.options.safety_margin);
   EXPECT_TRUE(setup.client.bearer_token.empty());
+  EXPECT_FALSE(setup.core.options.max_speed);  // unset: the service's default
+  s.max_speed = 0.4;
+  s.acceleration = 0.5;
+  s.method = "lead";
+  s.predictor = "cv";
+  setup = makeSetup(s);
+  EXPECT_EQ(setup.core.options.max_speed, std::optional<double>(0.4));
+  EXPECT_EQ(setup.core.options.acceleration, std::optional<double>(0.5));
 
   auto bad = [](auto change) {
     BridgeSettings b;
@@ -73,6 +81,8 @@ TEST(Settings, MakeSetupChecksAndDerives) {
   EXPECT_THROW(bad([](BridgeSettings& b) { b.upload_map = true; })(), std::invalid_argument);
   EXPECT_THROW(bad([](BridgeSettings& b) { b.method = "astar"; })(), std::invalid_argument);
   EXPECT_THROW(bad([](BridgeSettings& b) { b.ros.robot_pose = "gps"; })(), std::invalid_argument);
+  EXPECT_THROW(bad([](BridgeSettings& b) { b.max_speed = 0.0; })(), std::invalid_argument);
+  EXPECT_THROW(bad([](BridgeSettings& b) { b.acceleration = 50.0; })(), std::invalid_argument);
   EXPECT_THROW(bad([](BridgeSettings& b) { b.person_tf = "1,2"; })(), std::invalid_argument);
   EXPECT_THROW(bad([](BridgeSettings& b) { b.core.period = 0; })(), std::invalid_argument);
   EXPECT_THROW(bad([](BridgeSettings& b) { b.server = "127.0.0.1:8080"; })(), std::invalid_argument);

@@ -56,18 +56,22 @@ TEST(SimServerMode, TheRealServerScoresWhatTheLibraryScores) {
   fs::remove_all(dir);
   FaServer server(weights, dir / "maps");
   auto qnet = std::make_shared<const QNet>(io::readWeightsFile(weights));
+  // The server's default lead net, the bundled one.
+  auto lead_qnet =
+      std::make_shared<const QNet>(io::readWeightsFile(fs::path(FA_SOURCE_DIR) / "models/qnet-lead.json"));
 
   // A walk past a box in the walled room: the map must reach the server, or the runs differ.
   Scenario sc = loadScenario(fs::path(FA_SOURCE_DIR) / "examples/scenarios/room_straight_obstacle.yaml");
   sc.duration = 8.0;
   auto world = loadWorld(sc);
   // mcts_drl_oracle sends the person's true future as the request's prediction, and the server must use it;
-  // drl (the paper's baseline) leaves the map out of its requests, drl_masked sends it.
-  for (const char* name : {"drl", "drl_masked", "mcts_drl", "mcts_drl_oracle"}) {
+  // drl (the paper's baseline) leaves the map out of its requests, drl_masked sends it; lead (the default)
+  // sends its own options and the request's time.
+  for (const char* name : {"drl", "drl_masked", "mcts_drl", "mcts_drl_oracle", "lead", "lead_rollout"}) {
     SCOPED_TRACE(name);
     MethodSpec m;
     ASSERT_TRUE(findMethod(name, m));
-    LocalBackend local(qnet, world);
+    LocalBackend local(qnet, world, lead_qnet);
     HttpBackend remote(server.url(), "sim_room", world.get());
     const RunResult a = simulate(sc, *world, &local, m, SimOptions{});
     const RunResult b = simulate(sc, *world, &remote, m, SimOptions{});

@@ -191,7 +191,7 @@ class FaultTests(unittest.TestCase):
     # --- SIGTERM under load -------------------------------------------------------------------------------
     def test_sigterm_under_load(self):
         with Server(["--threads", "2", "--queue", "16"]) as srv:
-            slow = plan_body(expansions=20000, tree="full")
+            slow = plan_body(expansions=20000, tree="full", method="mcts_drl")  # runs its 20000
             t0 = time.time()
             probe = srv.plan(slow)
             single = time.time() - t0

@@ -22,7 +22,7 @@ local json = {["Content-Type"] = "application/json"}
 -- {weight, method, path, body, headers}
 local mix = {
   {6, "POST", "/v1/plan", free .. '"options":{"expansions":100,"tree":"none"}}', json},
-  {3, "POST", "/v1/plan", on_map .. '"options":{"expansions":364,"tree":"full"}}', json},
+  {3, "POST", "/v1/plan", on_map .. '"options":{"method":"mcts_drl","expansions":364,"tree":"full"}}', json},
   {2, "POST", "/v1/plan", on_map .. '"options":{"method":"mcts","expansions":200,"tree":"path","seed":3}}', json},
   {1, "POST", "/v1/plan", free .. '"options":{"method":"drl","tree":"none"}}', json},
   -- invalid: malformed JSON (400), schema violation (400), impossible (422), unknown map (404), wrong type (415)

@@ -47,9 +47,9 @@ trap cleanup EXIT
 python3 - "$ROOT/examples/requests/plan_house.json" "$work" <<'PY'
 import json, sys
 req = json.load(open(sys.argv[1]))
-req["options"] = {"expansions": 364, "tree": "full"}
+req["options"] = {"method": "mcts_drl", "expansions": 364, "tree": "full"}
 json.dump(req, open(sys.argv[2] + "/full.json", "w"))
-req["options"] = {"expansions": 100, "tree": "none"}
+req["options"] = {"method": "mcts_drl", "expansions": 100, "tree": "none"}
 json.dump(req, open(sys.argv[2] + "/none.json", "w"))
 PY
 

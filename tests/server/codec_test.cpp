@@ -55,6 +55,21 @@ api::PlanRequest fullRequest() {
   return r;
 }
 
+// Method lead's options and the request's `now`, with everything else left to the server.
+api::PlanRequest leadRequest() {
+  api::PlanRequest r;
+  r.robot = {0.0, 0.0, 0.0};
+  r.history = {{10.0, 1.0, 0.0, std::nullopt}, {10.5, 1.3, 0.0, std::nullopt}};
+  r.now = 11.25;
+  api::PlanOptions& o = r.options;
+  o.max_speed = 0.9;
+  o.acceleration = 0.5;
+  o.lead_distance = 1.2;
+  o.leaf = "rollout";
+  o.map_aware_prediction = false;
+  return r;
+}
+
 // What the client sends is what the server decodes: the same values, in the planner's structs.
 TEST(Codec, APlanRequestTheClientWritesIsTheQueryTheServerPlans) {
   const api::PlanRequest sent = fullRequest();
@@ -87,6 +102,49 @@ TEST(Codec, APlanRequestTheClientWritesIsTheQueryTheServerPlans) {
   EXPECT_EQ(api::toJson(*back).dump(), text) << "read and written again, the same document";
   // Unset options stay out of the request: the server's defaults apply.
   EXPECT_FALSE(api::toJson(api::PlanRequest{}).contains("options"));
+}
+
+// Without a method the server plans with lead and the cv predictor; the paper's methods keep its linear one.
+TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
+  const std::string text = api::toJson(leadRequest()).dump();
+  expectValid("plan-request.schema.json", text);
+  server::PlanQuery q;
+  ASSERT_FALSE(server::decodePlanRequest(text, schemas(), 20000, q));
+  EXPECT_EQ(q.config.method, SearchMethod::Lead);
+  EXPECT_EQ(q.config.predictor, PredictorKind::Cv);
+  EXPECT_DOUBLE_EQ(q.config.max_speed, 0.9);
+  EXPECT_DOUBLE_EQ(q.config.acceleration, 0.5);
+  EXPECT_DOUBLE_EQ(q.config.lead_distance, 1.2);
+  EXPECT_EQ(q.config.leaf, LeafValue::Rollout);
+  EXPECT_FALSE(q.config.map_aware_prediction);
+  EXPECT_EQ(q.request.now, std::optional<double>(11.25));
+  auto back = api::planRequestFromJson(json::parse(text));
+  ASSERT_TRUE(back);
+  EXPECT_EQ(api::toJson(*back).dump(), text);
+
+  api::PlanRequest paper = leadRequest();
+  paper.options = {};
+  paper.options.method = "mcts_drl";
+  ASSERT_FALSE(server::decodePlanRequest(api::toJson(paper).dump(), schemas(), 20000, q));
+  EXPECT_EQ(q.config.method, SearchMethod::MctsDrl);
+  EXPECT_EQ(q.config.predictor, PredictorKind::Linear);
+  paper.options.predictor = "cv";
+  ASSERT_FALSE(server::decodePlanRequest(api::toJson(paper).dump(), schemas(), 20000, q));
+  EXPECT_EQ(q.config.predictor, PredictorKind::Cv);
+
+  // A track older than the planner takes answers 422 at /now; an unknown leaf is the schema's 400.
+  api::PlanRequest stale = leadRequest();
+  stale.now = 10.5 + kMaxHistoryAge + 1.0;
+  auto problem = server::decodePlanRequest(api::toJson(stale).dump(), schemas(), 20000, q);
+  ASSERT_TRUE(problem);
+  EXPECT_EQ(problem->kind, server::ProblemKind::Unprocessable);
+  EXPECT_EQ(problem->errors.at(0).pointer, "/now");
+  json bad_leaf = api::toJson(leadRequest());
+  bad_leaf["options"]["leaf"] = "oracle";
+  problem = server::decodePlanRequest(bad_leaf.dump(), schemas(), 20000, q);
+  ASSERT_TRUE(problem);
+  EXPECT_EQ(problem->kind, server::ProblemKind::SchemaViolation);
+  EXPECT_EQ(problem->errors.at(0).pointer, "/options/leaf");
 }
 
 TEST(Codec, TheApisRulesAreOnePlaceForBothSides) {

@@ -27,6 +27,9 @@ TEST_F(ServerTest, OperationsRoutesAndRequestIds) {
   expectValid("info.schema.json", j);
   EXPECT_EQ(j["weights"]["sha256"], followahead::io::sha256Hex(readFile(weights_)));
   EXPECT_EQ(j["limits"]["max_expansions"], 20000);
+  EXPECT_EQ(j["planner"]["method"], "lead");
+  EXPECT_EQ(j["planner"]["predictor"], "cv");
+  EXPECT_EQ(j["methods"], json::array({"lead", "mcts_drl", "mcts", "drl"}));
 
   // The viewer's routes get labels of their own (bounded: no map id and no file name becomes a label).
   EXPECT_EQ(c.Get("/viewer/viewer.js")->status, 200);
@@ -330,7 +333,9 @@ TEST_F(ServerTest, ParallelClientsAllAnswered) {
 
 // A deadline-bound plan: depth 20 has far more than 100000 expandable nodes, so the 600 ms deadline stops it.
 json slowPlan(json req, int deadline_ms) {
-  req["options"] = {{"expansions", 100000}, {"depth", 20}, {"deadline_ms", deadline_ms}, {"tree", "none"}};
+  // The paper's search runs to its deadline; lead's is done in a millisecond.
+  req["options"] = {
+      {"method", "mcts_drl"}, {"expansions", 100000}, {"depth", 20}, {"deadline_ms", deadline_ms}, {"tree", "none"}};
   return req;
 }
 
@@ -521,6 +526,45 @@ TEST_F(ServerTest, ARobotInsideItsSafetyMarginIsPlannedOutOfIt) {
   EXPECT_EQ(info["planner"]["safety_margin"], 0.0);
 }
 
+// A request without a method is planned by lead: on a real map, a goal ahead of the person, with its tree.
+TEST_F(ServerTest, TheDefaultMethodIsLeadAndLeadsThePerson) {
+  auto& s = start();
+  auto c = s.client();
+  json req = request("plan_house.json");
+  ASSERT_FALSE(req["options"].contains("method"));
+  req["options"]["tree"] = "full";
+  auto r = post(c, req);
+  ASSERT_EQ(r->status, 200) << r->body.substr(0, 400);
+  const json j = json::parse(r->body);
+  expectValid("plan-response.schema.json", j);
+  ASSERT_EQ(j["status"], "ok") << j["reason"];
+  // The person walks +x from x = 1.4: the goal is in front of them, not behind.
+  EXPECT_GT(j["goal"]["x"].get<double>(), 1.4);
+  EXPECT_GT(j["tree"]["nodes"].size(), 1u);
+  // Lead's path is the drive its navigation stack is expected to make, one pose per time_step (the goal may
+  // lie beyond it): no step longer than max_speed allows.
+  auto longest_step = [](const json& answer) {
+    double longest = 0.0;
+    for (std::size_t i = 1; i < answer["path"].size(); ++i) {
+      const json &a = answer["path"][i - 1], &b = answer["path"][i];
+      longest = std::max(longest, std::hypot(b["x"].get<double>() - a["x"].get<double>(),
+                                             b["y"].get<double>() - a["y"].get<double>()));
+    }
+    return longest;
+  };
+  const double time_step = json::parse(c.Get("/v1/info")->body)["planner"]["time_step"].get<double>();
+  EXPECT_GT(longest_step(j), 0.2 * time_step);
+  req["options"]["max_speed"] = 0.2;
+  const json slow = json::parse(post(c, req)->body);
+  ASSERT_EQ(slow["status"], "ok");
+  EXPECT_LE(longest_step(slow), 0.2 * time_step + 1e-6);
+
+  req["now"] = 1.0 + 60.0;  // the person was last seen a minute ago
+  r = post(c, req);
+  EXPECT_EQ(r->status, 422);
+  EXPECT_NE(r->body.find("/now"), std::string::npos) << r->body;
+}
+
 // Without --weights the server loads the bundled models/qnet-default.json (from branch train).
 TEST_F(ServerTest, DefaultWeightsAreTheBundledFile) {
   const fs::path bundled = fs::path(FA_SOURCE_DIR) / "models/qnet-default.json";
@@ -533,6 +577,9 @@ TEST_F(ServerTest, DefaultWeightsAreTheBundledFile) {
   auto c = server_->client();
   const json info = json::parse(c.Get("/v1/info")->body);
   EXPECT_EQ(info["weights"]["sha256"], followahead::io::sha256Hex(readFile(bundled)));
+  const fs::path lead = fs::path(FA_SOURCE_DIR) / "models/qnet-lead.json";
+  EXPECT_EQ(info["lead_weights"]["sha256"], followahead::io::sha256Hex(readFile(lead)));
+  EXPECT_EQ(info["lead_weights"]["path"], lead.string());
   EXPECT_EQ(post(c, request("plan_free_space.json"))->status, 200);
 }
 

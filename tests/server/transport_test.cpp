@@ -202,7 +202,8 @@ TEST_F(TransportTest, SigtermClosesIdleConnectionsAndAnswersTheOneInFlight) {
     ASSERT_EQ(statusOf(idle.back()->readAnswer()), 200);
   }
   json slow = request("plan_free_space.json");
-  slow["options"] = {{"expansions", 100000}, {"depth", 20}, {"deadline_ms", 800}, {"tree", "none"}};
+  slow["options"] = {
+      {"method", "mcts_drl"}, {"expansions", 100000}, {"depth", 20}, {"deadline_ms", 800}, {"tree", "none"}};
   RawConnection inflight(s.port());
   ASSERT_TRUE(inflight.send(planRequest(slow)));
   std::this_thread::sleep_for(200ms);

@@ -589,6 +589,7 @@ BridgeCore::Begin BridgeCore::beginTick(double now) {
     return b;
   }
   lost_since_.reset();
+  if (!can_ride) req.now = now;  // the service predicts a person seen a moment ago forward to the robot pose's time
   if (can_ride) {
     req.prediction = shiftedPrediction(now);
     out.detail = "person occluded for " + fmt(person_age) + " s: planning on the last prediction";

@@ -71,15 +71,20 @@ std::vector<Setting> settingTable(BridgeSettings& s) {
       {"--map-upload-timeout", &s.map_upload_timeout, "s per map upload call, retries included"},
       {"--map-retry-max", &c.map_retry_max,
        "s; longest wait between map upload retries (backoff from 0.5 s)"},
-      {"--method", &s.method, "mcts_drl | mcts | drl (default: the service's)"},
+      {"--method", &s.method, "lead | mcts_drl | mcts | drl (default: the service's, lead)"},
       {"--expansions", &s.expansions, "search expansions per plan (default: the service's)"},
       {"--tree", &s.tree, "full | path | none (default: path, full for ros)"},
-      {"--predictor", &s.predictor, "linear | ctrv (default: the service's)"},
+      {"--predictor", &s.predictor, "cv | linear | ctrv (default: the service's)"},
       {"--seed", &s.seed, "search seed (default: the service's)"},
       {"--robot-radius", &s.robot_radius, "m; the robot's footprint radius (default: the service's 0.3)",
        "FA_BRIDGE_ROBOT_RADIUS"},
       {"--safety-margin", &s.safety_margin,
        "m added to the radius for planned moves (default: the service's 0)", "FA_BRIDGE_SAFETY_MARGIN"},
+      {"--max-speed", &s.max_speed,
+       "m/s; lead: the robot's top speed, its navigation stack's limit (default: the service's 0.65)",
+       "FA_BRIDGE_MAX_SPEED"},
+      {"--acceleration", &s.acceleration,
+       "m/s^2; lead: the robot's speed-up and braking (default: the service's 1.0)"},
       {"--connect-timeout", &s.client.connect_timeout, "s per connection attempt"},
       {"--attempts", &s.client.max_attempts, "HTTP attempts per call"},
       {"--base-frame", &r.base_frame, "the robot's frame: the robot pose is tf map frame -> this", "",
@@ -184,9 +189,9 @@ BridgeSetup makeSetup(const BridgeSettings& s) {
     for (const char* a : allowed) list += (list.empty() ? "" : " | ") + std::string(a);
     fail(std::string(name) + ": '" + v + "' is not one of " + list);
   };
-  oneOf(s.method, {"mcts_drl", "mcts", "drl"}, "method");
+  oneOf(s.method, {"lead", "mcts_drl", "mcts", "drl"}, "method");
   oneOf(s.tree, {"full", "path", "none"}, "tree");
-  oneOf(s.predictor, {"linear", "ctrv"}, "predictor");
+  oneOf(s.predictor, {"cv", "linear", "ctrv"}, "predictor");
   oneOf(s.clock, {"stamps", "live"}, "clock");
   oneOf(s.ros.robot_pose, {"tf", "odom"}, "robot_pose");
   if (!std::isfinite(s.goal_min_turn_deg) || s.goal_min_turn_deg < 0) fail("goal_min_turn_deg must be >= 0");
@@ -210,6 +215,14 @@ BridgeSetup makeSetup(const BridgeSettings& s) {
   };
   length(s.robot_radius, "robot_radius", cfg.options.robot_radius);
   length(s.safety_margin, "safety_margin", cfg.options.safety_margin);
+  auto positive = [&](double v, const char* name, double most, std::optional<double>& field) {
+    if (v < 0) return;  // unset: the service's default
+    if (!std::isfinite(v) || v == 0.0 || v > most)
+      fail(std::string(name) + " must be in (0, " + std::to_string(static_cast<int>(most)) + "]");
+    field = v;
+  };
+  positive(s.max_speed, "max_speed", 10.0, cfg.options.max_speed);
+  positive(s.acceleration, "acceleration", 20.0, cfg.options.acceleration);
   cfg.options.tree = s.tree.empty() ? "path" : s.tree;
   if (!s.person_tf.empty()) {
     std::istringstream in(s.person_tf);

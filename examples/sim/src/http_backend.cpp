@@ -89,8 +89,16 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
   o.robot_radius = config.robot_radius;
   o.safety_margin = config.safety_margin;
   o.tree = "path";
-  // Only the random method reads the seed; leaving it out elsewhere keeps those requests minimal.
-  if (config.method == SearchMethod::Mcts) o.seed = config.seed;
+  // Only the random rollouts read the seed; leaving it out elsewhere keeps those requests minimal.
+  if (config.method == SearchMethod::Mcts || config.leaf == LeafValue::Rollout) o.seed = config.seed;
+  r.now = request.now;
+  if (config.method == SearchMethod::Lead) {
+    o.max_speed = config.max_speed;
+    o.acceleration = config.acceleration;
+    o.lead_distance = config.lead_distance;
+    o.leaf = toString(config.leaf);
+    o.map_aware_prediction = config.map_aware_prediction;
+  }
 
   auto result = impl_->client->plan(r);
   const client::PlanAnswer& a = valueOr(result, "POST /v1/plan");

@@ -61,7 +61,9 @@ struct PlanResult {
   Pose2D goal;            ///< meaningful only with status Ok
   std::int32_t goal_node = -1;
   double value = 0.0;     ///< UCB at c = 0 (mean value) of the goal node
-  std::vector<Pose2D> path;  ///< robot poses from the root to the goal
+  /// Robot poses from the root towards the goal: the tree's branch to it (the tree methods), or for Lead the
+  /// poses its navigation stack is expected to reach at each time_step (the goal may lie beyond them).
+  std::vector<Pose2D> path;
   std::vector<TimedPose> human_prediction;
   SearchTree tree;
   SearchStats stats;

@@ -17,24 +17,33 @@ const char* activationName(Activation a) {
   return "identity";
 }
 
-// /v1/info is the same document for the whole run: built once.
-std::string infoJson(const ServiceState& s) {
-  const QNetWeights& w = s.qnet->weights();
-  api::Info info;
-  info.version = buildInfo().version;
-  info.weights.sha256 = s.weights_sha256;
-  info.weights.path = s.config.weights.string();
-  info.weights.observation =
+api::Info::Weights weightsInfo(const QNet& net, const std::string& sha256, const std::string& path) {
+  const QNetWeights& w = net.weights();
+  api::Info::Weights out;
+  out.sha256 = sha256;
+  out.path = path;
+  out.observation =
       w.observation == ObservationKind::RobotFramePose ? "robot_frame_pose" : "robot_frame_pose_sincos";
   for (const auto& l : w.layers)
-    info.weights.layers.push_back(
+    out.layers.push_back(
         {static_cast<int>(l.weight.cols()), static_cast<int>(l.weight.rows()), activationName(l.activation)});
-  info.weights.parameters = static_cast<long long>(s.qnet->parameterCount());
-  info.weights.action_turns = w.action_turns;
-  info.weights.step_length = w.step_length;
-  info.weights.time_step = w.time_step;
-  for (const auto& [k, v] : w.metadata) info.weights.metadata[k] = v;
-  const SearchConfig d;
+  out.parameters = static_cast<long long>(net.parameterCount());
+  out.action_turns = w.action_turns;
+  out.step_length = w.step_length;
+  out.time_step = w.time_step;
+  for (const auto& [k, v] : w.metadata) out.metadata[k] = v;
+  return out;
+}
+
+// /v1/info is the same document for the whole run: built once.
+std::string infoJson(const ServiceState& s) {
+  api::Info info;
+  info.version = buildInfo().version;
+  info.weights = weightsInfo(*s.qnet, s.weights_sha256, s.config.weights.string());
+  if (s.lead_qnet)
+    info.lead_weights = weightsInfo(*s.lead_qnet, s.lead_weights_sha256, s.config.lead_weights.string());
+  info.methods = {"lead", "mcts_drl", "mcts", "drl"};
+  const SearchConfig d = SearchConfig::lead();
   info.planner = {toString(d.method),
                   StopCondition{}.max_expansions,
                   d.max_depth,
@@ -46,7 +55,12 @@ std::string infoJson(const ServiceState& s) {
                   d.robot_radius,
                   d.safety_margin,
                   "full",
-                  d.seed};
+                  d.seed,
+                  d.max_speed,
+                  d.acceleration,
+                  d.lead_distance,
+                  toString(d.leaf),
+                  d.map_aware_prediction};
   info.limits.max_expansions = s.config.max_expansions;
   info.limits.max_body_kb = static_cast<long long>(s.config.max_body_kb);
   info.limits.max_map_pixels = s.config.max_map_pixels;

@@ -40,9 +40,11 @@ map_retry_max: 10.0              # s; longest wait between upload retries (backo
 robot_radius: 0.3                # m; the footprint radius
 safety_margin: 0.0               # m added to the radius for planned moves (like a costmap's inflation)
 tree: full                       # full | path | none: what the service returns (full for rviz)
-# method: mcts_drl               # mcts_drl | mcts | drl
+# method: lead                   # lead | mcts_drl (the paper's) | mcts | drl
+# max_speed: 0.65                # m/s; lead: the robot's top speed (its navigation stack's limit)
+# acceleration: 1.0              # m/s^2; lead: its speed-up and braking
 # expansions: 300
-# predictor: linear              # linear | ctrv
+# predictor: cv                  # cv | linear | ctrv (the service's default: cv for lead)
 # seed: 0
 
 # Topics: relative names resolve in the node's namespace, "~" names in its own; "" turns one off.

@@ -166,6 +166,11 @@ class Reader {
     return v->get<bool>();
   }
 
+  std::optional<bool> optBool(const json& object, const char* key, const std::string& pointer) {
+    if (!member(object, key, pointer, false)) return std::nullopt;
+    return boolean(object, key, pointer, false);
+  }
+
   const json* array(const json& object, const char* key, const std::string& pointer, bool required) {
     const json* v = member(object, key, pointer, required);
     if (v && !v->is_array()) {
@@ -231,6 +236,7 @@ ojson toJson(const PlanRequest& r) {
   }
   ojson j = {{"robot", poseJson(r.robot)}, {"human", std::move(human)}};
   if (r.map_id) j["map"] = {{"id", *r.map_id}};
+  if (r.now) j["now"] = *r.now;
   ojson o = ojson::object();
   const PlanOptions& p = r.options;
   if (p.method) o["method"] = *p.method;
@@ -245,6 +251,11 @@ ojson toJson(const PlanRequest& r) {
   if (p.safety_margin) o["safety_margin"] = *p.safety_margin;
   if (p.tree) o["tree"] = *p.tree;
   if (p.seed) o["seed"] = *p.seed;
+  if (p.max_speed) o["max_speed"] = *p.max_speed;
+  if (p.acceleration) o["acceleration"] = *p.acceleration;
+  if (p.lead_distance) o["lead_distance"] = *p.lead_distance;
+  if (p.leaf) o["leaf"] = *p.leaf;
+  if (p.map_aware_prediction) o["map_aware_prediction"] = *p.map_aware_prediction;
   if (!o.empty()) j["options"] = std::move(o);
   return j;
 }
@@ -275,6 +286,7 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
     }
   }
   if (const json* map = in.object(doc, "map", "", false)) r.map_id = in.string(*map, "id", "/map");
+  r.now = in.optNumber(doc, "now", "");
   if (const json* o = in.object(doc, "options", "", false)) {
     const std::string p = "/options";
     PlanOptions& opt = r.options;
@@ -290,6 +302,11 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
     opt.safety_margin = in.optNumber(*o, "safety_margin", p);
     opt.tree = in.optString(*o, "tree", p);
     opt.seed = in.optUint64(*o, "seed", p);
+    opt.max_speed = in.optNumber(*o, "max_speed", p);
+    opt.acceleration = in.optNumber(*o, "acceleration", p);
+    opt.lead_distance = in.optNumber(*o, "lead_distance", p);
+    opt.leaf = in.optString(*o, "leaf", p);
+    opt.map_aware_prediction = in.optBool(*o, "map_aware_prediction", p);
   }
   return in.result(std::move(r));
 }
@@ -336,6 +353,7 @@ std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
       errors.push_back({p + "/t", "prediction must be strictly increasing in t"});
     if (far(s.x, s.y)) errors.push_back({p, "positions must be within 1e6 m of the map origin"});
   }
+  if (r.now && !std::isfinite(*r.now)) errors.push_back({"/now", "number is not finite"});
   if (r.prediction.empty() && r.history.size() < 2)
     errors.push_back(
         {"/human/history", "at least 2 samples are needed to predict the person (or give human.prediction)"});
@@ -347,7 +365,10 @@ std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
                                     {o.time_step, "time_step"},
                                     {o.step_length, "step_length"},
                                     {o.robot_radius, "robot_radius"},
-                                    {o.safety_margin, "safety_margin"}}) {
+                                    {o.safety_margin, "safety_margin"},
+                                    {o.max_speed, "max_speed"},
+                                    {o.acceleration, "acceleration"},
+                                    {o.lead_distance, "lead_distance"}}) {
     if (value && !std::isfinite(*value))
       errors.push_back({std::string("/options/") + name, "number is not finite"});
   }
@@ -859,27 +880,46 @@ Decoded<Problem> problemFromJson(const json& j) {
   return in.result(std::move(p));
 }
 
-ojson toJson(const Info& info) {
-  const Info::Weights& w = info.weights;
+namespace {
+ojson weightsJson(const Info::Weights& w) {
   ojson layers = ojson::array();
   for (const auto& l : w.layers)
     layers.push_back({{"inputs", l.inputs}, {"outputs", l.outputs}, {"activation", l.activation}});
   ojson metadata = ojson::object();
   for (const auto& [k, v] : w.metadata) metadata[k] = v;
+  return {{"sha256", w.sha256},
+          {"path", w.path},
+          {"observation", w.observation},
+          {"layers", layers},
+          {"parameters", w.parameters},
+          {"action_turns", w.action_turns},
+          {"step_length", w.step_length},
+          {"time_step", w.time_step},
+          {"metadata", metadata}};
+}
+
+Info::Weights readWeights(Reader& in, const json& w, const std::string& p) {
+  Info::Weights out;
+  out.sha256 = in.string(w, "sha256", p);
+  out.path = in.optString(w, "path", p).value_or("");
+  out.observation = in.optString(w, "observation", p).value_or("");
+  out.parameters = in.optInt64(w, "parameters", p).value_or(0);
+  if (const json* layers = in.array(w, "layers", p, false))
+    for (std::size_t i = 0; i < layers->size(); ++i) {
+      const std::string at = Reader::at(p + "/layers", i);
+      out.layers.push_back({in.integer((*layers)[i], "inputs", at), in.integer((*layers)[i], "outputs", at),
+                            in.string((*layers)[i], "activation", at)});
+    }
+  return out;
+}
+}  // namespace
+
+ojson toJson(const Info& info) {
   const Info::Planner& d = info.planner;
   const Info::Limits& l = info.limits;
-  return {{"service", "followahead"},
+  ojson j = {{"service", "followahead"},
           {"version", info.version},
-          {"weights",
-           {{"sha256", w.sha256},
-            {"path", w.path},
-            {"observation", w.observation},
-            {"layers", layers},
-            {"parameters", w.parameters},
-            {"action_turns", w.action_turns},
-            {"step_length", w.step_length},
-            {"time_step", w.time_step},
-            {"metadata", metadata}}},
+          {"weights", weightsJson(info.weights)},
           {"planner",
            {{"method", d.method},
             {"expansions", d.expansions},
@@ -892,7 +932,12 @@ ojson toJson(const Info& info) {
             {"robot_radius", d.robot_radius},
             {"safety_margin", d.safety_margin},
             {"tree", d.tree},
-            {"seed", d.seed}}},
+            {"seed", d.seed},
+            {"max_speed", d.max_speed},
+            {"acceleration", d.acceleration},
+            {"lead_distance", d.lead_distance},
+            {"leaf", d.leaf},
+            {"map_aware_prediction", d.map_aware_prediction}}},
           {"limits",
            {{"max_expansions", l.max_expansions},
             {"max_body_kb", l.max_body_kb},
@@ -901,7 +946,10 @@ ojson toJson(const Info& info) {
             {"queue", l.queue},
             {"map_cache_mb", l.map_cache_mb},
             {"max_connections", l.max_connections}}},
+          {"methods", info.methods},
           {"map_writes", info.map_writes}};
+  if (info.lead_weights) j["lead_weights"] = weightsJson(*info.lead_weights);
+  return j;
 }
 
 Decoded<Info> infoFromJson(const json& j) {
@@ -909,19 +957,14 @@ Decoded<Info> infoFromJson(const json& j) {
   Info info;
   if (!j.is_object()) return std::vector<FieldError>{{"", "must be an object"}};
   info.version = in.string(j, "version", "");
-  if (const json* w = in.object(j, "weights", "", true)) {
-    info.weights.sha256 = in.string(*w, "sha256", "/weights");
-    info.weights.path = in.optString(*w, "path", "/weights").value_or("");
-    info.weights.observation = in.optString(*w, "observation", "/weights").value_or("");
-    info.weights.parameters = in.optInt64(*w, "parameters", "/weights").value_or(0);
-    if (const json* layers = in.array(*w, "layers", "/weights", false))
-      for (std::size_t i = 0; i < layers->size(); ++i) {
-        const std::string p = Reader::at("/weights/layers", i);
-        info.weights.layers.push_back({in.integer((*layers)[i], "inputs", p),
-                                       in.integer((*layers)[i], "outputs", p),
-                                       in.string((*layers)[i], "activation", p)});
-      }
-  }
+  if (const json* w = in.object(j, "weights", "", true)) info.weights = readWeights(in, *w, "/weights");
+  if (const json* w = in.object(j, "lead_weights", "", false))
+    info.lead_weights = readWeights(in, *w, "/lead_weights");
+  if (const json* methods = in.array(j, "methods", "", false))
+    for (std::size_t i = 0; i < methods->size(); ++i) {
+      const json& m = (*methods)[i];
+      if (m.is_string()) info.methods.push_back(m.get<std::string>());
+    }
   if (const json* d = in.object(j, "planner", "", true)) {
     const std::string p = "/planner";
     info.planner.method = in.optString(*d, "method", p).value_or("");
@@ -929,6 +972,10 @@ Decoded<Info> infoFromJson(const json& j) {
     info.planner.depth = in.optInt(*d, "depth", p).value_or(0);
     info.planner.robot_radius = in.optNumber(*d, "robot_radius", p).value_or(0.0);
     info.planner.safety_margin = in.optNumber(*d, "safety_margin", p).value_or(0.0);
+    info.planner.predictor = in.optString(*d, "predictor", p).value_or("");
+    info.planner.max_speed = in.optNumber(*d, "max_speed", p).value_or(0.0);
+    info.planner.lead_distance = in.optNumber(*d, "lead_distance", p).value_or(0.0);
+    info.planner.leaf = in.optString(*d, "leaf", p).value_or("");
     if (const json* turns = in.array(*d, "action_turns", p, false))
       for (std::size_t i = 0; i < turns->size(); ++i)
         info.planner.action_turns.push_back(in.numberValue((*turns)[i], Reader::at(p + "/action_turns", i)));

@@ -32,6 +32,8 @@ struct ServiceState {
   ServerConfig config;
   std::string weights_sha256;
   std::shared_ptr<const QNet> qnet;
+  std::string lead_weights_sha256;       ///< empty without lead weights
+  std::shared_ptr<const QNet> lead_qnet;  ///< null without lead weights
   SchemaValidator validator;
   MapCache maps;
   Metrics metrics;
@@ -62,6 +64,7 @@ class Service {
   bool ready() const { return state_->ready.load(); }
 
   const std::string& weightsSha256() const { return state_->weights_sha256; }
+  const std::string& leadWeightsSha256() const { return state_->lead_weights_sha256; }
 
  private:
   std::unique_ptr<ServiceState> state_;

@@ -50,7 +50,8 @@ class WorkPool {
 struct PlannerSlot {
   Planner planner;
   PlanResult result;
-  explicit PlannerSlot(std::shared_ptr<const QNet> qnet) : planner(std::move(qnet)) {}
+  PlannerSlot(std::shared_ptr<const QNet> qnet, std::shared_ptr<const QNet> lead_qnet)
+      : planner(std::move(qnet), std::move(lead_qnet)) {}
 };
 
 }  // namespace followahead::server

@@ -35,17 +35,23 @@ struct HumanSample {
 
 /// Every field optional: an unset field is left out of the request and the server's default applies.
 struct PlanOptions {
-  std::optional<std::string> method;  ///< "mcts_drl" | "mcts" | "drl" (GET /v1/info lists the server's)
+  std::optional<std::string> method;  ///< "lead" (default) | "mcts_drl" | "mcts" | "drl" (GET /v1/info lists them)
   std::optional<int> expansions;
   std::optional<double> deadline_ms;  ///< the server's search deadline (not the HTTP timeout)
   std::optional<int> depth;
   std::optional<double> exploration;
   std::optional<double> time_step;       ///< s
   std::optional<double> step_length;     ///< m
-  std::optional<std::string> predictor;  ///< "linear" | "ctrv"
+  std::optional<std::string> predictor;  ///< "cv" | "linear" | "ctrv" (default: cv for lead, else linear)
   std::optional<double> robot_radius;    ///< m
   std::optional<double> safety_margin;   ///< m added to robot_radius for planned moves
   std::optional<std::string> tree;       ///< "full" | "path" | "none"
+  // lead only
+  std::optional<double> max_speed;              ///< m/s, the robot's top speed (its navigation stack's)
+  std::optional<double> acceleration;           ///< m/s^2 of its speed-up and braking
+  std::optional<double> lead_distance;          ///< m in front of the person
+  std::optional<std::string> leaf;              ///< "net" | "zero" | "rollout"
+  std::optional<bool> map_aware_prediction;     ///< the person walks along free space
   std::optional<std::uint64_t> seed;
 };
 
@@ -55,6 +61,8 @@ struct PlanRequest {
   std::vector<HumanSample> history;   ///< time-ascending, >= 2 samples unless `prediction` is given
   std::vector<TimedPose> prediction;  ///< optional: replaces the server's predictor when not empty
   std::optional<std::string> map_id;  ///< absent = free space
+  /// Time of `robot` on the history's clock: a person not seen since is predicted forward to it.
+  std::optional<double> now;
   PlanOptions options;
 };
 
@@ -164,7 +172,10 @@ struct Info {
     double step_length = 0.0;
     double time_step = 0.0;
     std::map<std::string, std::string> metadata;
-  } weights;
+  };
+  Weights weights;  ///< the paper's net: methods mcts_drl and drl
+  std::optional<Weights> lead_weights;  ///< the leaf value of method lead (absent: it uses `weights`)
+  std::vector<std::string> methods;     ///< what options.method accepts
   /// The defaults a request's options override.
   struct Planner {
     std::string method;
@@ -179,6 +190,12 @@ struct Info {
     double safety_margin = 0.0;
     std::string tree;
     std::uint64_t seed = 0;
+    // lead
+    double max_speed = 0.0;
+    double acceleration = 0.0;
+    double lead_distance = 0.0;
+    std::string leaf;
+    bool map_aware_prediction = false;
   } planner;
   struct Limits {
     int max_expansions = 0;
