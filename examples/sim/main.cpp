@@ -1,6 +1,6 @@
 // fa-sim: the closed-loop follow-ahead simulator (see examples/sim/README.md).
-#include <cstdio>
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -33,7 +33,8 @@ std::shared_ptr<const QNet> loadQNet(const fs::path& file, bool required) {
 
 BackendFactory makeFactory(const std::string& server, std::shared_ptr<const QNet> qnet,
                            std::shared_ptr<const QNet> lead_qnet = nullptr) {
-  return [server, qnet, lead_qnet](const Scenario& sc, std::shared_ptr<const World> world) -> std::unique_ptr<PlanBackend> {
+  return [server, qnet, lead_qnet](const Scenario& sc,
+                                   std::shared_ptr<const World> world) -> std::unique_ptr<PlanBackend> {
     if (!server.empty()) return std::make_unique<HttpBackend>(server, sc.map.id, world.get());
     return std::make_unique<LocalBackend>(qnet, world, lead_qnet);
   };
@@ -41,11 +42,12 @@ BackendFactory makeFactory(const std::string& server, std::shared_ptr<const QNet
 
 void printMetrics(const RunResult& r) {
   const RunMetrics& m = r.metrics;
-  std::printf("%-28s %-14s seed %-3llu reward %7.2f  d %.2f±%.2f m  |alpha| %5.1f±%5.1f deg  in[1,2] %.2f  "
-              "contacts %d  occluded %.2f  no_goal %d  plan %.2f ms (p95 %.2f)\n",
-              r.scenario.c_str(), r.method.c_str(), static_cast<unsigned long long>(r.seed), m.reward_sum,
-              m.distance_mean, m.distance_std, m.alpha_mean, m.alpha_std, m.share_in_band, m.collisions,
-              m.share_occluded, m.no_goal, m.plan_ms_mean, m.plan_ms_p95);
+  std::printf(
+      "%-28s %-14s seed %-3llu reward %7.2f  d %.2f±%.2f m  |alpha| %5.1f±%5.1f deg  in[1,2] %.2f  "
+      "contacts %d  occluded %.2f  no_goal %d  plan %.2f ms (p95 %.2f)\n",
+      r.scenario.c_str(), r.method.c_str(), static_cast<unsigned long long>(r.seed), m.reward_sum,
+      m.distance_mean, m.distance_std, m.alpha_mean, m.alpha_std, m.share_in_band, m.collisions,
+      m.share_occluded, m.no_goal, m.plan_ms_mean, m.plan_ms_p95);
 }
 
 }  // namespace
@@ -67,7 +69,9 @@ int main(int argc, char** argv) {
   std::string method_name = "mcts_drl", png, csv;
   int seed = 0, seeds = 1;
   double noise = -1.0;
-  run->add_option("scenario", scenario_files, "scenario file(s) (YAML or JSON)")->required()->check(CLI::ExistingFile);
+  run->add_option("scenario", scenario_files, "scenario file(s) (YAML or JSON)")
+      ->required()
+      ->check(CLI::ExistingFile);
   run->add_option("--method", method_name,
                   "drl | mcts | mcts_drl | drl_masked | mcts_drl_ctrv | mcts_drl_oracle | stand")
       ->capture_default_str();
@@ -91,12 +95,15 @@ int main(int argc, char** argv) {
   bool report_check = false;
   bool no_closed_loop = false;
   std::string closed_loop_suite = (source_dir / "examples/scenarios/real/suite.yaml").string();
-  report->add_option("--closed-loop", closed_loop_suite, "the closed-loop suite of its section")->capture_default_str();
-  report->add_flag("--no-closed-loop", no_closed_loop, "leave the closed-loop section out (the paper's part only)");
+  report->add_option("--closed-loop", closed_loop_suite, "the closed-loop suite of its section")
+      ->capture_default_str();
+  report->add_flag("--no-closed-loop", no_closed_loop,
+                   "leave the closed-loop section out (the paper's part only)");
   report->add_flag("--check", report_check,
                    "exit with 1 when a check of \"what it must show\" fails (for ctest)");
 
-  auto* maps = app.add_subcommand("make-maps", "write the synthetic maps of the suite (map_server YAML + PGM)");
+  auto* maps =
+      app.add_subcommand("make-maps", "write the synthetic maps of the suite (map_server YAML + PGM)");
   std::string maps_dir = (source_dir / "examples/scenarios/maps").string();
   maps->add_option("dir", maps_dir, "output folder")->capture_default_str();
 
@@ -121,23 +128,27 @@ int main(int argc, char** argv) {
   tracks->add_option("--max-mean-speed", max_speed, "m/s")->capture_default_str();
 
   auto* predictors = app.add_subcommand(
-      "predictors", "ADE / FDE of the person predictors on the ETH/UCY scenes (8 observed, 12 predicted at 2.5 Hz)");
+      "predictors",
+      "ADE / FDE of the person predictors on the ETH/UCY scenes (8 observed, 12 predicted at 2.5 Hz)");
   std::string data_dir = defaultDataDir().string();
   std::vector<double> bench_noise{0.0};
   std::vector<std::string> bench_predictors = benchPredictorNames();
   predictors->add_option("--data", data_dir, "folder with trajectories/")->capture_default_str();
-  predictors->add_option("--noise", bench_noise, "m of Gaussian noise on the observed positions; one table each")
+  predictors
+      ->add_option("--noise", bench_noise, "m of Gaussian noise on the observed positions; one table each")
       ->capture_default_str();
   predictors->add_option("--predictor", bench_predictors, "predictors to score")->capture_default_str();
 
-  auto* closed = app.add_subcommand("closed-loop", "run the closed-loop suite (real maps, real tracks) and print its tables");
+  auto* closed = app.add_subcommand(
+      "closed-loop", "run the closed-loop suite (real maps, real tracks) and print its tables");
   std::string closed_suite = (source_dir / "examples/scenarios/real/suite.yaml").string();
   std::vector<std::string> closed_methods;
   std::vector<std::string> closed_only;
   int closed_seeds = -1, closed_jobs = 2;
   std::string closed_csv;
   closed->add_option("suite", closed_suite, "suite file")->capture_default_str();
-  closed->add_option("--methods", closed_methods, "methods to run in place of the suite's (the baseline is kept)");
+  closed->add_option("--methods", closed_methods,
+                     "methods to run in place of the suite's (the baseline is kept)");
   closed->add_option("--only", closed_only, "run only these scenario files (names as in the suite)");
   closed->add_option("--seeds", closed_seeds, "seeds in place of the suite's");
   std::string closed_default;
@@ -159,7 +170,8 @@ int main(int argc, char** argv) {
         try {
           const Scenario sc = loadScenario(f);
           checkAgainstWorld(sc, *loadWorld(sc));
-          std::cout << "ok " << f << " (" << sc.duration << " s, person path " << sc.person.length() << " m)\n";
+          std::cout << "ok " << f << " (" << sc.duration << " s, person path " << sc.person.length()
+                    << " m)\n";
         } catch (const ScenarioError& e) {
           std::cerr << e.what() << "\n";
           ++bad;
@@ -179,7 +191,8 @@ int main(int argc, char** argv) {
         PredictorBenchOptions po;
         po.noise_std = n;
         std::cout << "noise " << n << " m:\n"
-                  << predictorTable(benchmarkPredictors(standardScenes(data_dir), bench_predictors, po)) << "\n";
+                  << predictorTable(benchmarkPredictors(standardScenes(data_dir), bench_predictors, po))
+                  << "\n";
       }
       return 0;
     }
@@ -238,7 +251,8 @@ int main(int argc, char** argv) {
       if (!no_closed_loop) ro.closed_loop_suite = closed_loop_suite;
       ro.data_dir = defaultDataDir();
       const int failed = generateReport(ro, makeFactory(server, qnet, loadQNet(lead_weights, false)), qnet);
-      std::cout << "wrote " << (fs::path(out_dir) / "REPORT.md").string() << " (" << failed << " check(s) failed)\n";
+      std::cout << "wrote " << (fs::path(out_dir) / "REPORT.md").string() << " (" << failed
+                << " check(s) failed)\n";
       return report_check && failed > 0 ? 1 : 0;
     }
     if (*run) {
@@ -253,7 +267,8 @@ int main(int argc, char** argv) {
         if (noise >= 0) sc.observation.noise_std = noise;
         auto world = loadWorld(sc);
         checkAgainstWorld(sc, *world);
-        auto backend = method.stand ? nullptr : makeFactory(server, qnet, loadQNet(lead_weights, false))(sc, world);
+        auto backend =
+            method.stand ? nullptr : makeFactory(server, qnet, loadQNet(lead_weights, false))(sc, world);
         RunResult last;
         for (int s = seed; s < seed + seeds; ++s) {
           SimOptions so;

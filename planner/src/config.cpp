@@ -33,16 +33,20 @@ void SearchConfig::validate() const {
   require(std::isfinite(safety_margin) && safety_margin >= 0.0, "safety_margin", "must be finite and >= 0");
   require(std::isfinite(rollout_discount) && rollout_discount > 0.0 && rollout_discount <= 1.0,
           "rollout_discount", "must be in (0, 1]");
-  require(predictor == PredictorKind::Linear || predictor == PredictorKind::Ctrv || predictor == PredictorKind::Cv,
+  require(predictor == PredictorKind::Linear || predictor == PredictorKind::Ctrv ||
+              predictor == PredictorKind::Cv,
           "predictor", "unknown kind");
-  require(std::isfinite(max_speed) && max_speed > 0.0 && max_speed <= 10.0, "max_speed", "must be in (0, 10]");
+  require(std::isfinite(max_speed) && max_speed > 0.0 && max_speed <= 10.0, "max_speed",
+          "must be in (0, 10]");
   require(std::isfinite(max_turn_rate) && max_turn_rate > 0.0, "max_turn_rate", "must be finite and > 0");
   require(std::isfinite(acceleration) && acceleration > 0.0, "acceleration", "must be finite and > 0");
   require(std::isfinite(lead_distance) && lead_distance >= 0.0 && lead_distance <= 10.0, "lead_distance",
           "must be in [0, 10]");
   require(std::isfinite(discount) && discount > 0.0 && discount <= 1.0, "discount", "must be in (0, 1]");
-  require(leaf == LeafValue::Net || leaf == LeafValue::Zero || leaf == LeafValue::Rollout, "leaf", "unknown leaf value");
-  require(std::isfinite(person_clearance) && person_clearance >= 0.0, "person_clearance", "must be finite and >= 0");
+  require(leaf == LeafValue::Net || leaf == LeafValue::Zero || leaf == LeafValue::Rollout, "leaf",
+          "unknown leaf value");
+  require(std::isfinite(person_clearance) && person_clearance >= 0.0, "person_clearance",
+          "must be finite and >= 0");
   require(std::isfinite(sight.sensor_height) && sight.sensor_height >= 0.0, "sight.sensor_height",
           "must be finite and >= 0");
   require(std::isfinite(sight.person_height) && sight.person_height >= 0.0, "sight.person_height",

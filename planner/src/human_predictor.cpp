@@ -28,8 +28,8 @@ std::size_t windowStart(std::span<const HumanSample> history, double window) {
   return std::min(first, history.size() - 2);
 }
 
-// Least squares of x(t) and y(t) against tau = t - t_now (centred on the newest sample, so the intercept is the
-// fitted position now). Needs two samples with distinct times, which validateHistory guarantees.
+// Least squares of x(t) and y(t) against tau = t - t_now (centred on the newest sample, so the intercept is
+// the fitted position now). Needs two samples with distinct times, which validateHistory guarantees.
 LinearFit fitLine(std::span<const HumanSample> samples) {
   const double t_now = samples.back().t;
   const auto n = static_cast<Eigen::Index>(samples.size());
@@ -85,8 +85,8 @@ std::vector<TimedPose> predictLinear(std::span<const HumanSample> history, int s
 }
 
 // Standard deviation of the position noise, from the residuals of each sample against the line through its
-// two neighbours (for smooth motion sampled densely these are noise, with variance sigma^2 (1 + w0^2 + w2^2)).
-// The median of their magnitudes makes it robust to a turn or a bad detection; pooled over x and y.
+// two neighbours (for smooth motion sampled densely these are noise, with variance sigma^2 (1 + w0^2 +
+// w2^2)). The median of their magnitudes makes it robust to a turn or a bad detection; pooled over x and y.
 double estimatePositionNoise(std::span<const HumanSample> s, double floor) {
   if (s.size() < 3) {
     return floor;
@@ -109,9 +109,9 @@ double estimatePositionNoise(std::span<const HumanSample> s, double floor) {
 }
 
 struct CvState {
-  Eigen::Vector2d position;  // at the newest sample's time
-  Eigen::Vector2d velocity;  // m/s
-  double velocity_std = 0.0; // m/s, per axis, from the filter's covariance
+  Eigen::Vector2d position;   // at the newest sample's time
+  Eigen::Vector2d velocity;   // m/s
+  double velocity_std = 0.0;  // m/s, per axis, from the filter's covariance
   double position_noise = 0.0;
 };
 
@@ -151,8 +151,8 @@ CvState filterCv(std::span<const HumanSample> samples, const PredictorConfig& co
   return {{px[0], px[1]}, {vx[0], vx[1]}, std::sqrt(std::max(0.0, c)), sigma};
 }
 
-// Whether the samples show a walk rather than a standing person's noise: the window's least-squares velocity is
-// faster than still_speed and than twice its standard error under the estimated position noise.
+// Whether the samples show a walk rather than a standing person's noise: the window's least-squares velocity
+// is faster than still_speed and than twice its standard error under the estimated position noise.
 bool walking(std::span<const HumanSample> samples, const CvState& cv, const PredictorConfig& config) {
   const LinearFit fit = fitLine(samples);
   double mean_t = 0.0;
@@ -164,9 +164,10 @@ bool walking(std::span<const HumanSample> samples, const CvState& cv, const Pred
   return fit.velocity.norm() >= std::max(config.still_speed, 2.0 * se);
 }
 
-// Heading of a standing person seen through noisy positions: the newest given theta, else the direction of the
-// newest displacement (from the newest sample back through the whole history) clearly longer than the noise
-// (4 sigma sqrt 2, at least 0.15 m). `known` is false when there is neither: the heading is then a guess.
+// Heading of a standing person seen through noisy positions: the newest given theta, else the direction of
+// the newest displacement (from the newest sample back through the whole history) clearly longer than the
+// noise (4 sigma sqrt 2, at least 0.15 m). `known` is false when there is neither: the heading is then a
+// guess.
 double standingHeadingOverNoise(std::span<const HumanSample> history, double sigma, bool& known) {
   known = true;
   for (auto it = history.rbegin(); it != history.rend(); ++it) {
@@ -213,13 +214,13 @@ Eigen::Vector2d arcOffset(double heading_now, double omega, double speed, double
   return {r * (std::sin(h) - std::sin(heading_now)), -r * (std::cos(h) - std::cos(heading_now))};
 }
 
-// Constant turn rate and velocity. Chord headings of the samples, placed at the chords' mid-times (exact for a
-// uniform circular walk), are fitted by a line whose slope is the turn rate; the speed is the arc length
+// Constant turn rate and velocity. Chord headings of the samples, placed at the chords' mid-times (exact for
+// a uniform circular walk), are fitted by a line whose slope is the turn rate; the speed is the arc length
 // (chords corrected for the turn) over the time; the current position is the least-squares translation of the
-// fitted arc onto the samples. Against tracker noise the chords are taken between samples far enough apart that
-// a chord is at least 4 noise standard deviations long, and the turn is kept only where it is significant
-// (more than 2.5 standard errors of the fitted slope); otherwise, and wherever the fit has too little to go on,
-// the Cv prediction answers.
+// fitted arc onto the samples. Against tracker noise the chords are taken between samples far enough apart
+// that a chord is at least 4 noise standard deviations long, and the turn is kept only where it is
+// significant (more than 2.5 standard errors of the fitted slope); otherwise, and wherever the fit has too
+// little to go on, the Cv prediction answers.
 std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int steps, double t_from,
                                    const PredictorConfig& config, PredictionInfo* info) {
   const std::span<const HumanSample> samples = history.subspan(windowStart(history, config.window));
@@ -354,8 +355,8 @@ std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> hist
   return predict(history, steps, history.back().t);
 }
 
-std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> history, int steps,
-                                               double t_from, PredictionInfo* info) const {
+std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> history, int steps, double t_from,
+                                               PredictionInfo* info) const {
   if (std::string error = validateHistory(history); !error.empty()) {
     throw std::invalid_argument("history: " + error);
   }

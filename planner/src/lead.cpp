@@ -11,13 +11,14 @@
 namespace followahead::detail {
 namespace {
 
-constexpr double kNetGamma = 0.99;   // the discount the bundled Q-nets are trained with (fa-train's default)
-constexpr double kOccluded = -1.0;   // the reward of a step without sight of the person (the paper's value)
+constexpr double kNetGamma = 0.99;  // the discount the bundled Q-nets are trained with (fa-train's default)
+constexpr double kOccluded = -1.0;  // the reward of a step without sight of the person (the paper's value)
 constexpr int kRolloutWalks = 4;
 constexpr int kRolloutSteps = 6;
-constexpr double kSubstep = 0.05;    // s, the drive model's integration step
+constexpr double kSubstep = 0.05;  // s, the drive model's integration step
 constexpr double kFar = 30.0;
-constexpr double kTurnFree = 0.5;    // m: goals closer than this keep the robot's heading        // m: the cost-to-go of a robot no path joins to the person
+constexpr double kTurnFree = 0.5;  // m: goals closer than this keep the robot's heading        // m: the
+                                   // cost-to-go of a robot no path joins to the person
 
 constexpr std::size_t kMaxCandidates = 127;  // a node's action index is an int8_t
 
@@ -25,10 +26,18 @@ Pose2D toPose(const TimedPose& p) { return {p.x, p.y, p.theta}; }
 
 class Lead {
  public:
-  Lead(const World& world, const SearchConfig& config, const std::vector<Hypothesis>& person, const QNet* qnet,
-       QNet::Workspace& ws, LeadScratch& scratch, PlanResult& out)
-      : world_(world), c_(config), person_(person), qnet_(qnet), ws_(ws), s_(scratch), out_(out),
-        tree_(out.tree), depth_(config.max_depth), radius_(config.robot_radius + config.safety_margin),
+  Lead(const World& world, const SearchConfig& config, const std::vector<Hypothesis>& person,
+       const QNet* qnet, QNet::Workspace& ws, LeadScratch& scratch, PlanResult& out)
+      : world_(world),
+        c_(config),
+        person_(person),
+        qnet_(qnet),
+        ws_(ws),
+        s_(scratch),
+        out_(out),
+        tree_(out.tree),
+        depth_(config.max_depth),
+        radius_(config.robot_radius + config.safety_margin),
         rng_(config.seed) {}
 
   void run() {
@@ -187,7 +196,8 @@ class Lead {
     }
   }
 
-  // Keeps a goal the robot can stand on with its margin (exact distance, only where the lower bound is short).
+  // Keeps a goal the robot can stand on with its margin (exact distance, only where the lower bound is
+  // short).
   void add(const Pose2D& goal) {
     if (!(std::isfinite(goal.x) && std::isfinite(goal.y)) || s_.goals.size() >= kMaxCandidates) return;
     for (const Pose2D& g : s_.goals) {
@@ -292,7 +302,8 @@ class Lead {
       if (s >= total - 1e-6) {
         // Arrived (or never left): turning to the goal's heading at max_turn_rate since arriving.
         const double e = wrapAngle(goal_theta - theta);
-        theta = wrapAngle(theta + std::clamp(e, -c_.max_turn_rate * c_.time_step, c_.max_turn_rate * c_.time_step));
+        theta = wrapAngle(theta +
+                          std::clamp(e, -c_.max_turn_rate * c_.time_step, c_.max_turn_rate * c_.time_step));
       } else {
         theta = turn_left > 0.0 ? robot_.theta : heading;
       }
@@ -360,10 +371,13 @@ class Lead {
     out_.status = PlanStatus::Ok;
     out_.reason = seen ? std::string() : std::string("person out of sight on every candidate");
     out_.goal = s_.goals[index];
-    // Eq. 1 does not look at the robot's heading: a goal close by (waiting) keeps the robot's own, so that its
-    // navigation stack does not turn it on the spot for nothing; a goal further off faces the person's way.
-    if (std::hypot(out_.goal.x - robot_.x, out_.goal.y - robot_.y) < kTurnFree) out_.goal.theta = robot_.theta;
-    out_.goal_node = static_cast<std::int32_t>(K == 1 ? level_start_[1] + index : level_start_[K] + rank_[index]);
+    // Eq. 1 does not look at the robot's heading: a goal close by (waiting) keeps the robot's own, so that
+    // its navigation stack does not turn it on the spot for nothing; a goal further off faces the person's
+    // way.
+    if (std::hypot(out_.goal.x - robot_.x, out_.goal.y - robot_.y) < kTurnFree)
+      out_.goal.theta = robot_.theta;
+    out_.goal_node =
+        static_cast<std::int32_t>(K == 1 ? level_start_[1] + index : level_start_[K] + rank_[index]);
     out_.value = value;
     out_.path.clear();
     out_.path.push_back(robot_);

@@ -39,8 +39,10 @@ void LocalField::compute(const World& world, const Eigen::Vector2d& from, const 
       const double x = min_x_ + (cx + 0.5) * res;
       const double c = world.clearance(x, y);
       float cost = -1.0f;
-      if (c > 0.0 && c >= config.body_radius) cost = c >= outer ? 1.0f : static_cast<float>(config.inside_margin_cost);
-      cost_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(cx)] = cost;
+      if (c > 0.0 && c >= config.body_radius)
+        cost = c >= outer ? 1.0f : static_cast<float>(config.inside_margin_cost);
+      cost_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(cx)] =
+          cost;
     }
   }
   const int start = index(from.x(), from.y());
@@ -65,10 +67,13 @@ void LocalField::compute(const World& world, const Eigen::Vector2d& from, const 
     for (int k = 0; k < 8; ++k) {
       const int nx = cx + kDx[k], ny = cy + kDy[k];
       if (nx < 0 || ny < 0 || nx >= width_ || ny >= height_) continue;
-      const std::size_t ni = static_cast<std::size_t>(ny) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(nx);
+      const std::size_t ni =
+          static_cast<std::size_t>(ny) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(nx);
       if (cost_[ni] < 0.0f) continue;
-      if (k >= 4 && (cost_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(nx)] < 0.0f ||
-                     cost_[static_cast<std::size_t>(ny) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(cx)] < 0.0f))
+      if (k >= 4 && (cost_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) +
+                           static_cast<std::size_t>(nx)] < 0.0f ||
+                     cost_[static_cast<std::size_t>(ny) * static_cast<std::size_t>(width_) +
+                           static_cast<std::size_t>(cx)] < 0.0f))
         continue;  // no corner cutting
       const float step = k < 4 ? straight : diagonal;
       const float nd = d + step * 0.5f * (cost_[c] + cost_[ni]);
@@ -84,7 +89,8 @@ void LocalField::compute(const World& world, const Eigen::Vector2d& from, const 
 }
 
 int LocalField::index(double x, double y) const {
-  const double u = std::floor((x - min_x_) / config_.resolution), v = std::floor((y - min_y_) / config_.resolution);
+  const double u = std::floor((x - min_x_) / config_.resolution),
+               v = std::floor((y - min_y_) / config_.resolution);
   if (!(u >= 0 && v >= 0 && u < width_ && v < height_)) return -1;
   return static_cast<int>(v) * width_ + static_cast<int>(u);
 }
@@ -96,7 +102,8 @@ bool LocalField::reachable(double x, double y) const {
 
 double LocalField::length(double x, double y) const {
   const int i = index(x, y);
-  if (i < 0 || !std::isfinite(dist_[static_cast<std::size_t>(i)])) return std::numeric_limits<double>::infinity();
+  if (i < 0 || !std::isfinite(dist_[static_cast<std::size_t>(i)]))
+    return std::numeric_limits<double>::infinity();
   const double cx = min_x_ + (i % width_ + 0.5) * config_.resolution;
   const double cy = min_y_ + (i / width_ + 0.5) * config_.resolution;
   return length_[static_cast<std::size_t>(i)] + std::hypot(x - cx, y - cy);
@@ -109,7 +116,8 @@ void LocalField::path(double x, double y, std::vector<Eigen::Vector2d>& out) con
   out.emplace_back(x, y);
   for (i = parent_[static_cast<std::size_t>(i)]; i >= 0; i = parent_[static_cast<std::size_t>(i)]) {
     if (parent_[static_cast<std::size_t>(i)] < 0) break;  // the start cell: `from` itself goes in below
-    out.emplace_back(min_x_ + (i % width_ + 0.5) * config_.resolution, min_y_ + (i / width_ + 0.5) * config_.resolution);
+    out.emplace_back(min_x_ + (i % width_ + 0.5) * config_.resolution,
+                     min_y_ + (i / width_ + 0.5) * config_.resolution);
   }
   out.push_back(from_);
   std::reverse(out.begin(), out.end());

@@ -10,10 +10,10 @@ namespace followahead {
 namespace {
 
 constexpr double kStillSpeed = 0.05;                        // m/s
-constexpr double kCone = 100.0 * std::numbers::pi / 180.0;   // places further off the heading are not a way on
+constexpr double kCone = 100.0 * std::numbers::pi / 180.0;  // places further off the heading are not a way on
 constexpr double kSpread = 45.0 * std::numbers::pi / 180.0;  // of the weights' fall-off
 constexpr int kSectors = 36;                                 // 10 deg each
-constexpr double kBand = 0.25;                               // m: a place is reached this close to the distance
+constexpr double kBand = 0.25;  // m: a place is reached this close to the distance
 
 // The point `s` metres along a polyline (clamped to its ends).
 Eigen::Vector2d pointAt(const std::vector<Eigen::Vector2d>& path, double s) {
@@ -63,7 +63,9 @@ void predictAlongFreeSpace(const World& world, double clearance, const std::vect
     const Eigen::Vector2d c = field.cellCentre(i);
     const double off = wrapAngle(std::atan2(c.y() - from.y(), c.x() - from.x()) - heading);
     if (std::abs(off) > kCone) continue;
-    const int sector = std::clamp(static_cast<int>(std::floor((off + std::numbers::pi) / (2 * std::numbers::pi) * kSectors)), 0, kSectors - 1);
+    const int sector =
+        std::clamp(static_cast<int>(std::floor((off + std::numbers::pi) / (2 * std::numbers::pi) * kSectors)),
+                   0, kSectors - 1);
     if (std::abs(off) < std::abs(best_off[static_cast<std::size_t>(sector)])) {
       best_off[static_cast<std::size_t>(sector)] = off;
       best_cell[static_cast<std::size_t>(sector)] = i;
@@ -88,7 +90,8 @@ void predictAlongFreeSpace(const World& world, double clearance, const std::vect
     ways.push_back(w);
   }
   if (ways.empty()) return;
-  std::sort(ways.begin(), ways.end(), [](const Way& a, const Way& b) { return std::abs(a.off) < std::abs(b.off); });
+  std::sort(ways.begin(), ways.end(),
+            [](const Way& a, const Way& b) { return std::abs(a.off) < std::abs(b.off); });
   if (ways.size() > 3) ways.resize(3);
   double total = 0.0;
   for (const Way& w : ways) total += std::exp(-(w.off / kSpread) * (w.off / kSpread));

@@ -31,7 +31,9 @@ namespace {
 // in the tens of megabytes.
 constexpr int kMaxExpansions = 100000;
 
-bool finitePose(const Pose2D& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta); }
+bool finitePose(const Pose2D& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+}
 
 Pose2D toPose(const TimedPose& p) { return {p.x, p.y, wrapAngle(p.theta)}; }
 
@@ -65,8 +67,8 @@ std::size_t fullTreeSize(std::size_t branching, int depth, std::size_t cap) {
 class Search {
  public:
   Search(const World& world, const SearchConfig& config, const QNet* qnet, QNet::Workspace& ws,
-         std::vector<std::int32_t>& frontier, std::vector<float>& frontier_key, std::vector<std::int32_t>& slot,
-         int max_expansions, PlanResult& out)
+         std::vector<std::int32_t>& frontier, std::vector<float>& frontier_key,
+         std::vector<std::int32_t>& slot, int max_expansions, PlanResult& out)
       : max_expansions_(max_expansions),
         world_(world),
         config_(config),
@@ -111,9 +113,9 @@ class Search {
     return false;
   }
 
-  // Discounted eq.-1 rewards of a uniformly random walk from the child at `depth` down to max_depth. The child
-  // itself scores the first term, in phase with the person's predicted pose at its depth; a colliding step
-  // scores -1 and ends the walk.
+  // Discounted eq.-1 rewards of a uniformly random walk from the child at `depth` down to max_depth. The
+  // child itself scores the first term, in phase with the person's predicted pose at its depth; a colliding
+  // step scores -1 and ends the walk.
   double rollout(const Pose2D& start, int depth) {
     Pose2D robot = start;
     double discount = 1.0;
@@ -206,7 +208,8 @@ class Search {
   // Eq. 4 for a frontier leaf (one visit, value = own value) under a parent with `parent_visits`.
   float leafUcb(std::int32_t child, std::uint32_t parent_visits) const {
     const double own = tree_[static_cast<std::size_t>(child)].own_value;
-    return static_cast<float>(own + config_.exploration * std::sqrt(std::log(static_cast<double>(parent_visits))));
+    return static_cast<float>(own +
+                              config_.exploration * std::sqrt(std::log(static_cast<double>(parent_visits))));
   }
 
   // The frontier is kept per parent: slot_[node] indexes frontier_ / frontier_key_, which hold that parent's
@@ -218,7 +221,8 @@ class Search {
     if (best < 0) {
       if (s >= 0) {
         const auto last = static_cast<std::int32_t>(frontier_.size() - 1);
-        const std::int32_t moved_parent = tree_[static_cast<std::size_t>(frontier_[static_cast<std::size_t>(last)])].parent;
+        const std::int32_t moved_parent =
+            tree_[static_cast<std::size_t>(frontier_[static_cast<std::size_t>(last)])].parent;
         frontier_[static_cast<std::size_t>(s)] = frontier_[static_cast<std::size_t>(last)];
         frontier_key_[static_cast<std::size_t>(s)] = frontier_key_[static_cast<std::size_t>(last)];
         slot_[static_cast<std::size_t>(moved_parent)] = s;
@@ -247,8 +251,8 @@ class Search {
     }
   }
 
-  // Highest key; ties go to the lowest node index so the result does not depend on slot order. Keys are floats
-  // (the header's buffer type): UCBs closer than a float's precision count as ties.
+  // Highest key; ties go to the lowest node index so the result does not depend on slot order. Keys are
+  // floats (the header's buffer type): UCBs closer than a float's precision count as ties.
   std::int32_t selectFrontier() const {
     std::size_t best = 0;
     for (std::size_t s = 1; s < frontier_key_.size(); ++s) {
@@ -349,8 +353,9 @@ class Search {
       out_.reason = "every move from the robot pose collides";
       return;
     }
-    finish(node, tree_[static_cast<std::size_t>(node)].status == NodeStatus::Occluded ? "person occluded at the goal"
-                                                                                       : std::string());
+    finish(node, tree_[static_cast<std::size_t>(node)].status == NodeStatus::Occluded
+                     ? "person occluded at the goal"
+                     : std::string());
   }
 
   void finish(std::int32_t goal, std::string reason) {
@@ -415,7 +420,8 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     out.reason = std::move(reason);
     out.human_prediction.clear();
     out.stats.elapsed_us =
-        std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start).count();
+        std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start)
+            .count();
     return out.status;
   };
 
@@ -424,11 +430,12 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
   const QNet* net = lead_net && lead_qnet_ ? lead_qnet_.get() : qnet_.get();
   const bool needs_net = tree_net || lead_net;
   if (needs_net && net == nullptr) {
-    return invalid(std::string("method ") + toString(config.method) + " needs a Q-network and none is loaded");
+    return invalid(std::string("method ") + toString(config.method) +
+                   " needs a Q-network and none is loaded");
   }
   if (tree_net && static_cast<std::size_t>(qnet_->actionCount()) != config.action_turns.size()) {
-    return invalid("the Q-network has " + std::to_string(qnet_->actionCount()) + " actions but action_turns has " +
-                   std::to_string(config.action_turns.size()));
+    return invalid("the Q-network has " + std::to_string(qnet_->actionCount()) +
+                   " actions but action_turns has " + std::to_string(config.action_turns.size()));
   }
   if (stop.max_expansions < 1 || stop.max_expansions > kMaxExpansions) {
     return invalid("max_expansions must be in [1, " + std::to_string(kMaxExpansions) + "], got " +
@@ -447,7 +454,8 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     // The poses used per depth: the given ones, the last repeated up to max_depth (Lead looks further).
     person_.clear();
     for (int k = 0; k <= predictionSteps(config); ++k) {
-      const TimedPose& p = request.prediction[std::min(static_cast<std::size_t>(k), request.prediction.size() - 1)];
+      const TimedPose& p =
+          request.prediction[std::min(static_cast<std::size_t>(k), request.prediction.size() - 1)];
       person_.push_back({p.t, p.x, p.y, wrapAngle(p.theta)});
     }
   } else {
@@ -486,9 +494,9 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
   out.human_prediction.assign(person_.begin(), person_.begin() + config.max_depth + 1);
 
   const std::size_t actions = config.action_turns.size();
-  const std::size_t expansions =
-      config.method == SearchMethod::Drl ? static_cast<std::size_t>(config.max_depth)
-                                         : static_cast<std::size_t>(stop.max_expansions);
+  const std::size_t expansions = config.method == SearchMethod::Drl
+                                     ? static_cast<std::size_t>(config.max_depth)
+                                     : static_cast<std::size_t>(stop.max_expansions);
   const std::size_t budget = fullTreeSize(actions, config.max_depth, 1 + actions * expansions);
   out.tree.reserve(budget);
 

@@ -41,10 +41,12 @@ OccupancyGrid::OccupancyGrid(GridInfo info, std::vector<CellState> cells, GridOp
   }
   if (info_.width <= 0 || info_.height <= 0 ||
       static_cast<long long>(info_.width) * static_cast<long long>(info_.height) > kMaxCells) {
-    throw std::invalid_argument("OccupancyGrid: width and height must be positive and width*height <= 2^30, got " +
-                                std::to_string(info_.width) + " x " + std::to_string(info_.height));
+    throw std::invalid_argument(
+        "OccupancyGrid: width and height must be positive and width*height <= 2^30, got " +
+        std::to_string(info_.width) + " x " + std::to_string(info_.height));
   }
-  if (!(std::isfinite(info_.origin.x) && std::isfinite(info_.origin.y) && std::isfinite(info_.origin.theta))) {
+  if (!(std::isfinite(info_.origin.x) && std::isfinite(info_.origin.y) &&
+        std::isfinite(info_.origin.theta))) {
     throw std::invalid_argument("OccupancyGrid: origin must be finite");
   }
   const std::size_t n = static_cast<std::size_t>(info_.width) * static_cast<std::size_t>(info_.height);
@@ -60,9 +62,9 @@ OccupancyGrid::OccupancyGrid(GridInfo info, std::vector<CellState> cells, GridOp
   cos_origin_ = std::cos(info_.origin.theta);
   sin_origin_ = std::sin(info_.origin.theta);
 
-  // Blocking cells are 0, everything else 255, inside a one-cell blocking frame so that leaving the map counts
-  // as hitting an obstacle. distanceTransform (exact Euclidean with DIST_MASK_PRECISE) then gives, for each
-  // cell centre, the distance in cells to the nearest blocking cell centre.
+  // Blocking cells are 0, everything else 255, inside a one-cell blocking frame so that leaving the map
+  // counts as hitting an obstacle. distanceTransform (exact Euclidean with DIST_MASK_PRECISE) then gives, for
+  // each cell centre, the distance in cells to the nearest blocking cell centre.
   const int w = info_.width;
   const int h = info_.height;
   cv::Mat free_mask(h + 2, w + 2, CV_8U, cv::Scalar(0));
@@ -96,9 +98,11 @@ OccupancyGrid::OccupancyGrid(GridInfo info, std::vector<CellState> cells, GridOp
 }
 
 OccupancyGrid OccupancyGrid::fromOccupancyValues(GridInfo info, const std::vector<std::int8_t>& data,
-                                                 double occupied_thresh, double free_thresh, GridOptions options) {
+                                                 double occupied_thresh, double free_thresh,
+                                                 GridOptions options) {
   if (!(free_thresh >= 0.0 && free_thresh <= occupied_thresh && occupied_thresh <= 1.0)) {
-    throw std::invalid_argument("OccupancyGrid::fromOccupancyValues: need 0 <= free_thresh <= occupied_thresh <= 1");
+    throw std::invalid_argument(
+        "OccupancyGrid::fromOccupancyValues: need 0 <= free_thresh <= occupied_thresh <= 1");
   }
   std::vector<CellState> cells(data.size());
   const double occ = occupied_thresh * 100.0;
@@ -106,8 +110,8 @@ OccupancyGrid OccupancyGrid::fromOccupancyValues(GridInfo info, const std::vecto
   for (std::size_t i = 0; i < data.size(); ++i) {
     const int v = data[i];
     if (v > 100) {
-      throw std::invalid_argument("OccupancyGrid::fromOccupancyValues: value " + std::to_string(v) + " at index " +
-                                  std::to_string(i) + " is not -1 or 0..100");
+      throw std::invalid_argument("OccupancyGrid::fromOccupancyValues: value " + std::to_string(v) +
+                                  " at index " + std::to_string(i) + " is not -1 or 0..100");
     }
     if (v < 0) {
       cells[i] = CellState::Unknown;  // -1 by the message definition; other negatives treated alike
@@ -133,14 +137,16 @@ Eigen::Vector2i OccupancyGrid::worldToCell(double x, double y) const {
 Eigen::Vector2d OccupancyGrid::cellCenter(int cx, int cy) const {
   const double lx = (cx + 0.5) * info_.resolution;
   const double ly = (cy + 0.5) * info_.resolution;
-  return {info_.origin.x + cos_origin_ * lx - sin_origin_ * ly, info_.origin.y + sin_origin_ * lx + cos_origin_ * ly};
+  return {info_.origin.x + cos_origin_ * lx - sin_origin_ * ly,
+          info_.origin.y + sin_origin_ * lx + cos_origin_ * ly};
 }
 
 CellState OccupancyGrid::cell(int cx, int cy) const {
   if (!inside(cx, cy)) {
     return CellState::Unknown;
   }
-  return cells_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(info_.width) + static_cast<std::size_t>(cx)];
+  return cells_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(info_.width) +
+                static_cast<std::size_t>(cx)];
 }
 
 double OccupancyGrid::clearance(double x, double y) const {
@@ -162,13 +168,16 @@ double OccupancyGrid::exactClearance(double x, double y, double limit) const {
   if (!(lower < limit) || !std::isfinite(reach)) {
     return lower;
   }
-  // Grid-frame coordinates in cells; the blocking frame around the map counts like the map's own blocking cells.
+  // Grid-frame coordinates in cells; the blocking frame around the map counts like the map's own blocking
+  // cells.
   const double dx = x - info_.origin.x, dy = y - info_.origin.y;
   const double u = (cos_origin_ * dx + sin_origin_ * dy) / info_.resolution;
   const double v = (-sin_origin_ * dx + cos_origin_ * dy) / info_.resolution;
   const double reach_cells = reach / info_.resolution;
-  const int x0 = static_cast<int>(std::floor(u - reach_cells)) - 1, x1 = static_cast<int>(std::floor(u + reach_cells)) + 1;
-  const int y0 = static_cast<int>(std::floor(v - reach_cells)) - 1, y1 = static_cast<int>(std::floor(v + reach_cells)) + 1;
+  const int x0 = static_cast<int>(std::floor(u - reach_cells)) - 1,
+            x1 = static_cast<int>(std::floor(u + reach_cells)) + 1;
+  const int y0 = static_cast<int>(std::floor(v - reach_cells)) - 1,
+            y1 = static_cast<int>(std::floor(v + reach_cells)) + 1;
   double best = reach_cells * reach_cells;
   bool found = false;
   for (int cy = y0; cy <= y1; ++cy) {
@@ -198,8 +207,8 @@ double OccupancyGrid::exactClearance(double x, double y, double limit) const {
 double OccupancyGrid::clearanceError() const { return 1.5 * std::sqrt(2.0) * info_.resolution; }
 
 bool OccupancyGrid::lineOfSight(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const {
-  // Work in continuous cell coordinates of the grid frame (u along the grid's x, v along its y, 1 = one cell),
-  // so rotated origins need nothing special.
+  // Work in continuous cell coordinates of the grid frame (u along the grid's x, v along its y, 1 = one
+  // cell), so rotated origins need nothing special.
   const auto toGrid = [this](double x, double y) {
     const double dx = x - info_.origin.x;
     const double dy = y - info_.origin.y;

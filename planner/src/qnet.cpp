@@ -54,8 +54,9 @@ QNet::QNet(QNetWeights weights) : weights_(std::move(weights)) {
     weights_.input_scale = Eigen::VectorXf::Ones(n_in);
   }
   if (weights_.input_mean.size() != n_in || weights_.input_scale.size() != n_in) {
-    fail("input_mean and input_scale need " + std::to_string(n_in) + " entries for this observation kind, got " +
-         std::to_string(weights_.input_mean.size()) + " and " + std::to_string(weights_.input_scale.size()));
+    fail("input_mean and input_scale need " + std::to_string(n_in) +
+         " entries for this observation kind, got " + std::to_string(weights_.input_mean.size()) + " and " +
+         std::to_string(weights_.input_scale.size()));
   }
   if (!allFinite(weights_.input_mean) || !allFinite(weights_.input_scale)) {
     fail("input_mean / input_scale hold a non-finite number");
@@ -77,8 +78,8 @@ QNet::QNet(QNetWeights weights) : weights_(std::move(weights)) {
       fail("action_steps must be finite and >= 0");
     }
   }
-  if (!std::isfinite(weights_.step_length) || weights_.step_length <= 0.0 || !std::isfinite(weights_.time_step) ||
-      weights_.time_step <= 0.0) {
+  if (!std::isfinite(weights_.step_length) || weights_.step_length <= 0.0 ||
+      !std::isfinite(weights_.time_step) || weights_.time_step <= 0.0) {
     fail("step_length and time_step must be finite and > 0");
   }
   if (weights_.layers.empty()) {

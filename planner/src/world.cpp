@@ -13,9 +13,10 @@ bool World::segmentClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b, dou
   const Eigen::Vector2d d = b - a;
   const double length = d.norm();
   const double step = checkStep();
-  // Samples at both ends and at most `step` apart in between. A grid's step is half a cell, so a wall one cell
-  // thick (whose clearance is 0 on it and on its neighbours) always holds a sample. The loop leaves early at
-  // the first blocked sample, so a long segment that leaves the map costs at most map-size / step samples.
+  // Samples at both ends and at most `step` apart in between. A grid's step is half a cell, so a wall one
+  // cell thick (whose clearance is 0 on it and on its neighbours) always holds a sample. The loop leaves
+  // early at the first blocked sample, so a long segment that leaves the map costs at most map-size / step
+  // samples.
   const double intervals = std::ceil(length / step);
   const long n = intervals > 1.0 ? static_cast<long>(intervals) : 1;
   for (long i = 0; i <= n; ++i) {

@@ -93,13 +93,15 @@ std::chrono::milliseconds ms(double seconds) {
 ServiceState::ServiceState(ServerConfig c)
     : config((c.validate(), std::move(c))),
       qnet(loadWeights(config.weights, weights_sha256)),
-      lead_qnet(config.lead_weights.empty() ? nullptr : loadWeights(config.lead_weights, lead_weights_sha256)),
+      lead_qnet(config.lead_weights.empty() ? nullptr
+                                            : loadWeights(config.lead_weights, lead_weights_sha256)),
       maps(config.maps, config.map_cache_mb * 1024 * 1024, config.max_map_pixels),
       auth(authFrom(config)) {
   std::error_code ec;
   if (!fs::is_directory(config.maps, ec))
     throw StartupError("maps folder " + config.maps.string() + " does not exist");
-  for (int i = 0; i < config.effectiveThreads(); ++i) planners.push_back(std::make_unique<PlannerSlot>(qnet, lead_qnet));
+  for (int i = 0; i < config.effectiveThreads(); ++i)
+    planners.push_back(std::make_unique<PlannerSlot>(qnet, lead_qnet));
 }
 
 /// The transport's application: request ids, routing, the write credential, where each route runs, problems

@@ -1,5 +1,5 @@
-// One plan on a real map (aws_small_house) at 100, 364 (the whole depth-6 tree) and 2000 expansions (depth 8).
-// Counters: nodes per plan, ns of one core per node created. Run: build/tests/bench/fa_bench_plan
+// One plan on a real map (aws_small_house) at 100, 364 (the whole depth-6 tree) and 2000 expansions (depth
+// 8). Counters: nodes per plan, ns of one core per node created. Run: build/tests/bench/fa_bench_plan
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -122,12 +122,16 @@ void BM_PlanMctsDrl_64x64_FreeSpace(benchmark::State& state) {
 void BM_PlanMcts_Rollouts(benchmark::State& state) { runPlan(state, SearchMethod::Mcts, nullptr); }
 
 void budgets(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"expansions", "depth"})->Args({100, 6})->Args({364, 6})->Args({2000, 8})->Unit(benchmark::kMicrosecond);
+  b->ArgNames({"expansions", "depth"})
+      ->Args({100, 6})
+      ->Args({364, 6})
+      ->Args({2000, 8})
+      ->Unit(benchmark::kMicrosecond);
 }
 
-// Lead, the service's default, as the closed-loop suite has it plan: on each bundled map, states taken from the
-// suite's walks of that map (the person every 2.5 s along the walk, observed at 10 Hz for 3 s with 0.05 m of
-// noise; the robot 1.5 m ahead of the person, or 1 m or standing beside it where that is in an obstacle),
+// Lead, the service's default, as the closed-loop suite has it plan: on each bundled map, states taken from
+// the suite's walks of that map (the person every 2.5 s along the walk, observed at 10 Hz for 3 s with 0.05 m
+// of noise; the robot 1.5 m ahead of the person, or 1 m or standing beside it where that is in an obstacle),
 // planned in turn. CPU time per plan, the trained lead net as the leaf value.
 struct LeadStates {
   std::shared_ptr<const World> world;
@@ -167,7 +171,8 @@ const LeadStates& leadStates(const std::string& map) {
 }
 
 void BM_PlanLead(benchmark::State& state, const std::string& map) {
-  static const auto net = std::make_shared<const QNet>(io::readWeightsFile(FA_SOURCE_DIR "/models/qnet-lead.json"));
+  static const auto net =
+      std::make_shared<const QNet>(io::readWeightsFile(FA_SOURCE_DIR "/models/qnet-lead.json"));
   const LeadStates& st = leadStates(map);
   if (st.requests.empty()) {
     state.SkipWithError("no walks on this map");

@@ -1,6 +1,6 @@
 // The bridge's state machine and safety rules, driven by an injected clock (the `now` arguments). The service
-// is replaced by answers built here from the request (canned data, not a model of the planner): the end-to-end
-// tests run the real fa-server.
+// is replaced by answers built here from the request (canned data, not a model of the planner): the
+// end-to-end tests run the real fa-server.
 #include <gtest/gtest.h>
 
 // GCC 12 at -O3 warns that a copied std::optional<std::string> (BridgeConfig::track_id) "may be used
@@ -187,8 +187,8 @@ TEST(BridgeCore, KeepsThreeSecondsOfHistory) {
 }
 
 TEST(BridgeCore, PosesLessThanAMillisecondApartKeepOnlyTheNewest) {
-  // A tracker that sends two poses in one burst (seen with UDP in docker/test-container.sh): fa-server answers
-  // 422 for history samples closer than 1 ms, so the bridge must never ask with them.
+  // A tracker that sends two poses in one burst (seen with UDP in docker/test-container.sh): fa-server
+  // answers 422 for history samples closer than 1 ms, so the bridge must never ask with them.
   Harness h;
   h.walk(0.0, 1.0);
   h.person(1.0004, -0.4);
@@ -251,7 +251,7 @@ TEST(BridgeCore, WithoutAPredictionAPersonUnseenForOneSecondHolds) {
   ASSERT_TRUE(no_prediction(1.0).goal);
   for (double t = 1.1; t <= 2.1 + 1e-9; t += 0.1) h.odom(t);
   EXPECT_FALSE(no_prediction(1.9).hold);  // 0.9 s
-  auto out = no_prediction(2.1);           // 1.1 s
+  auto out = no_prediction(2.1);          // 1.1 s
   ASSERT_TRUE(out.hold);
   EXPECT_EQ(*out.hold, "person lost");
 }
@@ -420,7 +420,8 @@ struct TwoWalkers {
     const auto pa = a(t), pb = b(t);
     bridge::PersonDetection da{pa.x, pa.y, pa.theta}, db{pb.x, pb.y, pb.theta};
     const bool swap = static_cast<int>(std::lround(t * 10)) % 2 == 1;
-    in.people = swap ? std::vector<bridge::PersonDetection>{db, da} : std::vector<bridge::PersonDetection>{da, db};
+    in.people =
+        swap ? std::vector<bridge::PersonDetection>{db, da} : std::vector<bridge::PersonDetection>{da, db};
     return in;
   }
 };
@@ -445,7 +446,8 @@ TEST(BridgeCore, APoseArrayFollowsTheLockedPersonThroughACrossing) {
     if (i % 5 == 0) h.tick(t);
   }
   ASSERT_EQ(h.core.lockedTrack(), std::optional<std::string>(a_id)) << "A was nearer at the start";
-  for (const auto& s : h.last_request->history) EXPECT_DOUBLE_EQ(s.y, 0.0) << "a sample of B in A's history, t=" << s.t;
+  for (const auto& s : h.last_request->history)
+    EXPECT_DOUBLE_EQ(s.y, 0.0) << "a sample of B in A's history, t=" << s.t;
   EXPECT_EQ(h.core.state().target, a_id);
   EXPECT_EQ(h.core.state().others, 1);
   EXPECT_EQ(h.core.state().text(), "following (track " + a_id + ", 1 other in view)");
@@ -529,7 +531,8 @@ TEST(BridgeCore, RefusedInputsSayWhyInTheState) {
   BridgeConfig c;
   c.robot_pose_name = "transform map -> base_link";
   Harness h(c);
-  h.core.refuseRobotPose("no transform map -> base_link", "\"base_link\" passed to lookupTransform does not exist", 0.0);
+  h.core.refuseRobotPose("no transform map -> base_link",
+                         "\"base_link\" passed to lookupTransform does not exist", 0.0);
   EXPECT_EQ(h.tick(0.0).state->text(), "waiting: no transform map -> base_link");
   h.walk(0.1, 1.0);
   ASSERT_TRUE(h.tick(1.0).goal);
@@ -733,7 +736,8 @@ TEST(BridgeCore, AMapLostOrReplacedOnTheServiceIsUploadedAgain) {
   EXPECT_EQ(h.puts.size(), 2u);
   // A new server without the map answers 404: uploaded again at the next tick.
   h.walk(2.1, 2.5);
-  out = h.core.tick(2.5, [](const client::PlanRequest&) -> client::Result<client::PlanAnswer> { return problem(404); });
+  out = h.core.tick(
+      2.5, [](const client::PlanRequest&) -> client::Result<client::PlanAnswer> { return problem(404); });
   EXPECT_EQ(h.core.state().text(), "holding: map not on the service");
   h.walk(2.6, 3.0);
   EXPECT_TRUE(h.tickMap(3.0).goal);

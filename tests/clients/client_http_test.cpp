@@ -116,8 +116,9 @@ TEST(ClientHttp, RetriesA503HonouringRetryAfter) {
     if (++hits <= 2) {
       res.status = 503;
       res.set_header("Retry-After", "0.2");
-      res.set_content(R"({"type":"about:blank","title":"Service Unavailable","status":503,"detail":"queue full"})",
-                      "application/problem+json");
+      res.set_content(
+          R"({"type":"about:blank","title":"Service Unavailable","status":503,"detail":"queue full"})",
+          "application/problem+json");
       return;
     }
     res.set_content(kOkAnswer, "application/json");
@@ -163,10 +164,11 @@ TEST(ClientHttp, ProblemJsonBecomesATypedErrorWithPointersAndIsNotRetried) {
   s.http().Post("/v1/plan", [&](const httplib::Request&, httplib::Response& res) {
     ++hits;
     res.status = 422;
-    res.set_content(R"({"type":"https://followahead.dev/problems/unprocessable","title":"Unprocessable Content",
+    res.set_content(
+        R"({"type":"https://followahead.dev/problems/unprocessable","title":"Unprocessable Content",
       "status":422,"detail":"history not strictly increasing in t","request_id":"r-9",
       "errors":[{"pointer":"/human/history/1/t","message":"not after the previous sample"}]})",
-                    "application/problem+json");
+        "application/problem+json");
   });
   Client c(config(s.url()));
   auto a = c.plan(request());
@@ -293,9 +295,10 @@ TEST(ClientHttp, SendsTheBearerTokenOnEveryRequestWhenSet) {
   s.http().Put(R"(/v1/maps/(\w+))", [&](const httplib::Request& req, httplib::Response& res) {
     record(req);
     res.status = 201;
-    res.set_content(R"({"id":"m","kind":"grid","resolution":0.5,"width":1,"height":1,"origin":{"x":0,"y":0,"theta":0},
+    res.set_content(
+        R"({"id":"m","kind":"grid","resolution":0.5,"width":1,"height":1,"origin":{"x":0,"y":0,"theta":0},
                         "bytes":10,"version":1,"loaded":true})",
-                    "application/json");
+        "application/json");
   });
   auto c = config(s.url());
   c.bearer_token = "s3cret-token";
@@ -321,7 +324,8 @@ TEST(ClientJson, AnswerParserNamesTheBadField) {
   EXPECT_NE(bad.error().detail.find("/goal/x"), std::string::npos) << bad.error().detail;
   auto status = parsePlanAnswer(nlohmann::json::parse(R"({"status":"maybe"})"));
   ASSERT_FALSE(status);
-  auto nogoal = parsePlanAnswer(nlohmann::json::parse(R"({"status":"no_goal","reason":"boxed in","goal":null})"));
+  auto nogoal =
+      parsePlanAnswer(nlohmann::json::parse(R"({"status":"no_goal","reason":"boxed in","goal":null})"));
   ASSERT_TRUE(nogoal);
   EXPECT_FALSE(nogoal->ok);
   EXPECT_EQ(nogoal->reason, "boxed in");

@@ -18,22 +18,23 @@ struct Rig {
   std::vector<double> plan_times;  // the robot-pose stamp each plan was asked at (history's newest t)
   std::vector<json> out;
   std::ostringstream log;
-  bridge::LineProcessor proc{core,
-                             [this](const client::PlanRequest& r) -> client::Result<client::PlanAnswer> {
-                               plan_times.push_back(r.history.back().t);
-                               client::PlanAnswer a;
-                               a.ok = true;
-                               a.goal = client::Pose{r.history.back().x + 1.5 + 0.3 * plan_times.size(), 0, 0};
-                               return a;
-                             },
-                             bridge::ClockMode::Stamps, [this](const std::string& l) { out.push_back(json::parse(l)); },
-                             log};
+  bridge::LineProcessor proc{
+      core,
+      [this](const client::PlanRequest& r) -> client::Result<client::PlanAnswer> {
+        plan_times.push_back(r.history.back().t);
+        client::PlanAnswer a;
+        a.ok = true;
+        a.goal = client::Pose{r.history.back().x + 1.5 + 0.3 * plan_times.size(), 0, 0};
+        return a;
+      },
+      bridge::ClockMode::Stamps, [this](const std::string& l) { out.push_back(json::parse(l)); }, log};
   void step(double t, double px) {
     proc.processLine(json{{"type", "person"}, {"t", t}, {"x", px}, {"y", 0}}.dump());
     proc.processLine(json{{"type", "odom"}, {"t", t}, {"x", 0}, {"y", 0}, {"theta", 0}}.dump());
   }
   int count(const std::string& type) const {
-    return static_cast<int>(std::count_if(out.begin(), out.end(), [&](const json& j) { return j["type"] == type; }));
+    return static_cast<int>(
+        std::count_if(out.begin(), out.end(), [&](const json& j) { return j["type"] == type; }));
   }
 };
 
@@ -51,7 +52,8 @@ TEST(LineProcessor, ATickRunsOnceEveryLineOfItsTimeIsIn) {
   EXPECT_EQ(r.out.back()["type"], "sync");
   EXPECT_EQ(r.count("goal"), 1);
   for (int k = 6; k <= 15; ++k) r.step(0.1 * k, -1.2 + 0.05 * k);
-  ASSERT_EQ(r.plan_times.size(), 2u) << "the tick at 1.0 ran on the first 1.1 line; the one at 1.5 waits for 1.6";
+  ASSERT_EQ(r.plan_times.size(), 2u)
+      << "the tick at 1.0 ran on the first 1.1 line; the one at 1.5 waits for 1.6";
   EXPECT_DOUBLE_EQ(r.plan_times[1], 1.0);
 }
 

@@ -41,7 +41,8 @@ TEST(Messages, MalformedLinesSayWhatIsWrong) {
 }
 
 TEST(Messages, ParsesPeopleTargetsAndMaps) {
-  auto p = parseInput(R"({"type":"people","t":2,"frame":"map","poses":[{"x":1,"y":2,"theta":0.5},{"x":3,"y":4}]})");
+  auto p = parseInput(
+      R"({"type":"people","t":2,"frame":"map","poses":[{"x":1,"y":2,"theta":0.5},{"x":3,"y":4}]})");
   ASSERT_TRUE(std::holds_alternative<PeopleInput>(p)) << std::get<ParseError>(p).message;
   const auto& people = std::get<PeopleInput>(p);
   ASSERT_EQ(people.people.size(), 2u);

@@ -13,8 +13,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <memory>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -41,10 +41,11 @@ class Child {
   Child& operator=(const Child&) = delete;
   ~Child() { stop(SIGKILL, std::chrono::milliseconds(2000)); }
 
-  void start(const std::vector<std::string>& argv, const std::filesystem::path& stderr_file, bool pipes = false,
-             const std::vector<std::pair<std::string, std::string>>& env = {}) {
+  void start(const std::vector<std::string>& argv, const std::filesystem::path& stderr_file,
+             bool pipes = false, const std::vector<std::pair<std::string, std::string>>& env = {}) {
     int in[2] = {-1, -1}, out[2] = {-1, -1};
-    if (pipes && (::pipe2(in, O_CLOEXEC) != 0 || ::pipe2(out, O_CLOEXEC) != 0)) throw std::runtime_error("pipe");
+    if (pipes && (::pipe2(in, O_CLOEXEC) != 0 || ::pipe2(out, O_CLOEXEC) != 0))
+      throw std::runtime_error("pipe");
     pid_ = ::fork();
     if (pid_ < 0) throw std::runtime_error("fork");
     if (pid_ == 0) {
@@ -87,7 +88,8 @@ class Child {
   }
 
   /// Sends `sig` to the saved PID and reaps it; escalates to SIGKILL after `grace`. Returns the wait status.
-  std::optional<int> stop(int sig = SIGTERM, std::chrono::milliseconds grace = std::chrono::milliseconds(5000)) {
+  std::optional<int> stop(int sig = SIGTERM,
+                          std::chrono::milliseconds grace = std::chrono::milliseconds(5000)) {
     closePipes();
     if (pid_ <= 0) return exit_status_;
     ::kill(pid_, sig);
@@ -125,7 +127,8 @@ class Child {
         buf_.erase(0, nl + 1);
         return line;
       }
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
       if (left.count() <= 0) return std::nullopt;
       pollfd p{from_child_, POLLIN, 0};
       if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;

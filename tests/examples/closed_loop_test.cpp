@@ -25,7 +25,8 @@ namespace {
 const fs::path kReal = fs::path(FA_SOURCE_DIR) / "examples/scenarios/real";
 
 // `w` x `h` m at 5 cm, origin (x0, y0), free but for the boxes.
-OccupancyGrid grid(double w, double h, double x0, double y0, const std::vector<std::array<double, 4>>& boxes) {
+OccupancyGrid grid(double w, double h, double x0, double y0,
+                   const std::vector<std::array<double, 4>>& boxes) {
   GridInfo info;
   info.resolution = 0.05;
   info.width = static_cast<int>(std::lround(w / 0.05));
@@ -36,7 +37,8 @@ OccupancyGrid grid(double w, double h, double x0, double y0, const std::vector<s
     for (int cx = 0; cx < info.width; ++cx) {
       const double x = x0 + (cx + 0.5) * 0.05, y = y0 + (cy + 0.5) * 0.05;
       for (const auto& b : boxes)
-        if (x >= b[0] && x <= b[2] && y >= b[1] && y <= b[3]) cells[static_cast<std::size_t>(cy * info.width + cx)] = CellState::Occupied;
+        if (x >= b[0] && x <= b[2] && y >= b[1] && y <= b[3])
+          cells[static_cast<std::size_t>(cy * info.width + cx)] = CellState::Occupied;
     }
   return OccupancyGrid(info, cells);
 }
@@ -54,7 +56,9 @@ TEST(SimNavStack, DrivesRoundAWallWithinItsLimitsAndStopsAtTheGoal) {
   UnicycleCommand cmd;
   const double h = 0.05;
   double max_v = 0.0;
-  for (int i = 0; i < 40 * 20 && (std::hypot(robot.x - 6.0, robot.y - 2.0) > cfg.xy_goal_tolerance || cmd.v > 1e-9); ++i) {
+  for (int i = 0;
+       i < 40 * 20 && (std::hypot(robot.x - 6.0, robot.y - 2.0) > cfg.xy_goal_tolerance || cmd.v > 1e-9);
+       ++i) {
     const UnicycleCommand next = nav.command(robot, cmd, h);
     ASSERT_LE(next.v, cfg.max_speed + 1e-9);
     ASSERT_LE(std::abs(next.omega), cfg.max_turn_rate + 1e-9);
@@ -67,12 +71,16 @@ TEST(SimNavStack, DrivesRoundAWallWithinItsLimitsAndStopsAtTheGoal) {
   }
   EXPECT_LT(std::hypot(robot.x - 6.0, robot.y - 2.0), cfg.xy_goal_tolerance + 0.05);
   EXPECT_NEAR(max_v, cfg.max_speed, 1e-9);  // it reached its top speed on the way
-  EXPECT_LT(cmd.v, 1e-9);                  // and stands at the goal
+  EXPECT_LT(cmd.v, 1e-9);                   // and stands at the goal
 }
 
 TEST(SimNavStack, AGoalInAnObstacleMovesToTheNearestFreeCellAndAnEnclosedOneHasNoPath) {
-  const OccupancyGrid map = grid(8, 8, 0, 0, {{{5.0, 3.0, 6.0, 4.0}}, {{1.0, 6.0, 3.0, 6.1}}, {{1.0, 7.5, 3.0, 7.6}},
-                                              {{1.0, 6.0, 1.1, 7.6}}, {{2.9, 6.0, 3.0, 7.6}}});
+  const OccupancyGrid map = grid(8, 8, 0, 0,
+                                 {{{5.0, 3.0, 6.0, 4.0}},
+                                  {{1.0, 6.0, 3.0, 6.1}},
+                                  {{1.0, 7.5, 3.0, 7.6}},
+                                  {{1.0, 6.0, 1.1, 7.6}},
+                                  {{2.9, 6.0, 3.0, 7.6}}});
   NavStack nav(std::make_shared<NavCostmap>(map, 0.25, NavStackConfig{}));
   ASSERT_TRUE(nav.setGoal({1.0, 1.0, 0.0}, {5.5, 3.5, 0.0}));  // inside the box
   EXPECT_GE(map.exactClearance(nav.goal().x, nav.goal().y, 1.0), 0.25 + 0.15 - 0.08);
@@ -139,12 +147,14 @@ TEST(SimMetrics, LostEventsLoopsAndReversalsAreCounted) {
 map: free
 person: {start: {x: 0, y: 0}, speed: 1.0, path: [{straight: 20}]}
 robot: {start: {x: 1.5, y: 0}}
-)", kReal / "inline.yaml");
+)",
+                                    kReal / "inline.yaml");
   RunResult run;
   const double h = 0.05;
   for (int i = 0; i <= 20 * 12; ++i) {
     const double t = i * h;
-    const double theta = t < 4.0 ? wrapAngle(2.0 * std::numbers::pi * t / 4.0) : (static_cast<int>(t / 0.5) % 2 ? 0.3 : -0.3);
+    const double theta =
+        t < 4.0 ? wrapAngle(2.0 * std::numbers::pi * t / 4.0) : (static_cast<int>(t / 0.5) % 2 ? 0.3 : -0.3);
     run.robot_trace.push_back({t, 1.5, 0.0, theta});
     run.speed_trace.push_back(0.0);
     if (i % 10 == 0) {
@@ -161,7 +171,7 @@ robot: {start: {x: 1.5, y: 0}}
   EXPECT_EQ(run.metrics.lost, 1);           // 4 m away at t = 5.5 s, and it stays so
   EXPECT_EQ(run.metrics.lost_keepable, 0);  // at 1 m/s a 0.65 m/s robot could not keep up
   EXPECT_EQ(run.metrics.loops, 1);
-  EXPECT_GE(run.metrics.reversals, 10);     // 0.6 rad one way, then back, every 0.5 s from t = 4 s
+  EXPECT_GE(run.metrics.reversals, 10);  // 0.6 rad one way, then back, every 0.5 s from t = 4 s
 }
 
 TEST(SimRoute, APlannedWalkGoesRoundObstaclesKeepsItsClearanceAndWaits) {
@@ -191,7 +201,8 @@ TEST(SimRoute, APlannedWalkGoesRoundObstaclesKeepsItsClearanceAndWaits) {
 TEST(SimSuite, TheTracksAreTheRulesPick) {
   const ClosedLoopSpec spec = readClosedLoopSpec(kReal / "suite.yaml");
   std::set<std::string> picked;
-  for (const char* scene : {"eth", "hotel", "zara01", "zara02", "students001", "students003", "uni_examples"}) {
+  for (const char* scene :
+       {"eth", "hotel", "zara01", "zara02", "students001", "students003", "uni_examples"}) {
     const fs::path csv = fs::path(FA_DATA_DIR) / "trajectories" / (std::string(scene) + ".csv");
     ASSERT_TRUE(fs::exists(csv)) << csv;
     for (int id : pickTracks(csv)) picked.insert(std::string(scene) + " " + std::to_string(id));

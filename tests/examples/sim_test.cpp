@@ -47,9 +47,12 @@ duration: 11
 // Eq. 1 written out again here, independently of the library's reward.cpp.
 double eq1(double d, double alpha_deg) {
   double rd = -1.0;
-  if (d > 0.5 && d < 1.0) rd = -(1.0 - d);
-  else if (d >= 1.0 && d <= 2.0) rd = 0.0;
-  else if (d > 2.0 && d < 5.0) rd = -0.25 * (d - 1.0);
+  if (d > 0.5 && d < 1.0)
+    rd = -(1.0 - d);
+  else if (d >= 1.0 && d <= 2.0)
+    rd = 0.0;
+  else if (d > 2.0 && d < 5.0)
+    rd = -0.25 * (d - 1.0);
   return std::max(rd + (45.0 - alpha_deg) / 45.0, -1.0);
 }
 
@@ -89,7 +92,9 @@ TEST(SimScoring, RobotStandingStillScoresEq1) {
   EXPECT_EQ(run.metrics.collisions, 0);
   // 10 of the 22 scored distances lie in [1, 2] m: 1.85, 1.65, 1.45, 1.25, 1.05 while approaching...
   int in_band = 0;
-  for (int k = 1; k <= 22; ++k) in_band += std::abs(3.05 - std::min(0.2 * k, 4.0)) >= 1.0 && std::abs(3.05 - std::min(0.2 * k, 4.0)) <= 2.0;
+  for (int k = 1; k <= 22; ++k)
+    in_band +=
+        std::abs(3.05 - std::min(0.2 * k, 4.0)) >= 1.0 && std::abs(3.05 - std::min(0.2 * k, 4.0)) <= 2.0;
   EXPECT_NEAR(run.metrics.share_in_band, in_band / 22.0, 1e-12);
 }
 
@@ -137,7 +142,8 @@ expansions: 60
     const double step = std::hypot(q.x - p.x, q.y - p.y);
     EXPECT_LE(step, lim.v_max * h + 1e-9);
     EXPECT_LE(std::abs(wrapAngle(q.theta - p.theta)), lim.omega_max * h + 1e-9);
-    EXPECT_TRUE(step < 1e-12 || step >= 0.99 * lim.v_min * h * std::sin(lim.omega_max * h / 2) / (lim.omega_max * h / 2))
+    EXPECT_TRUE(step < 1e-12 ||
+                step >= 0.99 * lim.v_min * h * std::sin(lim.omega_max * h / 2) / (lim.omega_max * h / 2))
         << "chord " << step << " at tick " << i;
     moving += step > 1e-12;
   }
@@ -207,7 +213,8 @@ robot: {start: {x: -4, y: 2}}
 
 TEST(SimScenario, SegmentPathsHaveThePaperGeometry) {
   // A 360 deg turn at 0.3 m/s and 0.3 rad/s is a closed circle of radius 1 m taking 2 pi / 0.3 s.
-  const PersonTrajectory c = trajectoryFromSegments({0, 0, 0}, {{PathSegment::Kind::Turn, 2 * M_PI, 0.3, 0.3}});
+  const PersonTrajectory c =
+      trajectoryFromSegments({0, 0, 0}, {{PathSegment::Kind::Turn, 2 * M_PI, 0.3, 0.3}});
   EXPECT_NEAR(c.duration(), 2 * M_PI / 0.3, 1e-9);
   EXPECT_NEAR(c.length(), 2 * M_PI, 1e-3);
   // Between the 20 Hz samples the pose is interpolated on the chord: off the arc by < 1e-4 m.

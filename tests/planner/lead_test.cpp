@@ -39,7 +39,7 @@ TEST(LocalField, OpenGroundIsStraightAndAWallIsGoneRound) {
   field.compute(open, {2.0, 5.0}, open.bounds(), fc);
   const double straight = field.length(7.0, 5.0), diagonal = field.length(6.0, 8.0);
   EXPECT_NEAR(straight, 5.0, 0.2);
-  EXPECT_GE(diagonal, 5.0 - 0.2);  // an 8-connected grid path is never shorter than the line ...
+  EXPECT_GE(diagonal, 5.0 - 0.2);         // an 8-connected grid path is never shorter than the line ...
   EXPECT_LE(diagonal, 5.0 * 1.09 + 0.2);  // ... and at most about 8 % longer
   // A wall across x = 4.5 from y = 0 to y = 8: the path goes round its end at y = 8.
   const OccupancyGrid wall = GridBuilder(10, 10, 0, 0).box(4.4, 0.0, 4.6, 8.0).build();
@@ -52,7 +52,8 @@ TEST(LocalField, OpenGroundIsStraightAndAWallIsGoneRound) {
   ASSERT_GE(path.size(), 3u);
   EXPECT_EQ(path.front(), Eigen::Vector2d(2.0, 5.0));
   EXPECT_EQ(path.back(), Eigen::Vector2d(7.0, 5.0));
-  for (const Eigen::Vector2d& p : path) EXPECT_GE(wall.exactClearance(p.x(), p.y(), 1.0), 0.25 - 1e-9) << p.transpose();
+  for (const Eigen::Vector2d& p : path)
+    EXPECT_GE(wall.exactClearance(p.x(), p.y(), 1.0), 0.25 - 1e-9) << p.transpose();
 }
 
 TEST(LocalField, AnEnclosedPlaceIsUnreachable) {
@@ -91,17 +92,18 @@ TEST(MapPrediction, FreeSpaceAndAStandingPersonKeepTheBasePrediction) {
 TEST(MapPrediction, AWalkIntoACornerTurnsWithTheCorridor) {
   // An L corridor 1.6 m wide: east along y in [0, 1.6] to x = 5.6, then north along x in [4, 5.6].
   const OccupancyGrid l = GridBuilder(8, 10, -1, -2)
-                              .box(-1, -2, 7, 0)      // south wall
-                              .box(5.6, -2, 7, 8)     // east wall
-                              .box(-1, 1.6, 4.0, 8)   // the block inside the bend
+                              .box(-1, -2, 7, 0)     // south wall
+                              .box(5.6, -2, 7, 8)    // east wall
+                              .box(-1, 1.6, 4.0, 8)  // the block inside the bend
                               .build();
   LocalField scratch;
   std::vector<Hypothesis> h;
-  const std::vector<TimedPose> base = straightPrediction(2.0, 0.8, 0.0, 0.6, 12);  // would hit the wall at 5.6
+  const std::vector<TimedPose> base =
+      straightPrediction(2.0, 0.8, 0.0, 0.6, 12);  // would hit the wall at 5.6
   predictAlongFreeSpace(l, 0.3, base, scratch, h);
   ASSERT_EQ(h.size(), 1u);
-  // 3.6 m of walking take the person from x = 2 into the bend (its middle is at x = 4.8): into it, not through
-  // the wall (the base prediction ends at x = 5.6, in the wall).
+  // 3.6 m of walking take the person from x = 2 into the bend (its middle is at x = 4.8): into it, not
+  // through the wall (the base prediction ends at x = 5.6, in the wall).
   const TimedPose& end = h[0].poses.back();
   EXPECT_GT(end.x, 4.0);
   EXPECT_LT(end.x, 5.6 - 0.3 + 1e-9) << "the person is predicted into the bend, not through the wall";
@@ -115,11 +117,8 @@ TEST(MapPrediction, AWalkIntoACornerTurnsWithTheCorridor) {
 
 TEST(MapPrediction, AWalkIntoATJunctionForksLeftAndRightEvenly) {
   // A corridor north along x in [-0.8, 0.8] ending in a crossing corridor y in [1.5, 3.1], open both ways.
-  const OccupancyGrid t = GridBuilder(14, 10, -7, -3)
-                              .box(-7, -3, -0.8, 1.5)
-                              .box(0.8, -3, 7, 1.5)
-                              .box(-7, 3.1, 7, 7)
-                              .build();
+  const OccupancyGrid t =
+      GridBuilder(14, 10, -7, -3).box(-7, -3, -0.8, 1.5).box(0.8, -3, 7, 1.5).box(-7, 3.1, 7, 7).build();
   LocalField scratch;
   std::vector<Hypothesis> h;
   predictAlongFreeSpace(t, 0.3, straightPrediction(0.0, 0.0, kPi / 2, 0.6, 12), scratch, h);
@@ -177,13 +176,15 @@ TEST(Lead, NeverAnAnswerWithoutAGoalForARobotOutOfContactOnARealMap) {
   SearchConfig config = leadConfig();
   std::mt19937_64 rng(11);
   const WorldBounds b = map.bounds();
-  std::uniform_real_distribution<double> ux(b.min_x, b.max_x), uy(b.min_y, b.max_y), ua(-kPi, kPi), ud(0.5, 3.0);
+  std::uniform_real_distribution<double> ux(b.min_x, b.max_x), uy(b.min_y, b.max_y), ua(-kPi, kPi),
+      ud(0.5, 3.0);
   int planned = 0, tight = 0;
   PlanResult r;
   while (planned < 300) {
     const Pose2D robot{ux(rng), uy(rng), ua(rng)};
     const double c = map.exactClearance(robot.x, robot.y, 1.0);
-    if (map.cell(map.worldToCell(robot.x, robot.y).x(), map.worldToCell(robot.x, robot.y).y()) != CellState::Free ||
+    if (map.cell(map.worldToCell(robot.x, robot.y).x(), map.worldToCell(robot.x, robot.y).y()) !=
+            CellState::Free ||
         c < config.robot_radius)
       continue;
     // The person somewhere free nearby, walking a random way.
@@ -198,7 +199,8 @@ TEST(Lead, NeverAnAnswerWithoutAGoalForARobotOutOfContactOnARealMap) {
     // The goal is the robot's own place (wait) or one it can stand on with its margin.
     const bool waits = std::hypot(r.goal.x - robot.x, r.goal.y - robot.y) < 1e-9;
     if (!waits) {
-      EXPECT_GE(map.exactClearance(r.goal.x, r.goal.y, 1.0), config.robot_radius + config.safety_margin - 1e-9);
+      EXPECT_GE(map.exactClearance(r.goal.x, r.goal.y, 1.0),
+                config.robot_radius + config.safety_margin - 1e-9);
     }
   }
   EXPECT_GT(tight, 10);  // robots inside their margin were among them

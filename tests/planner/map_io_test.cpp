@@ -114,8 +114,9 @@ TEST(MapIo, ImageRowZeroIsTheTopOfTheMap) {
   TempDir dir;
   // 3 x 2 image; top-left black (occupied), bottom-right 205 (unknown), the rest 254 (free).
   writeFile(dir.path() / "m.pgm", pgm(3, 2, {0, 254, 254, 254, 254, 205}));
-  writeFile(dir.path() / "m.yaml", "image: m.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\nnegate: 0\n"
-                                   "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  writeFile(dir.path() / "m.yaml",
+            "image: m.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\nnegate: 0\n"
+            "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   const OccupancyGrid g = loadMapServerMap(dir.path() / "m.yaml");
   ASSERT_EQ(g.info().width, 3);
   ASSERT_EQ(g.info().height, 2);
@@ -257,13 +258,17 @@ TEST(MapIo, YamlErrorsNameTheFileAndTheField) {
   EXPECT_THAT(error("image: m.pgm\nresolution: 0.05\norigin: [0, 0]\n"), HasSubstr("field 'origin'"));
   EXPECT_THAT(error("image: m.pgm\nresolution: 0.05\norigin: [0, x, 0]\n"), HasSubstr("field 'origin'"));
   EXPECT_THAT(error("resolution: 0.05\n" + ok_origin), HasSubstr("field 'image': missing"));
-  EXPECT_THAT(error("image: nope.pgm\nresolution: 0.05\n" + ok_origin), HasSubstr("field 'image': no such file"));
-  EXPECT_THAT(error("image: m.pgm\nresolution: 0.05\n" + ok_origin + "mode: fancy\n"), HasSubstr("field 'mode'"));
-  EXPECT_THAT(error("image: m.pgm\nresolution: 0.05\n" + ok_origin + "negate: 2\n"), HasSubstr("field 'negate'"));
+  EXPECT_THAT(error("image: nope.pgm\nresolution: 0.05\n" + ok_origin),
+              HasSubstr("field 'image': no such file"));
+  EXPECT_THAT(error("image: m.pgm\nresolution: 0.05\n" + ok_origin + "mode: fancy\n"),
+              HasSubstr("field 'mode'"));
+  EXPECT_THAT(error("image: m.pgm\nresolution: 0.05\n" + ok_origin + "negate: 2\n"),
+              HasSubstr("field 'negate'"));
   EXPECT_THAT(error("image: m.pgm\nresolution: 0.05\n" + ok_origin + "occupied_thresh: 1.5\n"),
               HasSubstr("field 'occupied_thresh'"));
-  EXPECT_THAT(error("image: m.pgm\nresolution: 0.05\n" + ok_origin + "occupied_thresh: 0.1\nfree_thresh: 0.3\n"),
-              HasSubstr("field 'free_thresh'"));
+  EXPECT_THAT(
+      error("image: m.pgm\nresolution: 0.05\n" + ok_origin + "occupied_thresh: 0.1\nfree_thresh: 0.3\n"),
+      HasSubstr("field 'free_thresh'"));
   EXPECT_THAT(error("image: m.pgm\nresolution: [0.05\n"), HasSubstr("line "));
   EXPECT_THAT(error("- just\n- a list\n"), HasSubstr("mapping"));
   // Every message starts with the YAML file's path.

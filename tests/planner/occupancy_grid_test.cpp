@@ -30,8 +30,9 @@ OccupancyGrid drawGrid(const std::vector<std::string>& rows, double resolution =
     const int cy = info.height - 1 - r;
     for (int cx = 0; cx < info.width; ++cx) {
       const char c = rows[static_cast<std::size_t>(r)][static_cast<std::size_t>(cx)];
-      cells[static_cast<std::size_t>(cy * info.width + cx)] =
-          c == '#' ? CellState::Occupied : c == '?' ? CellState::Unknown : CellState::Free;
+      cells[static_cast<std::size_t>(cy * info.width + cx)] = c == '#'   ? CellState::Occupied
+                                                              : c == '?' ? CellState::Unknown
+                                                                         : CellState::Free;
     }
   }
   return OccupancyGrid(info, std::move(cells), options);
@@ -55,7 +56,8 @@ OccupancyGrid gridWhere(int w, int h, double res, Pred pred, GridOptions options
   return OccupancyGrid(info, std::move(cells), options);
 }
 
-// True distance (metres) from (x, y) to the nearest blocking cell square or to the map's edge, by brute force.
+// True distance (metres) from (x, y) to the nearest blocking cell square or to the map's edge, by brute
+// force.
 double bruteForceDistance(const OccupancyGrid& g, double x, double y) {
   const GridInfo& in = g.info();
   const double r = in.resolution;
@@ -86,9 +88,11 @@ TEST(OccupancyGrid, ClearanceExactValuesAroundOneObstacle) {
   EXPECT_NEAR(at(5, 7), (2.0 - kSqrt2) * 0.1, 1e-6);
   EXPECT_NEAR(at(7, 7), (std::sqrt(8.0) - kSqrt2) * 0.1, 1e-6);
   EXPECT_NEAR(at(7, 6), (std::sqrt(5.0) - kSqrt2) * 0.1, 1e-6);
-  EXPECT_NEAR(at(8, 6), (3.0 - kSqrt2) * 0.1, 1e-6);  // obstacle sqrt(10) cells off, the frame beyond x = 1.1 only 3
+  EXPECT_NEAR(at(8, 6), (3.0 - kSqrt2) * 0.1,
+              1e-6);  // obstacle sqrt(10) cells off, the frame beyond x = 1.1 only 3
   // Every point of a cell reads the same value (one lookup per query).
-  EXPECT_FLOAT_EQ(static_cast<float>(g.clearance(0.701, 0.701)), static_cast<float>(g.clearance(0.799, 0.799)));
+  EXPECT_FLOAT_EQ(static_cast<float>(g.clearance(0.701, 0.701)),
+                  static_cast<float>(g.clearance(0.799, 0.799)));
 }
 
 TEST(OccupancyGrid, MapEdgeIsAnObstacleAndOutsideIsCollision) {
@@ -97,9 +101,9 @@ TEST(OccupancyGrid, MapEdgeIsAnObstacleAndOutsideIsCollision) {
     const Eigen::Vector2d c = g.cellCenter(cx, cy);
     return g.clearance(c.x(), c.y());
   };
-  EXPECT_DOUBLE_EQ(at(0, 4), 0.0);                              // edge cell
-  EXPECT_NEAR(at(1, 4), (2.0 - kSqrt2) * 0.1, 1e-6);            // two cells from the frame outside
-  EXPECT_NEAR(at(4, 4), (5.0 - kSqrt2) * 0.1, 1e-6);            // centre: 5 cells to the frame
+  EXPECT_DOUBLE_EQ(at(0, 4), 0.0);                    // edge cell
+  EXPECT_NEAR(at(1, 4), (2.0 - kSqrt2) * 0.1, 1e-6);  // two cells from the frame outside
+  EXPECT_NEAR(at(4, 4), (5.0 - kSqrt2) * 0.1, 1e-6);  // centre: 5 cells to the frame
   EXPECT_DOUBLE_EQ(g.clearance(-0.01, 0.45), 0.0);
   EXPECT_DOUBLE_EQ(g.clearance(0.45, 0.91), 0.0);
   EXPECT_DOUBLE_EQ(g.clearance(std::nan(""), 0.4), 0.0);
@@ -119,7 +123,8 @@ TEST(OccupancyGrid, ClearanceNeverExceedsTheTrueDistanceSoCloseRobotsCollide) {
   for (std::size_t i = 0; i < occ.size(); ++i) {
     occ[i] = occupied(rng);
   }
-  const auto g = gridWhere(30, 20, 0.05, [&](int cx, int cy) { return occ[static_cast<std::size_t>(cy * 30 + cx)]; });
+  const auto g =
+      gridWhere(30, 20, 0.05, [&](int cx, int cy) { return occ[static_cast<std::size_t>(cy * 30 + cx)]; });
   std::uniform_real_distribution<double> ux(0.0, 1.5), uy(0.0, 1.0), ur(0.0, 0.3);
   int close = 0;
   for (int i = 0; i < 20000; ++i) {
@@ -143,7 +148,8 @@ TEST(OccupancyGrid, ExactClearanceIsTheTrueDistanceUpToTheLimit) {
   for (std::size_t i = 0; i < occ.size(); ++i) {
     occ[i] = occupied(rng);
   }
-  const auto g = gridWhere(40, 30, 0.05, [&](int cx, int cy) { return occ[static_cast<std::size_t>(cy * 40 + cx)]; });
+  const auto g =
+      gridWhere(40, 30, 0.05, [&](int cx, int cy) { return occ[static_cast<std::size_t>(cy * 40 + cx)]; });
   std::uniform_real_distribution<double> ux(-0.1, 2.1), uy(-0.1, 1.6), ul(0.0, 0.5);
   int exact = 0, above = 0;
   for (int i = 0; i < 20000; ++i) {
@@ -189,11 +195,12 @@ TEST(OccupancyGrid, ThinWallBlocksA30cmStepAndSight) {
 }
 
 TEST(OccupancyGrid, DiagonalWallOneCellThickBlocksMotionAndSight) {
-  // Anti-diagonal wall: cells with cx + cy == 41, 0.05 m cells. Neighbouring wall cells touch only at corners,
-  // and the main diagonal passes exactly through those corners.
+  // Anti-diagonal wall: cells with cx + cy == 41, 0.05 m cells. Neighbouring wall cells touch only at
+  // corners, and the main diagonal passes exactly through those corners.
   const auto g = gridWhere(60, 60, 0.05, [](int cx, int cy) { return cx + cy == 41; });
   const Eigen::Vector2d a = g.cellCenter(18, 18);
-  const Eigen::Vector2d b = a + Eigen::Vector2d(0.3, 0.3) / kSqrt2;  // a 0.3 m step through the corner (21, 21)
+  const Eigen::Vector2d b =
+      a + Eigen::Vector2d(0.3, 0.3) / kSqrt2;  // a 0.3 m step through the corner (21, 21)
   EXPECT_FALSE(g.segmentClear(a, b, 0.0));
   SightConfig sight;
   sight.person_radius = 0.05;
@@ -213,13 +220,7 @@ TEST(OccupancyGrid, DiagonalWallOneCellThickBlocksMotionAndSight) {
 
 TEST(OccupancyGrid, UnknownCellsBlockMotionButNotSightByDefault) {
   const std::vector<std::string> rows = {
-      ".........",
-      ".........",
-      "....?....",
-      "....?....",
-      "....?....",
-      ".........",
-      ".........",
+      ".........", ".........", "....?....", "....?....", "....?....", ".........", ".........",
   };
   const Pose2D robot{1.5, 3.5, 0.0}, person{7.5, 3.5, 0.0};
   SightConfig sight;
@@ -262,7 +263,7 @@ TEST(OccupancyGrid, PersonsOwnCellsDoNotOccludeButAPersonOffTheMapIsInvisible) {
   EXPECT_FALSE(g.lineOfSight(robot, {7.5, 1.5, 0.0}, sight));
   EXPECT_FALSE(g.lineOfSight(robot, {10.5, 1.5, 0.0}, sight));  // off the map
   EXPECT_FALSE(g.lineOfSight(robot, {5.0, -0.1, 0.0}, sight));
-  EXPECT_TRUE(g.lineOfSight(robot, {0.6, 1.6, 0.0}, sight));    // same cell
+  EXPECT_TRUE(g.lineOfSight(robot, {0.6, 1.6, 0.0}, sight));  // same cell
 }
 
 TEST(OccupancyGrid, RotatedOriginRoundTripsAndRotatesObstacles) {
@@ -289,7 +290,8 @@ TEST(OccupancyGrid, RotatedOriginRoundTripsAndRotatesObstacles) {
   const Eigen::Vector2d obstacle = g.cellCenter(2, 2);
   EXPECT_EQ(g.cell(2, 2), CellState::Occupied);
   EXPECT_DOUBLE_EQ(g.clearance(obstacle.x(), obstacle.y()), 0.0);
-  EXPECT_DOUBLE_EQ(g.clearance(2.0 - 0.01 * c, -1.0 - 0.01 * s), 0.0);  // behind the origin along the grid's x
+  EXPECT_DOUBLE_EQ(g.clearance(2.0 - 0.01 * c, -1.0 - 0.01 * s),
+                   0.0);  // behind the origin along the grid's x
   // In the unrotated frame (2,2)'s centre would be at (3.25, 0.25): here that point reads another cell.
   EXPECT_NE(g.worldToCell(3.25, 0.25), Eigen::Vector2i(2, 2));
   // Sight along the grid row through the obstacle is blocked; along the row below it is not.
@@ -315,8 +317,9 @@ TEST(OccupancyGrid, FromOccupancyValuesUsesTheThresholds) {
   info.origin = {1.0, 2.0, 0.0};
   const std::vector<std::int8_t> data = {-1, 0, 19, 20, 65, 66, 100, -5};
   const auto g = OccupancyGrid::fromOccupancyValues(info, data);
-  const CellState expected[] = {CellState::Unknown,  CellState::Free,     CellState::Free,     CellState::Unknown,
-                                CellState::Unknown,  CellState::Occupied, CellState::Occupied, CellState::Unknown};
+  const CellState expected[] = {CellState::Unknown,  CellState::Free,    CellState::Free,
+                                CellState::Unknown,  CellState::Unknown, CellState::Occupied,
+                                CellState::Occupied, CellState::Unknown};
   for (int i = 0; i < 8; ++i) {
     EXPECT_EQ(g.cell(i, 0), expected[i]) << i;
   }

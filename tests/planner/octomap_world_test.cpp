@@ -48,8 +48,9 @@ std::shared_ptr<octomap::OcTree> buildRoom() {
                               (in(x, 1.0, 1.1) && in(y, 1.0, 1.1) && z < 1.8) ||
                               (in(x, 1.5, 1.6) && in(y, 4.5, 4.6) && z < 0.1) ||
                               (in(x, 1.5, 1.6) && in(y, 2.5, 2.6) && in(z, 1.5, 1.6));
-        tree->updateNode(octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)),
-                         occupied, /*lazy_eval=*/true);
+        tree->updateNode(
+            octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)), occupied,
+            /*lazy_eval=*/true);
       }
     }
   }
@@ -74,8 +75,8 @@ TEST(OctoMapWorld, SliceGeometryAndCellStates) {
   EXPECT_EQ(s.cell(15, 45), CellState::Free);      // cable below floor clearance
   EXPECT_EQ(s.cell(15, 25), CellState::Free);      // lamp above the robot
   EXPECT_EQ(s.cell(5, 5), CellState::Free);
-  EXPECT_EQ(s.cell(52, 52), CellState::Unknown);   // no voxels at all
-  EXPECT_EQ(s.cell(57, 57), CellState::Unknown);   // only known above the robot: says nothing at robot height
+  EXPECT_EQ(s.cell(52, 52), CellState::Unknown);  // no voxels at all
+  EXPECT_EQ(s.cell(57, 57), CellState::Unknown);  // only known above the robot: says nothing at robot height
   EXPECT_EQ(s.count(CellState::Occupied), 5u * 20u + 20u + 1u);
   EXPECT_EQ(s.count(CellState::Unknown), 100u);
   EXPECT_EQ(s.count(CellState::Free), 3600u - 121u - 100u);
@@ -93,7 +94,7 @@ TEST(OctoMapWorld, LowTableBlocksMotionButNotSight) {
   EXPECT_DOUBLE_EQ(w.clearance(2.25, 4.05), 0.0);
   EXPECT_FALSE(w.segmentClear({1.85, 4.0}, {2.15, 4.0}, 0.2));  // a 0.3 m step onto the table
   EXPECT_FALSE(w.segmentClear({1.6, 4.0}, {1.9, 4.0}, 0.3));    // close enough to touch it
-  EXPECT_TRUE(w.segmentClear({1.2, 4.0}, {1.5, 4.0}, 0.3));     // the cable below floor clearance is no obstacle
+  EXPECT_TRUE(w.segmentClear({1.2, 4.0}, {1.5, 4.0}, 0.3));  // the cable below floor clearance is no obstacle
   EXPECT_TRUE(w.lineOfSight(at(1.0, 4.0), at(3.0, 4.0), sight));
   EXPECT_TRUE(w.lineOfSight(at(3.0, 4.0), at(1.0, 4.0), sight));
   // A sensor lower than the table top does not see over it.
@@ -131,7 +132,8 @@ TEST(OctoMapWorld, ThePersonsOwnVoxelsDoNotOccludeAndOffMapIsInvisible) {
 TEST(OctoMapWorld, UnknownIsFreeForMotionByDefaultAndAnObstacleOnRequest) {
   OctoMapWorldOptions o;
   const OctoMapWorld lenient(buildRoom(), o);
-  EXPECT_NEAR(lenient.clearance(5.25, 5.25), (8.0 - std::sqrt(2.0)) * kRes, 1e-6);  // 8 cells to the map's edge
+  EXPECT_NEAR(lenient.clearance(5.25, 5.25), (8.0 - std::sqrt(2.0)) * kRes,
+              1e-6);  // 8 cells to the map's edge
   o.unknown_is_obstacle = true;
   const OctoMapWorld strict(buildRoom(), o);
   EXPECT_DOUBLE_EQ(strict.clearance(5.25, 5.25), 0.0);

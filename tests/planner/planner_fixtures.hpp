@@ -17,7 +17,8 @@ namespace followahead {
 
 constexpr double kPi = std::numbers::pi;
 
-// The person walks from (x0, y0) along `heading` at `speed` m/s; samples every 0.25 s for 2 s, newest at t = 2.
+// The person walks from (x0, y0) along `heading` at `speed` m/s; samples every 0.25 s for 2 s, newest at t
+// = 2.
 inline std::vector<HumanSample> walk(double x0, double y0, double heading, double speed) {
   std::vector<HumanSample> h;
   for (int i = 0; i <= 8; ++i) {
@@ -27,9 +28,9 @@ inline std::vector<HumanSample> walk(double x0, double y0, double heading, doubl
   return h;
 }
 
-// A hand-made Q-net (observation [x, y, cos, sin] of the person in the robot frame): it steers toward the point
-// 1.5 m ahead of the person. y_t = y + 1.5 sin is that point's lateral offset; hidden relu(y_t), relu(-y_t);
-// Q(right) = 0.5 (relu(-y_t) - relu(y_t)), Q(straight) = 0.5 - 0.5 |y_t|, Q(left) = -Q(right).
+// A hand-made Q-net (observation [x, y, cos, sin] of the person in the robot frame): it steers toward the
+// point 1.5 m ahead of the person. y_t = y + 1.5 sin is that point's lateral offset; hidden relu(y_t),
+// relu(-y_t); Q(right) = 0.5 (relu(-y_t) - relu(y_t)), Q(straight) = 0.5 - 0.5 |y_t|, Q(left) = -Q(right).
 inline std::shared_ptr<const QNet> steeringNet() {
   QNetWeights w;
   w.observation = ObservationKind::RobotFramePoseSinCos;
@@ -62,7 +63,8 @@ struct GridBuilder {
     info.origin = {x0, y0, 0.0};
     cells.assign(static_cast<std::size_t>(info.width * info.height), CellState::Free);
   }
-  GridBuilder& box(double x_min, double y_min, double x_max, double y_max, CellState s = CellState::Occupied) {
+  GridBuilder& box(double x_min, double y_min, double x_max, double y_max,
+                   CellState s = CellState::Occupied) {
     for (int cy = 0; cy < info.height; ++cy) {
       for (int cx = 0; cx < info.width; ++cx) {
         const double x = info.origin.x + (cx + 0.5) * 0.05, y = info.origin.y + (cy + 0.5) * 0.05;
@@ -77,8 +79,8 @@ struct GridBuilder {
 };
 
 inline StopCondition budget(int expansions,
-                     std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt,
-                     const std::atomic<bool>* cancel = nullptr) {
+                            std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt,
+                            const std::atomic<bool>* cancel = nullptr) {
   StopCondition stop;
   stop.max_expansions = expansions;
   stop.deadline = deadline;
@@ -86,10 +88,12 @@ inline StopCondition budget(int expansions,
   return stop;
 }
 
-inline PlanRequest walkRequest(Pose2D robot, double px = 0.0, double py = 0.0, double heading = 0.0, double speed = 0.6) {
+inline PlanRequest walkRequest(Pose2D robot, double px = 0.0, double py = 0.0, double heading = 0.0,
+                               double speed = 0.6) {
   PlanRequest req;
   req.robot = robot;
-  req.history = walk(px - 2.0 * speed * std::cos(heading), py - 2.0 * speed * std::sin(heading), heading, speed);
+  req.history =
+      walk(px - 2.0 * speed * std::cos(heading), py - 2.0 * speed * std::sin(heading), heading, speed);
   return req;
 }
 

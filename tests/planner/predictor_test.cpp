@@ -39,7 +39,8 @@ TEST(ValidateHistory, RejectsUnusableInput) {
   EXPECT_NE(validateHistory(back), "");
   const std::vector<HumanSample> nan{{0.0, 0, 0, {}}, {1.0, std::nan(""), 0, {}}};
   EXPECT_NE(validateHistory(nan).find("non-finite"), std::string::npos);
-  const std::vector<HumanSample> bad_theta{{0.0, 0, 0, {}}, {1.0, 1, 0, std::numeric_limits<double>::infinity()}};
+  const std::vector<HumanSample> bad_theta{{0.0, 0, 0, {}},
+                                           {1.0, 1, 0, std::numeric_limits<double>::infinity()}};
   EXPECT_NE(validateHistory(bad_theta), "");
   const std::vector<HumanSample> ok{{0.0, 0, 0, {}}, {1.0, 1, 0, {}}};
   EXPECT_EQ(validateHistory(ok), "");
@@ -143,7 +144,9 @@ TEST(CtrvPredictor, CircleBeatsTheLine) {
 TEST(CtrvPredictor, ClockwiseCircleAcrossPlusMinusPiWithIrregularTimes) {
   // Clockwise, the heading passes +-pi during the window; irregular times.
   const double r = 1.5, w = -0.6, phase = 2.0;
-  auto at = [&](double t) { return Eigen::Vector2d(r * std::cos(phase + w * t), r * std::sin(phase + w * t)); };
+  auto at = [&](double t) {
+    return Eigen::Vector2d(r * std::cos(phase + w * t), r * std::sin(phase + w * t));
+  };
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> gap(0.05, 0.3);
   std::vector<HumanSample> h;
@@ -194,7 +197,8 @@ TEST(CvPredictor, StraightWalkWithoutNoiseIsFollowed) {
   EXPECT_NEAR(p[6].theta, std::atan2(0.3, 0.4), 0.01);
 }
 
-// The case (#14): at sigma 0.03 m the paper's line fit is 0.03 m off 3 s ahead, the former ctrv 2.01 m.
+// The case (#14): at sigma 0.03 m the paper's line fit is 0.03 m off 3 s ahead, the former ctrv 2.01
+// m.
 TEST(CvPredictor, TrackerNoiseOnAStraightWalkIsSmoothed) {
   EXPECT_LT(medianErrorAt3s(PredictorKind::Cv, 0.03, 40), 0.15);
   EXPECT_LT(medianErrorAt3s(PredictorKind::Cv, 0.05, 40), 0.25);

@@ -23,10 +23,10 @@ bool sameTree(const SearchTree& a, const SearchTree& b) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     const Node &x = a[i], &y = b[i];
     if (x.robot.x != y.robot.x || x.robot.y != y.robot.y || x.robot.theta != y.robot.theta ||
-        x.human.x != y.human.x || x.human.y != y.human.y || x.value != y.value || x.own_value != y.own_value ||
-        x.parent != y.parent || x.first_child != y.first_child || x.visits != y.visits ||
-        x.child_count != y.child_count || x.action != y.action || x.depth != y.depth || x.status != y.status ||
-        x.expanded != y.expanded) {
+        x.human.x != y.human.x || x.human.y != y.human.y || x.value != y.value ||
+        x.own_value != y.own_value || x.parent != y.parent || x.first_child != y.first_child ||
+        x.visits != y.visits || x.child_count != y.child_count || x.action != y.action ||
+        x.depth != y.depth || x.status != y.status || x.expanded != y.expanded) {
       return false;
     }
   }
@@ -34,7 +34,8 @@ bool sameTree(const SearchTree& a, const SearchTree& b) {
 }
 
 // Invariants every tree must keep: children contiguous and stepped from their parent; collision children
-// unvalued and unexpanded; occluded children -1 and unexpanded; visits and values are the backpropagated sums.
+// unvalued and unexpanded; occluded children -1 and unexpanded; visits and values are the backpropagated
+// sums.
 void checkTree(const PlanResult& r, const SearchConfig& config, const World& world) {
   const SearchTree& t = r.tree;
   ASSERT_FALSE(t.empty());
@@ -50,7 +51,8 @@ void checkTree(const PlanResult& r, const SearchConfig& config, const World& wor
     ASSERT_LT(static_cast<std::int32_t>(i), p.first_child + p.child_count);
     EXPECT_EQ(n.depth, p.depth + 1);
     EXPECT_EQ(static_cast<std::int32_t>(i) - p.first_child, n.action);
-    const Pose2D step = applyStep(p.robot, config.action_turns[static_cast<std::size_t>(n.action)], config.step_length);
+    const Pose2D step =
+        applyStep(p.robot, config.action_turns[static_cast<std::size_t>(n.action)], config.step_length);
     EXPECT_EQ(step.x, n.robot.x);
     EXPECT_EQ(step.y, n.robot.y);
     const bool clear =
@@ -192,14 +194,15 @@ TEST(Planner, FreeSpaceGoalIsOneToTwoMetresAheadOfThePerson) {
     int expansions;
   };
   // Start poses from which 1-2 m ahead is reachable at the robot's speed (equal to the person's here).
-  const Case cases[] = {{{1.5, 0.0, 0.0}, 0.0, 364},   {{1.5, 0.0, 0.0}, 0.0, 100},  {{2.5, 0.0, 0.0}, 0.0, 364},
-                        {{1.8, 0.6, -0.3}, 0.0, 200},  {{1.5, 0.0, 0.7}, 0.0, 364},  {{0.0, 1.5, kPi / 2}, kPi / 2, 364},
-                        {{-1.5, 0.2, kPi}, kPi, 200},  {{1.2, 0.8, 0.3}, 0.3, 100}};
+  const Case cases[] = {{{1.5, 0.0, 0.0}, 0.0, 364},  {{1.5, 0.0, 0.0}, 0.0, 100},
+                        {{2.5, 0.0, 0.0}, 0.0, 364},  {{1.8, 0.6, -0.3}, 0.0, 200},
+                        {{1.5, 0.0, 0.7}, 0.0, 364},  {{0.0, 1.5, kPi / 2}, kPi / 2, 364},
+                        {{-1.5, 0.2, kPi}, kPi, 200}, {{1.2, 0.8, 0.3}, 0.3, 100}};
   for (const Case& c : cases) {
     for (std::uint64_t seed : {1u, 2u, 3u}) {
       config.seed = seed;
-      const PlanResult r = planner.plan(walkRequest(c.robot, 0.0, 0.0, c.heading), world, config,
-                                        budget(c.expansions));
+      const PlanResult r =
+          planner.plan(walkRequest(c.robot, 0.0, 0.0, c.heading), world, config, budget(c.expansions));
       ASSERT_EQ(r.status, PlanStatus::Ok);
       const TimedPose& person = r.human_prediction.back();
       EXPECT_NEAR(person.x, 1.8 * std::cos(c.heading), 1e-9);
@@ -252,7 +255,8 @@ TEST(Planner, GoalAvoidsAnObstacleAheadOfThePerson) {
   ASSERT_EQ(free_plan.status, PlanStatus::Ok);
   // A block right where the free-space goal is.
   const Pose2D g = free_plan.goal;
-  const OccupancyGrid blocked = GridBuilder(10, 6, -3, -3).box(g.x - 0.3, g.y - 0.5, g.x + 0.3, g.y + 0.5).build();
+  const OccupancyGrid blocked =
+      GridBuilder(10, 6, -3, -3).box(g.x - 0.3, g.y - 0.5, g.x + 0.3, g.y + 0.5).build();
   const PlanResult r = planner.plan(req, blocked, config, budget(364));
   ASSERT_EQ(r.status, PlanStatus::Ok);
   EXPECT_GT(r.stats.collisions, 0);
@@ -346,10 +350,8 @@ TEST(Planner, OccludedChildrenGetMinusOneAndAreNotExpanded) {
   Planner planner(steeringNet());
   // The person stands inside a closed ring of wall (0.6 m out, beyond its own 0.3 m radius); the robot is
   // outside, so every child loses sight.
-  const OccupancyGrid ring = GridBuilder(8, 8, -4, -4)
-                                 .box(-0.7, -0.7, 0.7, 0.7)
-                                 .box(-0.6, -0.6, 0.6, 0.6, CellState::Free)
-                                 .build();
+  const OccupancyGrid ring =
+      GridBuilder(8, 8, -4, -4).box(-0.7, -0.7, 0.7, 0.7).box(-0.6, -0.6, 0.6, 0.6, CellState::Free).build();
   PlanRequest req;
   req.robot = {2.0, 0.0, 0.0};
   req.prediction = {{0.0, 0.0, 0.0, 0.0}};

@@ -1,8 +1,8 @@
 #include "followahead/io/weights_io.hpp"
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -140,14 +140,17 @@ TEST(WeightsJson, ErrorsCarryAJsonPointer) {
             std::string::npos);
   EXPECT_NE(parseError(edited("\"bias\": [0, 0, 0]", "\"bias\": [0, \"x\", 0]")).find("/layers/1/bias/1:"),
             std::string::npos);
-  EXPECT_NE(parseError(edited("[[1, 0, 0], [0, 1, 0]]", "[[1, 0, 0], [0, 1e999, 0]]")).find("number overflow"),
-            std::string::npos);
-  EXPECT_NE(parseError(edited("[[1, 0, 0], [0, 1, 0]]", "[[1, 0, 0], [0, 1e300, 0]]")).find("/layers/0/weight/1/1: outside the range of a 32-bit float"),
+  EXPECT_NE(
+      parseError(edited("[[1, 0, 0], [0, 1, 0]]", "[[1, 0, 0], [0, 1e999, 0]]")).find("number overflow"),
+      std::string::npos);
+  EXPECT_NE(parseError(edited("[[1, 0, 0], [0, 1, 0]]", "[[1, 0, 0], [0, 1e300, 0]]"))
+                .find("/layers/0/weight/1/1: outside the range of a 32-bit float"),
             std::string::npos);
   EXPECT_NE(parseError(edited("\"tanh\"", "\"sigmoid\"")).find("/layers/0/activation:"), std::string::npos);
   EXPECT_NE(parseError(edited(", \"activation\": \"identity\"", "")).find("/layers/1/activation: missing"),
             std::string::npos);
-  EXPECT_NE(parseError(edited("\"time_step\"", "\"timestep\"")).find("/timestep: unknown field"), std::string::npos);
+  EXPECT_NE(parseError(edited("\"time_step\"", "\"timestep\"")).find("/timestep: unknown field"),
+            std::string::npos);
   EXPECT_NE(parseError(edited("\"hand\"", "3")).find("/metadata/source:"), std::string::npos);
   EXPECT_NE(parseError(edited("\"version\": 1", "\"version\": 2")).find("/version"), std::string::npos);
   EXPECT_NE(parseError(edited("robot_frame_pose\"", "polar\"")).find("/observation"), std::string::npos);
@@ -180,7 +183,8 @@ TEST(WeightsJson, ActionStepsRoundTripAndAreChecked) {
   EXPECT_NE(parseError(two).find("/action_steps: has 2 entries"), std::string::npos) << parseError(two);
   std::string negative = base;
   negative.insert(at, "\"action_steps\": [0.3, -0.1, 0],\n  ");
-  EXPECT_NE(parseError(negative).find("/action_steps/1: must be >= 0"), std::string::npos) << parseError(negative);
+  EXPECT_NE(parseError(negative).find("/action_steps/1: must be >= 0"), std::string::npos)
+      << parseError(negative);
 }
 
 TEST(Sha256, KnownVectors) {
@@ -188,13 +192,19 @@ TEST(Sha256, KnownVectors) {
   EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   EXPECT_EQ(sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-  EXPECT_EQ(sha256Hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  EXPECT_EQ(sha256Hex(std::string(1000000, 'a')),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
   // Padding edges (reference values from Python's hashlib).
-  EXPECT_EQ(sha256Hex(std::string(55, 'a')), "9f4390f8d30c2dd92ec9f095b65e2b9ae9b0a925a5258e241c9f1e910f734318");
-  EXPECT_EQ(sha256Hex(std::string(56, 'a')), "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a");
-  EXPECT_EQ(sha256Hex(std::string(63, 'a')), "7d3e74a05d7db15bce4ad9ec0658ea98e3f06eeecf16b4c6fff2da457ddc2f34");
-  EXPECT_EQ(sha256Hex(std::string(64, 'a')), "ffe054fe7ae0cb6dc65c3af9b61d5209f439851db43d0ba5997337df154668eb");
-  EXPECT_EQ(sha256Hex(std::string(119, 'a')), "31eba51c313a5c08226adf18d4a359cfdfd8d2e816b13f4af952f7ea6584dcfb");
+  EXPECT_EQ(sha256Hex(std::string(55, 'a')),
+            "9f4390f8d30c2dd92ec9f095b65e2b9ae9b0a925a5258e241c9f1e910f734318");
+  EXPECT_EQ(sha256Hex(std::string(56, 'a')),
+            "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a");
+  EXPECT_EQ(sha256Hex(std::string(63, 'a')),
+            "7d3e74a05d7db15bce4ad9ec0658ea98e3f06eeecf16b4c6fff2da457ddc2f34");
+  EXPECT_EQ(sha256Hex(std::string(64, 'a')),
+            "ffe054fe7ae0cb6dc65c3af9b61d5209f439851db43d0ba5997337df154668eb");
+  EXPECT_EQ(sha256Hex(std::string(119, 'a')),
+            "31eba51c313a5c08226adf18d4a359cfdfd8d2e816b13f4af952f7ea6584dcfb");
 }
 
 }  // namespace

@@ -334,8 +334,11 @@ TEST_F(ServerTest, ParallelClientsAllAnswered) {
 // A deadline-bound plan: depth 20 has far more than 100000 expandable nodes, so the 600 ms deadline stops it.
 json slowPlan(json req, int deadline_ms) {
   // The paper's search runs to its deadline; lead's is done in a millisecond.
-  req["options"] = {
-      {"method", "mcts_drl"}, {"expansions", 100000}, {"depth", 20}, {"deadline_ms", deadline_ms}, {"tree", "none"}};
+  req["options"] = {{"method", "mcts_drl"},
+                    {"expansions", 100000},
+                    {"depth", 20},
+                    {"deadline_ms", deadline_ms},
+                    {"tree", "none"}};
   return req;
 }
 

@@ -43,8 +43,8 @@ TEST(BundledLeadWeights, LoadWithTheLeadActionSetAndTheirProvenance) {
 }
 
 TEST(BundledLeadWeights, BeatRandomOnTheStraightAndSWalks) {
-  // Measured when the file was made: straight 60.00 vs random -51.56, S 2.76 vs -51.24; on the circle the greedy
-  // policy of this net is no better than random (-40.58 vs -41.04): it is a leaf value, not a policy.
+  // Measured when the file was made: straight 60.00 vs random -51.56, S 2.76 vs -51.24; on the circle the
+  // greedy policy of this net is no better than random (-40.58 vs -41.04): it is a leaf value, not a policy.
   const QNetWeights w = io::readWeightsFile(FA_SOURCE_DIR "/models/qnet-lead.json");
   const QNet net(w);
   EvalConfig c;
@@ -66,7 +66,8 @@ TEST(BundledWeights, BeatRandomClearly) {
   const QNet net(io::readWeightsFile(kBundled));
   const EvalResult r = evaluate(net, EvalConfig{});
   for (std::size_t w = 0; w < kEvalWalks.size(); ++w)
-    EXPECT_GT(r.drl[w].reward_sum, r.random[w].reward_sum + 20.0) << toString(kEvalWalks[w]) << "\n" << formatEval(r);
+    EXPECT_GT(r.drl[w].reward_sum, r.random[w].reward_sum + 20.0) << toString(kEvalWalks[w]) << "\n"
+                                                                  << formatEval(r);
   // The figures stored in the metadata are the ones this evaluation reproduces.
   const QNetWeights w = io::readWeightsFile(kBundled);
   EXPECT_NEAR(std::stod(w.metadata.at("eval_circle_drl_return")), r.drl[1].reward_sum, 1e-3);

@@ -97,7 +97,10 @@ TEST_F(FaTrainCli, UnwritableOutput) {
   expectFailure("--out " + dir_.string() + kTiny, "is a directory");
   // A folder that cannot hold files at all even for root: a path below a regular file.
   const fs::path file = dir_ / "plain";
-  { std::FILE* f = std::fopen(file.c_str(), "w"); std::fclose(f); }
+  {
+    std::FILE* f = std::fopen(file.c_str(), "w");
+    std::fclose(f);
+  }
   const CliRun r = run("--out " + (file / "w.json").string() + kTiny);
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("cannot write"), std::string::npos) << r.output;
@@ -105,7 +108,8 @@ TEST_F(FaTrainCli, UnwritableOutput) {
 }
 
 TEST_F(FaTrainCli, TinyRunWritesWeightsCurveAndPlot) {
-  const CliRun r = run("--out " + out_ + " --samples 5000 --iterations 200 --batch 32 --eval-steps 20 --threads 2");
+  const CliRun r =
+      run("--out " + out_ + " --samples 5000 --iterations 200 --batch 32 --eval-steps 20 --threads 2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // Not a terminal: plain progress lines, no carriage returns, and the evaluation table.
   EXPECT_EQ(r.output.find('\r'), std::string::npos);

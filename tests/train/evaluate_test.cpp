@@ -21,11 +21,13 @@ TEST(Evaluate, StraightAheadOnTheStraightWalkScoresEveryStep) {
   // The robot starts 1.5 m ahead and moves at 0.6 m/s like the person: distance 1.5 m, alpha 0 every step,
   // so each step scores eq. 1's maximum of 1.
   const EvalConfig c;
-  const WalkScore s = runWalk(EvalWalk::Straight, [](const Pose2D&, const Pose2D&) { return 1; }, c);
+  const WalkScore s = runWalk(
+      EvalWalk::Straight, [](const Pose2D&, const Pose2D&) { return 1; }, c);
   EXPECT_NEAR(s.reward_sum, c.steps, 1e-9);
   EXPECT_NEAR(s.mean_distance, 1.5, 1e-9);
   // Always turning left spins the robot on a 0.4 m circle while the person walks away.
-  const WalkScore spin = runWalk(EvalWalk::Straight, [](const Pose2D&, const Pose2D&) { return 2; }, c);
+  const WalkScore spin = runWalk(
+      EvalWalk::Straight, [](const Pose2D&, const Pose2D&) { return 2; }, c);
   EXPECT_LT(spin.reward_sum, -20.0);
 }
 
@@ -57,7 +59,8 @@ TEST(Evaluate, GreedyPolicyTakesTheArgmax) {
   EXPECT_EQ(p({0, 0, 0}, {1, 1, 0}), 2);
   const EvalConfig c;
   const auto scores = evaluateGreedy(net, c);
-  const WalkScore spin = runWalk(EvalWalk::Circle, [](const Pose2D&, const Pose2D&) { return 2; }, c);
+  const WalkScore spin = runWalk(
+      EvalWalk::Circle, [](const Pose2D&, const Pose2D&) { return 2; }, c);
   EXPECT_EQ(scores[1].reward_sum, spin.reward_sum);
 }
 

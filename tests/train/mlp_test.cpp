@@ -12,8 +12,8 @@ namespace followahead::train {
 namespace {
 
 // Loss of the training objective (Huber on the taken action) for a given network, in double.
-double lossOf(const Mlp& mlp, const Eigen::MatrixXf& x, const std::vector<std::uint8_t>& a, const Eigen::VectorXf& y,
-              double delta) {
+double lossOf(const Mlp& mlp, const Eigen::MatrixXf& x, const std::vector<std::uint8_t>& a,
+              const Eigen::VectorXf& y, double delta) {
   ForwardCache cache;
   Eigen::MatrixXf d_q;
   return huberLoss(mlp.forward(x, cache), a, y, d_q, delta);
@@ -55,8 +55,10 @@ void gradientCheck(Activation hidden_activation, double target_scale, double del
       Mlp plus = mlp, minus = mlp;
       param_ref(plus) += h;
       param_ref(minus) -= h;
-      const double numeric = (lossOf(plus, p.x, p.a, p.y, delta) - lossOf(minus, p.x, p.a, p.y, delta)) / (2.0 * h);
-      const double err = std::abs(numeric - analytic) / std::max(1e-2, std::abs(numeric) + std::abs(analytic));
+      const double numeric =
+          (lossOf(plus, p.x, p.a, p.y, delta) - lossOf(minus, p.x, p.a, p.y, delta)) / (2.0 * h);
+      const double err =
+          std::abs(numeric - analytic) / std::max(1e-2, std::abs(numeric) + std::abs(analytic));
       worst = std::max(worst, err);
       EXPECT_LT(err, 2e-2) << "layer " << l << " analytic " << analytic << " numeric " << numeric;
       ++checked;
@@ -72,7 +74,9 @@ void gradientCheck(Activation hidden_activation, double target_scale, double del
   ::testing::Test::RecordProperty("worst_relative_error", std::to_string(worst));
 }
 
-TEST(MlpGradient, TanhMatchesFiniteDifferencesInTheQuadraticRegion) { gradientCheck(Activation::Tanh, 0.3, 10.0); }
+TEST(MlpGradient, TanhMatchesFiniteDifferencesInTheQuadraticRegion) {
+  gradientCheck(Activation::Tanh, 0.3, 10.0);
+}
 
 TEST(MlpGradient, TanhMatchesFiniteDifferencesInTheLinearHuberRegion) {
   // Targets far away: every error is beyond delta, so the clipped branch of the Huber gradient is checked.
@@ -107,7 +111,8 @@ TEST(HuberLoss, ValuesAndGradients) {
   Eigen::VectorXf y(2);
   y << 1.5f, 4.0f;
   Eigen::MatrixXf d;
-  // Sample 0 takes action 1: q = 2, e = 0.5 -> 0.125. Sample 1 takes action 2: q = 0, e = -4 -> 4 - 0.5 = 3.5.
+  // Sample 0 takes action 1: q = 2, e = 0.5 -> 0.125. Sample 1 takes action 2: q = 0, e = -4 -> 4 - 0.5
+  // = 3.5.
   const double loss = huberLoss(q, {1, 2}, y, d, 1.0);
   EXPECT_DOUBLE_EQ(loss, (0.125 + 3.5) / 2);
   EXPECT_FLOAT_EQ(d(1, 0), 0.25f);
@@ -143,7 +148,8 @@ TEST(Adam, FitsASmoothFunction) {
 }
 
 TEST(Mlp, GlorotIsSeededAndShaped) {
-  const Mlp a = Mlp::glorot(4, {64, 64}, 3, Activation::Tanh, 42), b = Mlp::glorot(4, {64, 64}, 3, Activation::Tanh, 42);
+  const Mlp a = Mlp::glorot(4, {64, 64}, 3, Activation::Tanh, 42),
+            b = Mlp::glorot(4, {64, 64}, 3, Activation::Tanh, 42);
   const Mlp c = Mlp::glorot(4, {64, 64}, 3, Activation::Tanh, 43);
   EXPECT_EQ(a.parameterCount(), 4u * 64 + 64 + 64 * 64 + 64 + 64 * 3 + 3);
   EXPECT_EQ(a.layers()[1].weight, b.layers()[1].weight);

@@ -47,7 +47,8 @@ TEST(DoubleDqn, TargetUsesOnlineArgmaxAndTargetValue) {
   Batch b;
   b.obs_end.resize(4, 2);
   b.obs_end.col(0) << 0.0f, 0.5f, 0.2f, 0.0f;  // online argmax 1 -> target value 10 * 0.5 + 2 = 7
-  b.obs_end.col(1) << 0.9f, 0.1f, 0.3f, 0.0f;  // online argmax 0 -> target value 9 + 1 = 10 (target's max is 0 too)
+  b.obs_end.col(1) << 0.9f, 0.1f, 0.3f,
+      0.0f;  // online argmax 0 -> target value 9 + 1 = 10 (target's max is 0 too)
   b.ret.resize(2);
   b.ret << 1.0f, -2.0f;
   b.steps = {3, 1};
@@ -109,8 +110,8 @@ TEST(Trainer, SameSeedGivesBitIdenticalWeights) {
 TEST(Trainer, SmallRunBeatsRandomOnTheCircleWalk) {
   // 200k tuples, 8000 updates of 128 (seconds on an idle 2-core machine). Measured (deterministic):
   // circle drl -39.3 vs random -43.3 (margin +4.0), S -3.0 vs -51.3, straight 60.0 vs -47.2. The circle is
-  // the hard walk for a search-free greedy policy (the observation cannot show that the person keeps turning);
-  // the paper's DRL-only baseline also loses the person there.
+  // the hard walk for a search-free greedy policy (the observation cannot show that the person keeps
+  // turning); the paper's DRL-only baseline also loses the person there.
   DatasetConfig dc = data(200'000, 1, 2);
   TrainConfig tc = quick(8'000, 1);
   const TrainResult r = trainQNet(generateDataset(dc), dc, tc, EvalConfig{});

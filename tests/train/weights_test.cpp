@@ -1,7 +1,7 @@
 // Trained weights through the planner's own file format and Q-net: reload, identical Q values, same hash.
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -15,7 +15,8 @@ namespace followahead::train {
 namespace {
 
 std::filesystem::path tempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("fa_train_" + name + "_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("fa_train_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }
@@ -116,8 +117,9 @@ TEST(Weights, RunTrainingWritesWeightsCsvAndPlot) {
   o.command_line = "test";
   const TrainResult r = runTraining(o);
   const QNetWeights w = io::readWeightsFile(o.out);
-  for (const char* key : {"command_line", "seed", "samples", "iterations", "final_loss", "created", "weights_sha256",
-                          "eval_circle_drl_return", "eval_circle_random_return", "eval_s_drl_mean_distance"})
+  for (const char* key :
+       {"command_line", "seed", "samples", "iterations", "final_loss", "created", "weights_sha256",
+        "eval_circle_drl_return", "eval_circle_random_return", "eval_s_drl_mean_distance"})
     EXPECT_TRUE(w.metadata.count(key)) << key;
   EXPECT_EQ(w.metadata.at("weights_sha256"), weightsSha256(w));
   EXPECT_EQ(w.metadata.at("samples"), "20000");

@@ -25,7 +25,8 @@ std::string fmt(double v) {
 
 bool finite(double v) { return std::isfinite(v); }
 
-// A time-ascending prediction (>= 2 poses) at time t: linear between its poses, constant velocity past its ends.
+// A time-ascending prediction (>= 2 poses) at time t: linear between its poses, constant velocity past its
+// ends.
 client::TimedPose sampleAt(const std::vector<client::TimedPose>& p, double t) {
   std::size_t i = 0;
   while (i + 2 < p.size() && p[i + 1].t < t) ++i;
@@ -39,12 +40,18 @@ client::TimedPose sampleAt(const std::vector<client::TimedPose>& p, double t) {
 
 const char* reasonFor(client::ErrorKind kind) {
   switch (kind) {
-    case client::ErrorKind::Connection: return "service unreachable";
-    case client::ErrorKind::Timeout: return "service too slow";
-    case client::ErrorKind::Overloaded: return "service overloaded";
-    case client::ErrorKind::Problem: return "service rejected the request";
-    case client::ErrorKind::Protocol: return "bad answer from service";
-    case client::ErrorKind::InvalidArgument: return "invalid request";
+    case client::ErrorKind::Connection:
+      return "service unreachable";
+    case client::ErrorKind::Timeout:
+      return "service too slow";
+    case client::ErrorKind::Overloaded:
+      return "service overloaded";
+    case client::ErrorKind::Problem:
+      return "service rejected the request";
+    case client::ErrorKind::Protocol:
+      return "bad answer from service";
+    case client::ErrorKind::InvalidArgument:
+      return "invalid request";
   }
   return "service error";
 }
@@ -60,9 +67,12 @@ State stateOf(Mode mode, std::string reason) {
 
 const char* toString(Mode mode) {
   switch (mode) {
-    case Mode::Waiting: return "waiting";
-    case Mode::Following: return "following";
-    case Mode::Holding: return "holding";
+    case Mode::Waiting:
+      return "waiting";
+    case Mode::Following:
+      return "following";
+    case Mode::Holding:
+      return "holding";
   }
   return "unknown";
 }
@@ -73,14 +83,18 @@ std::string State::text() const {
   std::string extra = target.empty() ? std::string() : "track " + target;
   if (others > 0) {
     extra += (extra.empty() ? "" : ", ") + std::to_string(others) +
-             (!locked ? "" : others == 1 ? " other" : " others") + " in view";
+             (!locked       ? ""
+              : others == 1 ? " other"
+                            : " others") +
+             " in view";
   }
   return extra.empty() ? s : s + " (" + extra + ")";
 }
 
 void BridgeConfig::validate() const {
   auto positive = [](double v, const char* name) {
-    if (!(v > 0.0) || !finite(v)) throw std::invalid_argument(std::string("BridgeConfig.") + name + " must be > 0");
+    if (!(v > 0.0) || !finite(v))
+      throw std::invalid_argument(std::string("BridgeConfig.") + name + " must be > 0");
   };
   positive(period, "period");
   positive(history_window, "history_window");
@@ -90,7 +104,8 @@ void BridgeConfig::validate() const {
   positive(lock_release, "lock_release");
   positive(start_distance, "start_distance");
   positive(call_deadline, "call_deadline");
-  if (!(occlusion_tolerance >= 0.0)) throw std::invalid_argument("BridgeConfig.occlusion_tolerance must be >= 0");
+  if (!(occlusion_tolerance >= 0.0))
+    throw std::invalid_argument("BridgeConfig.occlusion_tolerance must be >= 0");
   if (!(goal_min_move >= 0.0) || !(goal_min_turn >= 0.0)) {
     throw std::invalid_argument("BridgeConfig.goal_min_move / goal_min_turn must be >= 0");
   }
@@ -150,7 +165,8 @@ InputResult BridgeCore::selectTargetNear(double x, double y, double now) {
   }
   if (!best || best_d > config_.association_gate) {
     return {InputStatus::Refused,
-            "no person in view within " + fmt(config_.association_gate) + " m of (" + fmt(x) + ", " + fmt(y) + ")",
+            "no person in view within " + fmt(config_.association_gate) + " m of (" + fmt(x) + ", " + fmt(y) +
+                ")",
             ""};
   }
   lockOn(best_id, true);
@@ -246,8 +262,9 @@ InputResult BridgeCore::addOdom(const OdomInput& odom, double now) {
     return refuse(name + " not finite", name + " is not finite");
   }
   if (!odom.frame.empty() && odom.frame != config_.map_frame) {
-    return refuse(name + " in frame '" + odom.frame + "', not '" + config_.map_frame + "'",
-                  name + " in frame '" + odom.frame + "', expected the map frame '" + config_.map_frame + "'");
+    return refuse(
+        name + " in frame '" + odom.frame + "', not '" + config_.map_frame + "'",
+        name + " in frame '" + odom.frame + "', expected the map frame '" + config_.map_frame + "'");
   }
   if (now - odom.stamp > config_.odom_timeout) {
     return refuse(name + " stale", name + " stamp " + fmt(odom.stamp) + " is " + fmt(now - odom.stamp) +
@@ -265,7 +282,8 @@ InputResult BridgeCore::addOdom(const OdomInput& odom, double now) {
   return {};
 }
 
-bool BridgeCore::toMapFrame(const std::string& frame, double& x, double& y, std::optional<double>& theta) const {
+bool BridgeCore::toMapFrame(const std::string& frame, double& x, double& y,
+                            std::optional<double>& theta) const {
   if (frame.empty() || frame == config_.map_frame) return true;
   if (config_.person_frame.empty() || frame != config_.person_frame) return false;
   const auto& tf = config_.person_tf;
@@ -279,10 +297,12 @@ bool BridgeCore::toMapFrame(const std::string& frame, double& x, double& y, std:
 }
 
 InputResult BridgeCore::addPerson(const PersonInput& person, double now) {
-  if (!finite(person.stamp) || !finite(person.x) || !finite(person.y) || (person.theta && !finite(*person.theta))) {
+  if (!finite(person.stamp) || !finite(person.x) || !finite(person.y) ||
+      (person.theta && !finite(*person.theta))) {
     return refusePersonInput("person pose not finite", "person pose is not finite", now);
   }
-  client::HumanSample s{person.stamp, person.x, person.y, config_.person_heading ? person.theta : std::nullopt};
+  client::HumanSample s{person.stamp, person.x, person.y,
+                        config_.person_heading ? person.theta : std::nullopt};
   if (!toMapFrame(person.frame, s.x, s.y, s.theta)) {
     return refusePersonInput("person pose in frame '" + person.frame + "', not '" + config_.map_frame + "'",
                              "person in frame '" + person.frame + "', expected '" + config_.map_frame + "'" +
@@ -292,10 +312,12 @@ InputResult BridgeCore::addPerson(const PersonInput& person, double now) {
   return storePerson(person.id, s, now, false);
 }
 
-InputResult BridgeCore::storePerson(const std::string& id, const client::HumanSample& s, double now, bool anonymous) {
+InputResult BridgeCore::storePerson(const std::string& id, const client::HumanSample& s, double now,
+                                    bool anonymous) {
   if (now - s.t > config_.person_timeout) {
-    return refusePersonInput("person pose stale", "person stamp " + fmt(s.t) + " is " + fmt(now - s.t) +
-                                                      " s old (limit " + fmt(config_.person_timeout) + " s)",
+    return refusePersonInput("person pose stale",
+                             "person stamp " + fmt(s.t) + " is " + fmt(now - s.t) + " s old (limit " +
+                                 fmt(config_.person_timeout) + " s)",
                              now);
   }
   auto it = tracks_.find(id);
@@ -305,7 +327,8 @@ InputResult BridgeCore::storePerson(const std::string& id, const client::HumanSa
       auto oldest = tracks_.end();
       for (auto t = tracks_.begin(); t != tracks_.end(); ++t) {
         if (locked_ && t->first == *locked_) continue;
-        if (oldest == tracks_.end() || t->second.samples.back().t < oldest->second.samples.back().t) oldest = t;
+        if (oldest == tracks_.end() || t->second.samples.back().t < oldest->second.samples.back().t)
+          oldest = t;
       }
       if (oldest != tracks_.end()) tracks_.erase(oldest);
     }
@@ -313,11 +336,12 @@ InputResult BridgeCore::storePerson(const std::string& id, const client::HumanSa
   }
   auto& samples = it->second.samples;
   if (!samples.empty() && s.t <= samples.back().t) {
-    return {InputStatus::Refused, "person stamp " + fmt(s.t) + " is not newer than the previous " + fmt(samples.back().t),
+    return {InputStatus::Refused,
+            "person stamp " + fmt(s.t) + " is not newer than the previous " + fmt(samples.back().t),
             "person pose out of order"};
   }
-  // fa-server wants history samples at least 1 ms apart (422 otherwise); a tracker's burst of poses closer than
-  // that keeps only the newest, instead of a request the service refuses until the burst ages out.
+  // fa-server wants history samples at least 1 ms apart (422 otherwise); a tracker's burst of poses closer
+  // than that keeps only the newest, instead of a request the service refuses until the burst ages out.
   constexpr double kMinSampleGap = 1e-3;
   if (!samples.empty() && s.t - samples.back().t < kMinSampleGap) {
     samples.back() = s;
@@ -330,7 +354,8 @@ InputResult BridgeCore::storePerson(const std::string& id, const client::HumanSa
   return {};
 }
 
-std::optional<client::HumanSample> BridgeCore::predictAt(const std::string& id, const Track& track, double t) const {
+std::optional<client::HumanSample> BridgeCore::predictAt(const std::string& id, const Track& track,
+                                                         double t) const {
   const auto& last = track.samples.back();
   // The followed track: the service's own prediction, when there is one.
   if (locked_ && id == *locked_ && last_prediction_.size() >= 2) {
@@ -361,22 +386,23 @@ PeopleResult BridgeCore::addPeople(const PeopleInput& people, double now) {
   for (const auto& d : people.people) {
     if (!finite(d.x) || !finite(d.y) || (d.theta && !finite(*d.theta))) {
       // One broken detection says the tracker's output cannot be trusted: refuse the whole message.
-      out.result = refusePersonInput("person pose not finite", "a person pose in the array is not finite", now);
+      out.result =
+          refusePersonInput("person pose not finite", "a person pose in the array is not finite", now);
       return out;
     }
     client::HumanSample s{people.stamp, d.x, d.y, config_.person_heading ? d.theta : std::nullopt};
     if (!toMapFrame(people.frame, s.x, s.y, s.theta)) {
-      out.result = refusePersonInput("person pose in frame '" + people.frame + "', not '" + config_.map_frame + "'",
-                                     "people in frame '" + people.frame + "', expected '" + config_.map_frame + "'",
-                                     now);
+      out.result = refusePersonInput(
+          "person pose in frame '" + people.frame + "', not '" + config_.map_frame + "'",
+          "people in frame '" + people.frame + "', expected '" + config_.map_frame + "'", now);
       return out;
     }
     dets.push_back(s);
   }
   if (now - people.stamp > config_.person_timeout) {
-    out.result = refusePersonInput("person pose stale", "people stamp " + fmt(people.stamp) + " is " +
-                                                            fmt(now - people.stamp) + " s old (limit " +
-                                                            fmt(config_.person_timeout) + " s)",
+    out.result = refusePersonInput("person pose stale",
+                                   "people stamp " + fmt(people.stamp) + " is " + fmt(now - people.stamp) +
+                                       " s old (limit " + fmt(config_.person_timeout) + " s)",
                                    now);
     return out;
   }
@@ -399,7 +425,8 @@ PeopleResult BridgeCore::addPeople(const PeopleInput& people, double now) {
   out.track_ids.assign(dets.size(), std::string());
   std::vector<std::string> taken;
   auto assign = [&](const Pair& p) {
-    if (!out.track_ids[p.det].empty() || std::find(taken.begin(), taken.end(), p.track) != taken.end()) return;
+    if (!out.track_ids[p.det].empty() || std::find(taken.begin(), taken.end(), p.track) != taken.end())
+      return;
     out.track_ids[p.det] = p.track;
     taken.push_back(p.track);
   };
@@ -429,8 +456,9 @@ PeopleResult BridgeCore::addPeople(const PeopleInput& people, double now) {
     }
   }
   if (out.result.status != InputStatus::Refused) {
-    out.result.why = std::to_string(stored) + " people" +
-                     (out.followed ? ", the followed one " + fmt(out.followed_offset) + " m from its prediction" : "");
+    out.result.why =
+        std::to_string(stored) + " people" +
+        (out.followed ? ", the followed one " + fmt(out.followed_offset) + " m from its prediction" : "");
     if (locked_ && !out.followed) out.result.status = InputStatus::Ignored;
   }
   return out;
@@ -540,7 +568,8 @@ BridgeCore::Begin BridgeCore::beginTick(double now) {
     }
     if (best_d > config_.start_distance) {
       locked_.reset();
-      out.detail = "nearest person " + fmt(best_d) + " m away (start within " + fmt(config_.start_distance) + " m)";
+      out.detail =
+          "nearest person " + fmt(best_d) + " m away (start within " + fmt(config_.start_distance) + " m)";
       setState(stateOf(Mode::Waiting, "person too far"), out);
       return b;
     }
@@ -583,13 +612,15 @@ BridgeCore::Begin BridgeCore::beginTick(double now) {
       setState(stateOf(Mode::Waiting, personReason("no person in view", now)), out);
       return b;
     }
-    out.detail = std::isfinite(person_age) ? "person unseen for " + fmt(person_age) + " s" : "person never seen";
+    out.detail =
+        std::isfinite(person_age) ? "person unseen for " + fmt(person_age) + " s" : "person never seen";
     if (person_refusal_) out.detail += "; last refused person pose: " + person_refusal_->detail;
     setState(stateOf(Mode::Holding, personReason("person lost", now)), out);
     return b;
   }
   lost_since_.reset();
-  if (!can_ride) req.now = now;  // the service predicts a person seen a moment ago forward to the robot pose's time
+  if (!can_ride)
+    req.now = now;  // the service predicts a person seen a moment ago forward to the robot pose's time
   if (can_ride) {
     req.prediction = shiftedPrediction(now);
     out.detail = "person occluded for " + fmt(person_age) + " s: planning on the last prediction";
@@ -618,7 +649,8 @@ TickOutput BridgeCore::finishTick(const client::Result<client::PlanAnswer>& answ
     return out;
   }
   if (now - pending_since_ > config_.call_deadline) {
-    out.detail = "answer came after " + fmt(now - pending_since_) + " s (deadline " + fmt(config_.call_deadline) + " s)";
+    out.detail = "answer came after " + fmt(now - pending_since_) + " s (deadline " +
+                 fmt(config_.call_deadline) + " s)";
     setState(stateOf(Mode::Holding, "service too slow"), out);
     return out;
   }
@@ -632,7 +664,8 @@ TickOutput BridgeCore::finishTick(const client::Result<client::PlanAnswer>& answ
     return out;
   }
   last_answer_ = *answer;
-  if (pending_from_history_ && answer->human_prediction.size() >= 2) last_prediction_ = answer->human_prediction;
+  if (pending_from_history_ && answer->human_prediction.size() >= 2)
+    last_prediction_ = answer->human_prediction;
   if (!answer->ok || !answer->goal) {
     out.detail = answer->reason;
     setState(stateOf(Mode::Holding, "no goal"), out);

@@ -139,14 +139,16 @@ Input parseInput(std::string_view text) {
         !readFrame(j, p.frame, why)) {
       return ParseError{"person: " + why};
     }
-    if (!readOptionalNumber(j, "theta", p.theta, why) || !readId(j, p.id, why)) return ParseError{"person: " + why};
+    if (!readOptionalNumber(j, "theta", p.theta, why) || !readId(j, p.id, why))
+      return ParseError{"person: " + why};
     return p;
   }
   if (type == "people") return parsePeople(j);
   if (type == "map") return parseMap(j);
   if (type == "target") {
     TargetInput t;
-    if (!readId(j, t.id, why) || !readOptionalNumber(j, "x", t.x, why) || !readOptionalNumber(j, "y", t.y, why)) {
+    if (!readId(j, t.id, why) || !readOptionalNumber(j, "x", t.x, why) ||
+        !readOptionalNumber(j, "y", t.y, why)) {
       return ParseError{"target: " + why};
     }
     if (t.x.has_value() != t.y.has_value()) return ParseError{"target: a point needs both \"x\" and \"y\""};
@@ -160,8 +162,8 @@ Input parseInput(std::string_view text) {
 }
 
 std::string goalJson(const Goal& g) {
-  return json{{"type", "goal"}, {"seq", g.seq}, {"t", g.stamp}, {"frame", g.frame},
-              {"x", g.pose.x}, {"y", g.pose.y}, {"theta", g.pose.theta}}
+  return json{{"type", "goal"}, {"seq", g.seq},  {"t", g.stamp},         {"frame", g.frame},
+              {"x", g.pose.x},  {"y", g.pose.y}, {"theta", g.pose.theta}}
       .dump();
 }
 
@@ -182,7 +184,7 @@ std::string stateJson(double t, const State& s) {
 
 std::string errorJson(long line, const std::string& message) {
   return json{{"type", "error"}, {"line", line}, {"message", message}}.dump(-1, ' ', false,
-                                                                          json::error_handler_t::replace);
+                                                                            json::error_handler_t::replace);
 }
 
 std::string syncJson(const SyncInput& s) { return json{{"type", "sync"}, {"id", s.id}}.dump(); }

@@ -95,13 +95,14 @@ void emitOutput(const TickOutput& out, double t, const LineSink& sink, std::ostr
     if (!out.detail.empty()) log << " (" << out.detail << ')';
     log << std::endl;
   }
-  if (out.map_event) log << "fa-bridge: t=" << std::fixed << std::setprecision(2) << t << " " << *out.map_event << std::endl;
+  if (out.map_event)
+    log << "fa-bridge: t=" << std::fixed << std::setprecision(2) << t << " " << *out.map_event << std::endl;
   if (out.hold) sink(holdJson(t, *out.hold));
   if (out.goal) sink(goalJson(*out.goal));
 }
 
-LineProcessor::LineProcessor(BridgeCore& core, PlanFunction plan, ClockMode mode, LineSink sink, std::ostream& log,
-                             PutMapFunction put_map)
+LineProcessor::LineProcessor(BridgeCore& core, PlanFunction plan, ClockMode mode, LineSink sink,
+                             std::ostream& log, PutMapFunction put_map)
     : core_(core),
       plan_(std::move(plan)),
       put_map_(std::move(put_map)),
@@ -132,12 +133,13 @@ void LineProcessor::processLine(const std::string& raw) {
   if (auto* m = std::get_if<MapInput>(&in)) {
     const InputResult r = core_.addMap(std::move(*m), clock_.now());
     if (r.status == InputStatus::Refused) report(r.why);
-    if (r.status == InputStatus::Ignored) log_ << "fa-bridge: map line " << line_no_ << ": " << r.why << std::endl;
+    if (r.status == InputStatus::Ignored)
+      log_ << "fa-bridge: map line " << line_no_ << ": " << r.why << std::endl;
     return;
   }
   if (auto* t = std::get_if<TargetInput>(&in)) {
-    const InputResult r = t->x ? core_.selectTargetNear(*t->x, *t->y, clock_.now())
-                               : core_.selectTarget(t->id, clock_.now());
+    const InputResult r =
+        t->x ? core_.selectTargetNear(*t->x, *t->y, clock_.now()) : core_.selectTarget(t->id, clock_.now());
     if (r.status == InputStatus::Refused) report(r.why);
     log_ << "fa-bridge: " << r.why << std::endl;
     return;

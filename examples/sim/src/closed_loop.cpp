@@ -65,10 +65,14 @@ ClosedLoopSpec readClosedLoopSpec(const fs::path& file) {
     if (o["plan_margin"]) spec.plan_margin = o["plan_margin"].as<double>();
     if (o["drive"]) {
       const std::string d = o["drive"].as<std::string>();
-      if (d == "nav_stack") spec.drive = DriveMode::NavStack;
-      else if (d == "direct") spec.drive = DriveMode::Direct;
-      else if (d == "path") spec.drive = DriveMode::Path;
-      else throw std::runtime_error(f + ": override.drive: nav_stack, direct or path");
+      if (d == "nav_stack")
+        spec.drive = DriveMode::NavStack;
+      else if (d == "direct")
+        spec.drive = DriveMode::Direct;
+      else if (d == "path")
+        spec.drive = DriveMode::Path;
+      else
+        throw std::runtime_error(f + ": override.drive: nav_stack, direct or path");
     }
     spec.real_tracker = o["real_tracker"].as<bool>(false);
   }
@@ -76,12 +80,14 @@ ClosedLoopSpec readClosedLoopSpec(const fs::path& file) {
     spec.checks.min_share_in_band = c["min_share_in_band"].as<double>(spec.checks.min_share_in_band);
     spec.checks.max_alpha_mean = c["max_alpha_mean_deg"].as<double>(spec.checks.max_alpha_mean);
     spec.checks.maps_reward_factor = c["maps_reward_factor"].as<double>(spec.checks.maps_reward_factor);
-    if (c["compare_on_maps"]) spec.checks.compare_on_maps = stringList(c["compare_on_maps"], f + ": checks.compare_on_maps");
+    if (c["compare_on_maps"])
+      spec.checks.compare_on_maps = stringList(c["compare_on_maps"], f + ": checks.compare_on_maps");
     spec.checks.maps_family = c["maps_family"].as<std::string>(spec.checks.maps_family);
     spec.checks.tracks_family = c["tracks_family"].as<std::string>(spec.checks.tracks_family);
     spec.checks.gate = stringList(c["gate"], f + ": checks.gate");
     for (const std::string& g : spec.checks.gate) {
-      static const char* kNames[] = {"contacts", "band", "alpha", "occlusion", "lost", "no_goal", "tracks_reward", "maps_reward"};
+      static const char* kNames[] = {"contacts", "band",    "alpha",         "occlusion",
+                                     "lost",     "no_goal", "tracks_reward", "maps_reward"};
       if (std::find(std::begin(kNames), std::end(kNames), g) == std::end(kNames))
         throw std::runtime_error(f + ": checks.gate: unknown check '" + g + "'");
     }
@@ -137,7 +143,8 @@ double formationBlocked(const Scenario& sc, const World& world) {
   int blocked = 0, n = 0;
   for (double t = 0.0; t <= sc.duration + 1e-9; t += sc.dt) {
     const TimedPose p = sc.person.poseAt(t);
-    const Pose2D f{p.x + kAheadDistance * std::cos(p.theta), p.y + kAheadDistance * std::sin(p.theta), p.theta};
+    const Pose2D f{p.x + kAheadDistance * std::cos(p.theta), p.y + kAheadDistance * std::sin(p.theta),
+                   p.theta};
     ++n;
     blocked += world.exactClearance(f.x, f.y, sc.robot.radius) < sc.robot.radius ||
                !world.lineOfSight(f, Pose2D{p.x, p.y, p.theta}, SightConfig{});
@@ -186,7 +193,8 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
     for (const std::string& m : spec.methods)
       for (int s = 0; s < spec.seeds; ++s) tasks.push_back({i, m, s});
   for (const Entry& e : entries)
-    for (const std::string& m : spec.methods) out.runs[e.file][m].resize(static_cast<std::size_t>(spec.seeds));
+    for (const std::string& m : spec.methods)
+      out.runs[e.file][m].resize(static_cast<std::size_t>(spec.seeds));
 
   std::atomic<std::size_t> next{0};
   std::mutex mu;
@@ -229,7 +237,8 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
   return out;
 }
 
-ClosedLoopTotals totals(const ClosedLoopResult& result, const std::string& family, const std::string& method) {
+ClosedLoopTotals totals(const ClosedLoopResult& result, const std::string& family,
+                        const std::string& method) {
   ClosedLoopTotals t;
   for (const auto& [file, by_method] : result.runs) {
     if (!family.empty() && result.family_of.at(file) != family) continue;
@@ -245,16 +254,18 @@ namespace {
 std::string row(const std::string& label, const ClosedLoopTotals& t) {
   std::ostringstream s;
   s << "| " << label << " | " << t.contacts << " | " << fmt("%.1f %%", 100.0 * t.shareInBand()) << " | "
-    << fmt("%.1f", t.alphaMean()) << " | " << fmt("%.1f %%", 100.0 * t.shareOccluded()) << " | " << t.lost << " ("
-    << t.lost_keepable << ") | " << fmt("%.3f", t.rewardPerStep()) << " | " << t.no_goal << " / " << t.holds << " | "
-    << t.reversals << " | " << t.loops << " | " << fmt("%.2f", t.jerk()) << " | "
-    << (t.plan_ms.empty() ? std::string("-") : fmt("%.2f", t.planMsQuantile(0.5)) + " / " + fmt("%.2f", t.planMsQuantile(0.95)))
+    << fmt("%.1f", t.alphaMean()) << " | " << fmt("%.1f %%", 100.0 * t.shareOccluded()) << " | " << t.lost
+    << " (" << t.lost_keepable << ") | " << fmt("%.3f", t.rewardPerStep()) << " | " << t.no_goal << " / "
+    << t.holds << " | " << t.reversals << " | " << t.loops << " | " << fmt("%.2f", t.jerk()) << " | "
+    << (t.plan_ms.empty() ? std::string("-")
+                          : fmt("%.2f", t.planMsQuantile(0.5)) + " / " + fmt("%.2f", t.planMsQuantile(0.95)))
     << " |\n";
   return s.str();
 }
 
 const char* kHeader =
-    "| method | contacts | time at 1-2 m | mean \\|alpha\\| (deg) | occluded | lost (keepable) | reward/step | "
+    "| method | contacts | time at 1-2 m | mean \\|alpha\\| (deg) | occluded | lost (keepable) | reward/step "
+    "| "
     "no-goal answers / holds | reversals | loops | jerk (m/s³, RMS) | plan ms p50 / p95 |\n"
     "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 
@@ -272,24 +283,28 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
   if (!def.empty()) {
     const ClosedLoopTotals all = totals(result, "", def);
     const ClosedLoopTotals base_all = totals(result, "", spec.baseline);
-    check("contacts", all.contacts == 0, "`" + def + "`: no contact over the suite (" + std::to_string(all.contacts) + ")");
+    check("contacts", all.contacts == 0,
+          "`" + def + "`: no contact over the suite (" + std::to_string(all.contacts) + ")");
     check("band", all.shareInBand() >= c.min_share_in_band,
-          "`" + def + "`: time at 1-2 m " + fmt("%.1f %%", 100 * all.shareInBand()) + " >= " +
-              fmt("%.0f %%", 100 * c.min_share_in_band) + " over the suite");
-    check("alpha", all.alphaMean() <= c.max_alpha_mean, "`" + def + "`: mean |alpha| " + fmt("%.1f", all.alphaMean()) +
-                                                   " deg <= " + fmt("%.0f", c.max_alpha_mean) + " deg over the suite");
+          "`" + def + "`: time at 1-2 m " + fmt("%.1f %%", 100 * all.shareInBand()) +
+              " >= " + fmt("%.0f %%", 100 * c.min_share_in_band) + " over the suite");
+    check("alpha", all.alphaMean() <= c.max_alpha_mean,
+          "`" + def + "`: mean |alpha| " + fmt("%.1f", all.alphaMean()) +
+              " deg <= " + fmt("%.0f", c.max_alpha_mean) + " deg over the suite");
     check("occlusion", all.shareOccluded() <= base_all.shareOccluded(),
           "`" + def + "`: occluded " + fmt("%.1f %%", 100 * all.shareOccluded()) + " <= the baseline's " +
               fmt("%.1f %%", 100 * base_all.shareOccluded()));
-    check("lost", all.lost_keepable == 0, "`" + def + "`: no lost event where a walking robot could have kept up (" +
-                                      std::to_string(all.lost_keepable) + " of " + std::to_string(all.lost) + ")");
-    check("no_goal", all.no_goal == 0, "`" + def + "`: no answer without a goal for a robot out of contact (" +
-                                std::to_string(all.no_goal) + ")");
+    check("lost", all.lost_keepable == 0,
+          "`" + def + "`: no lost event where a walking robot could have kept up (" +
+              std::to_string(all.lost_keepable) + " of " + std::to_string(all.lost) + ")");
+    check("no_goal", all.no_goal == 0,
+          "`" + def + "`: no answer without a goal for a robot out of contact (" +
+              std::to_string(all.no_goal) + ")");
     const ClosedLoopTotals tr = totals(result, c.tracks_family, def);
     const ClosedLoopTotals tr_base = totals(result, c.tracks_family, spec.baseline);
     check("tracks_reward", tr.rewardPerStep() >= tr_base.rewardPerStep(),
-          "`" + def + "`: reward/step on the tracks " + fmt("%.3f", tr.rewardPerStep()) + " >= the baseline's " +
-              fmt("%.3f", tr_base.rewardPerStep()));
+          "`" + def + "`: reward/step on the tracks " + fmt("%.3f", tr.rewardPerStep()) +
+              " >= the baseline's " + fmt("%.3f", tr_base.rewardPerStep()));
     double best = -1e9;
     std::string best_name;
     for (const std::string& m : c.compare_on_maps) {
@@ -298,15 +313,17 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
     }
     const double maps = totals(result, c.maps_family, def).rewardPerStep();
     const double need = best >= 0 ? c.maps_reward_factor * best : best / c.maps_reward_factor;
-    check("maps_reward", maps >= need, "`" + def + "`: reward/step on the maps " + fmt("%.3f", maps) + " >= " +
-                            fmt("%.2f", c.maps_reward_factor) + " x the best of the baseline, mcts and drl (" +
-                            best_name + " " + fmt("%.3f", best) + ")");
+    check("maps_reward", maps >= need,
+          "`" + def + "`: reward/step on the maps " + fmt("%.3f", maps) +
+              " >= " + fmt("%.2f", c.maps_reward_factor) + " x the best of the baseline, mcts and drl (" +
+              best_name + " " + fmt("%.3f", best) + ")");
   }
   md << checks.str() << "\n";
   auto table = [&](const std::string& family, const std::string& title) {
     md << "**" << title << "**\n\n" << kHeader;
     for (const std::string& m : spec.methods) {
-      std::string label = m == spec.baseline ? "baseline: `" + m + "` (1.5 m ahead + nav stack)" : "`" + m + "`";
+      std::string label =
+          m == spec.baseline ? "baseline: `" + m + "` (1.5 m ahead + nav stack)" : "`" + m + "`";
       if (m == def) label += " (default)";
       md << row(label, totals(result, family, m));
     }
@@ -316,7 +333,8 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
   table("", "The whole suite");
   // Per walk: the default against the baseline, and how much the walk hides the person from the formation.
   md << "**Per walk** (mean over the seeds; `formation blocked`: share of the walk at which the point 1.5 m "
-        "straight ahead of the person is in an obstacle or out of the person's sight, a property of the walk)\n\n"
+        "straight ahead of the person is in an obstacle or out of the person's sight, a property of the "
+        "walk)\n\n"
      << "| walk | family | formation blocked | baseline: at 1-2 m, reward/step, occluded |";
   if (!def.empty()) md << " `" << def << "`: at 1-2 m, reward/step, occluded |";
   md << "\n|---|---|---|---|" << (def.empty() ? "" : "---|") << "\n";
@@ -335,7 +353,8 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
     }
   }
   // Why the robot got no goal, by method.
-  md << "\n**Holds by reason** (plan steps at which the robot was given no goal)\n\n| method | reasons |\n|---|---|\n";
+  md << "\n**Holds by reason** (plan steps at which the robot was given no goal)\n\n| method | reasons "
+        "|\n|---|---|\n";
   for (const std::string& m : spec.methods) {
     const ClosedLoopTotals t = totals(result, "", m);
     md << "| `" << m << "` | ";
@@ -352,14 +371,15 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
 
 std::string closedLoopCsv(const ClosedLoopResult& result) {
   std::ostringstream out;
-  out << "family," << metricsCsvHeader() << ",reward_mean,contact_ticks,lost,lost_keepable,holds,reversals,loops,jerk_rms\n";
+  out << "family," << metricsCsvHeader()
+      << ",reward_mean,contact_ticks,lost,lost_keepable,holds,reversals,loops,jerk_rms\n";
   for (const auto& [file, by_method] : result.runs) {
     for (const auto& [method, runs] : by_method) {
       for (const RunResult& r : runs) {
         const RunMetrics& m = r.metrics;
-        out << result.family_of.at(file) << "," << metricsCsvRow(r) << "," << fmt("%.4f", m.reward_mean) << ","
-            << m.contact_ticks << "," << m.lost << "," << m.lost_keepable << "," << m.holds << "," << m.reversals
-            << "," << m.loops << "," << fmt("%.3f", m.jerk_rms) << "\n";
+        out << result.family_of.at(file) << "," << metricsCsvRow(r) << "," << fmt("%.4f", m.reward_mean)
+            << "," << m.contact_ticks << "," << m.lost << "," << m.lost_keepable << "," << m.holds << ","
+            << m.reversals << "," << m.loops << "," << fmt("%.3f", m.jerk_rms) << "\n";
       }
     }
   }

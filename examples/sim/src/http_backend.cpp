@@ -1,5 +1,5 @@
-// fa-sim's --server mode: plans through the C++ client library (followahead_client), which speaks the API with
-// its one codec, instead of JSON of its own.
+// fa-sim's --server mode: plans through the C++ client library (followahead_client), which speaks the API
+// with its one codec, instead of JSON of its own.
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -26,7 +26,8 @@ std::string writeToken() {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(std::string("FA_WRITE_TOKEN_FILE: cannot read ") + path);
   std::string token((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  while (!token.empty() && (token.back() == '\n' || token.back() == '\r' || token.back() == ' ')) token.pop_back();
+  while (!token.empty() && (token.back() == '\n' || token.back() == '\r' || token.back() == ' '))
+    token.pop_back();
   return token;
 }
 

@@ -40,7 +40,8 @@ NavCostmap::NavCostmap(const World& world, double robot_radius, const NavStackCo
     : config_(config), world_(&world), robot_radius_(robot_radius) {
   config_.validate();
   const WorldBounds b = world.bounds();
-  if (!(std::isfinite(b.min_x) && std::isfinite(b.min_y) && std::isfinite(b.max_x) && std::isfinite(b.max_y))) {
+  if (!(std::isfinite(b.min_x) && std::isfinite(b.min_y) && std::isfinite(b.max_x) &&
+        std::isfinite(b.max_y))) {
     return;  // obstacle-free: no grid, straight paths
   }
   const double res = config_.resolution;
@@ -57,7 +58,8 @@ NavCostmap::NavCostmap(const World& world, double robot_radius, const NavStackCo
     for (int cx = 0; cx < width_; ++cx) {
       const Eigen::Vector2d c = centre(cx, cy);
       const double d = world.exactClearance(c.x(), c.y(), limit);
-      const std::size_t i = static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(cx);
+      const std::size_t i =
+          static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(cx);
       if (!(d > 0.0) || d < robot_radius) {
         continue;  // contact: impassable
       }
@@ -65,14 +67,16 @@ NavCostmap::NavCostmap(const World& world, double robot_radius, const NavStackCo
         cost_[i] = static_cast<float>(1.0 + config_.inflated_cost);
         continue;
       }
-      cost_[i] = static_cast<float>(1.0 + config_.cost_weight * std::max(0.0, 1.0 - (d - lethal) / config_.cost_range));
+      cost_[i] = static_cast<float>(1.0 + config_.cost_weight *
+                                              std::max(0.0, 1.0 - (d - lethal) / config_.cost_range));
       standable_[i] = 1;
     }
   }
 }
 
 bool NavCostmap::standable(int cx, int cy) const {
-  return inside(cx, cy) && standable_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(cx)];
+  return inside(cx, cy) && standable_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) +
+                                      static_cast<std::size_t>(cx)];
 }
 
 bool NavCostmap::footprintClear(double x, double y) const {
@@ -89,7 +93,8 @@ Eigen::Vector2d NavCostmap::centre(int cx, int cy) const {
   return {min_x_ + (cx + 0.5) * config_.resolution, min_y_ + (cy + 0.5) * config_.resolution};
 }
 
-std::vector<Eigen::Vector2d> NavCostmap::plan(const Eigen::Vector2d& from, const Eigen::Vector2d& goal) const {
+std::vector<Eigen::Vector2d> NavCostmap::plan(const Eigen::Vector2d& from,
+                                              const Eigen::Vector2d& goal) const {
   if (!from.allFinite() || !goal.allFinite()) return {};
   if (!bounded()) return {from, goal};
   const Eigen::Vector2i s = cellOf(from.x(), from.y());
@@ -125,9 +130,7 @@ std::vector<Eigen::Vector2d> NavCostmap::plan(const Eigen::Vector2d& from, const
   using Entry = std::pair<float, std::int32_t>;  // f = g + h, cell
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   const std::size_t si = index(s.x(), s.y()), gi = index(g.x(), g.y());
-  const auto h = [&](int cx, int cy) {
-    return static_cast<float>((centre(cx, cy) - target).norm());
-  };
+  const auto h = [&](int cx, int cy) { return static_cast<float>((centre(cx, cy) - target).norm()); };
   dist[si] = 0.0f;
   open.push({h(s.x(), s.y()), static_cast<std::int32_t>(si)});
   const double res = config_.resolution;
@@ -139,7 +142,8 @@ std::vector<Eigen::Vector2d> NavCostmap::plan(const Eigen::Vector2d& from, const
     const auto [f, ci] = open.top();
     open.pop();
     const auto c = static_cast<std::size_t>(ci);
-    const int cx = static_cast<int>(c % static_cast<std::size_t>(width_)), cy = static_cast<int>(c / static_cast<std::size_t>(width_));
+    const int cx = static_cast<int>(c % static_cast<std::size_t>(width_)),
+              cy = static_cast<int>(c / static_cast<std::size_t>(width_));
     if (f > dist[c] + h(cx, cy) + 1e-4f) continue;  // stale entry
     if (c == gi) {
       found = true;
@@ -154,7 +158,8 @@ std::vector<Eigen::Vector2d> NavCostmap::plan(const Eigen::Vector2d& from, const
       if (!inside(nx, ny)) continue;
       const std::size_t ni = index(nx, ny);
       if (cost_[ni] < 0.0f) continue;
-      if (k >= 4 && (cost_[index(cx + kDx[k], cy)] < 0.0f || cost_[index(cx, cy + kDy[k])] < 0.0f)) continue;  // no corner cutting
+      if (k >= 4 && (cost_[index(cx + kDx[k], cy)] < 0.0f || cost_[index(cx, cy + kDy[k])] < 0.0f))
+        continue;  // no corner cutting
       const float step = static_cast<float>(k < 4 ? res : res * std::sqrt(2.0));
       const float nd = dist[c] + step * 0.5f * (own + cost_[ni]);
       if (nd < dist[ni]) {
@@ -168,12 +173,15 @@ std::vector<Eigen::Vector2d> NavCostmap::plan(const Eigen::Vector2d& from, const
   std::vector<Eigen::Vector2d> path;
   for (std::int32_t c = static_cast<std::int32_t>(gi); c >= 0; c = parent[static_cast<std::size_t>(c)]) {
     const auto u = static_cast<std::size_t>(c);
-    path.push_back(centre(static_cast<int>(u % static_cast<std::size_t>(width_)), static_cast<int>(u / static_cast<std::size_t>(width_))));
+    path.push_back(centre(static_cast<int>(u % static_cast<std::size_t>(width_)),
+                          static_cast<int>(u / static_cast<std::size_t>(width_))));
   }
   std::reverse(path.begin(), path.end());
   path.front() = from;
-  if (path.size() == 1) path.push_back(target);
-  else path.back() = target;
+  if (path.size() == 1)
+    path.push_back(target);
+  else
+    path.back() = target;
   return path;
 }
 
@@ -220,8 +228,9 @@ UnicycleCommand NavStack::command(const Pose2D& robot, const UnicycleCommand& cu
       }
     }
     progress_ = seg;
-    const Eigen::Vector2d foot =
-        path_.size() > 1 && seg + 1 < path_.size() ? Eigen::Vector2d(path_[seg] + along * (path_[seg + 1] - path_[seg])) : path_.back();
+    const Eigen::Vector2d foot = path_.size() > 1 && seg + 1 < path_.size()
+                                     ? Eigen::Vector2d(path_[seg] + along * (path_[seg + 1] - path_[seg]))
+                                     : path_.back();
     double remaining = (foot - r).norm();
     if (seg + 1 < path_.size()) {
       remaining += (1.0 - along) * (path_[seg + 1] - path_[seg]).norm();
@@ -244,7 +253,8 @@ UnicycleCommand NavStack::command(const Pose2D& robot, const UnicycleCommand& cu
         if ((b - r).norm() >= lookahead) {
           // Where the segment a -> b leaves the circle of radius `lookahead` round the robot.
           const Eigen::Vector2d d = b - a;
-          const double qa = d.squaredNorm(), qb = 2.0 * d.dot(a - r), qc = (a - r).squaredNorm() - lookahead * lookahead;
+          const double qa = d.squaredNorm(), qb = 2.0 * d.dot(a - r),
+                       qc = (a - r).squaredNorm() - lookahead * lookahead;
           const double disc = std::max(0.0, qb * qb - 4.0 * qa * qc);
           const double f = qa > 0 ? std::clamp((-qb + std::sqrt(disc)) / (2.0 * qa), 0.0, 1.0) : 1.0;
           look = a + f * d;

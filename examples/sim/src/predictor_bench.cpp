@@ -37,7 +37,8 @@ void predictWindow(const std::string& name, const std::vector<HumanSample>& obs,
     const HumanSample& a = obs[obs.size() - 2];
     const HumanSample& b = obs.back();
     const double vx = (b.x - a.x) / (b.t - a.t), vy = (b.y - a.y) / (b.t - a.t);
-    for (int k = 1; k <= predicted; ++k) out.push_back({b.t + k * step, b.x + vx * k * step, b.y + vy * k * step, 0});
+    for (int k = 1; k <= predicted; ++k)
+      out.push_back({b.t + k * step, b.x + vx * k * step, b.y + vy * k * step, 0});
     return;
   }
   PredictorConfig pc;

@@ -47,32 +47,38 @@ std::string readText(const fs::path& p) {
 void writeStepsCsv(const RunResult& run, const fs::path& path) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   std::ofstream out(path);
-  out << "t,robot_x,robot_y,robot_theta,person_x,person_y,person_theta,distance,alpha_deg,alpha_signed_deg,reward,"
+  out << "t,robot_x,robot_y,robot_theta,person_x,person_y,person_theta,distance,alpha_deg,alpha_signed_deg,"
+         "reward,"
          "occluded,collision,has_goal,goal_x,goal_y,goal_theta,plan_ms,expansions,nodes\n";
   char buf[512];
   for (const StepRecord& s : run.steps) {
-    std::snprintf(buf, sizeof buf, "%.2f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%.2f,%.4f,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%d,%d\n",
-                  s.t, s.robot.x, s.robot.y, s.robot.theta, s.person.x, s.person.y, s.person.theta, s.distance,
-                  s.alpha_deg, s.alpha_signed_deg, s.reward, s.occluded, s.in_collision, s.has_goal, s.goal.x, s.goal.y,
-                  s.goal.theta, s.plan_ms, s.expansions, s.nodes);
+    std::snprintf(
+        buf, sizeof buf,
+        "%.2f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%.2f,%.4f,%d,%d,%d,%.4f,%.4f,%.4f,%.3f,%d,%d\n", s.t,
+        s.robot.x, s.robot.y, s.robot.theta, s.person.x, s.person.y, s.person.theta, s.distance, s.alpha_deg,
+        s.alpha_signed_deg, s.reward, s.occluded, s.in_collision, s.has_goal, s.goal.x, s.goal.y,
+        s.goal.theta, s.plan_ms, s.expansions, s.nodes);
     out << buf;
   }
 }
 
 std::string metricsCsvHeader() {
   return "scenario,method,seed,backend,steps,reward_sum,distance_mean,distance_std,alpha_mean,alpha_std,"
-         "alpha_signed_mean,alpha_signed_std,share_in_band,collisions,collision_time_s,share_occluded,no_goal,"
+         "alpha_signed_mean,alpha_signed_std,share_in_band,collisions,collision_time_s,share_occluded,no_"
+         "goal,"
          "plan_ms_mean,plan_ms_p50,plan_ms_p95,plan_ms_max";
 }
 
 std::string metricsCsvRow(const RunResult& r) {
   const RunMetrics& m = r.metrics;
   char buf[768];
-  std::snprintf(buf, sizeof buf, "%s,%s,%llu,%s,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.4f,%d,%.2f,%.4f,%d,%.3f,%.3f,%.3f,%.3f",
-                r.scenario.c_str(), r.method.c_str(), static_cast<unsigned long long>(r.seed), r.backend.c_str(), m.steps,
-                m.reward_sum, m.distance_mean, m.distance_std, m.alpha_mean, m.alpha_std, m.alpha_signed_mean,
-                m.alpha_signed_std, m.share_in_band, m.collisions, m.collision_time, m.share_occluded, m.no_goal,
-                m.plan_ms_mean, m.plan_ms_p50, m.plan_ms_p95, m.plan_ms_max);
+  std::snprintf(
+      buf, sizeof buf,
+      "%s,%s,%llu,%s,%d,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.4f,%d,%.2f,%.4f,%d,%.3f,%.3f,%.3f,%.3f",
+      r.scenario.c_str(), r.method.c_str(), static_cast<unsigned long long>(r.seed), r.backend.c_str(),
+      m.steps, m.reward_sum, m.distance_mean, m.distance_std, m.alpha_mean, m.alpha_std, m.alpha_signed_mean,
+      m.alpha_signed_std, m.share_in_band, m.collisions, m.collision_time, m.share_occluded, m.no_goal,
+      m.plan_ms_mean, m.plan_ms_p50, m.plan_ms_p95, m.plan_ms_max);
   return buf;
 }
 
@@ -82,7 +88,7 @@ struct RunEntry {
   std::string scenario_file;
   std::string label;
   std::map<std::string, std::string> paper;  ///< method -> the paper's figure, as printed
-  std::string pair;                          ///< figure drawn beside this entry's (same method), e.g. without obstacle
+  std::string pair;  ///< figure drawn beside this entry's (same method), e.g. without obstacle
 };
 
 struct Group {
@@ -175,7 +181,8 @@ std::string pmWithin(const RunResult& r, double mean, double sd, const char* for
 
 }  // namespace
 
-int generateReport(const ReportOptions& opt, const BackendFactory& factory, std::shared_ptr<const QNet> qnet) {
+int generateReport(const ReportOptions& opt, const BackendFactory& factory,
+                   std::shared_ptr<const QNet> qnet) {
   const auto t_start = std::chrono::steady_clock::now();
   const std::vector<Group> groups = readSuite(opt.scenarios_dir / "suite.yaml");
   fs::create_directories(opt.out_dir / "figures");
@@ -250,7 +257,8 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
     const RunResult& r = c.median();
     FigureOptions fo;
     fo.arrows_at = scenarios.at(file).arrows_at;
-    fo.title = scenarios.at(file).name + "  [" + method + (c.runs.size() > 1 ? ", median seed " + std::to_string(r.seed) : "") + "]";
+    fo.title = scenarios.at(file).name + "  [" + method +
+               (c.runs.size() > 1 ? ", median seed " + std::to_string(r.seed) : "") + "]";
     writeStepsCsv(r, opt.out_dir / "steps" / (scenarios.at(file).name + "__" + method + ".csv"));
     return drawRun(r, *worlds.at(file), fo);
   };
@@ -259,12 +267,17 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
   std::ostringstream md;
   std::ostringstream checks;
   md << "# fa-sim report: reproducing Section IV of the paper\n\n"
-     << "Generated by `scripts/report.sh` (fa-sim report). Do not edit by hand: edit `examples/scenarios/` or the "
-        "simulator and regenerate. The paper is \"An MCTS-DRL Based Obstacle and Occlusion Avoidance Methodology in "
-        "Robotic Follow-Ahead Applications\" (Leisiazar, Park, Lim, Chen; IROS 2023); its figures are not in our copy "
-        "of the paper, so each section names the figure it corresponds to and quotes its caption's claim.\n\n";
+     << "Generated by `scripts/report.sh` (fa-sim report). Do not edit by hand: edit `examples/scenarios/` "
+        "or the "
+        "simulator and regenerate. The paper is \"An MCTS-DRL Based Obstacle and Occlusion Avoidance "
+        "Methodology in "
+        "Robotic Follow-Ahead Applications\" (Leisiazar, Park, Lim, Chen; IROS 2023); its figures are not in "
+        "our copy "
+        "of the paper, so each section names the figure it corresponds to and quotes its caption's "
+        "claim.\n\n";
   md << "- Weights: `" << opt.weights_file.filename().string() << "`";
-  if (fs::exists(opt.weights_file)) md << ", SHA-256 `" << io::sha256Hex(readText(opt.weights_file)).substr(0, 16) << "…`";
+  if (fs::exists(opt.weights_file))
+    md << ", SHA-256 `" << io::sha256Hex(readText(opt.weights_file)).substr(0, 16) << "…`";
   md << "\n";
   if (qnet) {
     for (const auto& [k, v] : qnet->weights().metadata) md << "  - " << k << ": " << v << "\n";
@@ -301,16 +314,18 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
     if (!g.paper_figure.empty()) md << "*Paper:* " << g.paper_figure << "\n\n";
     if (!g.text.empty()) md << g.text << "\n\n";
     if (g.table == "rewards") {
-      md << "| walk | method | paper: sum of rewards | ours: sum of rewards | steps | contacts (runs with any) | occluded | d in [1,2] m |\n"
+      md << "| walk | method | paper: sum of rewards | ours: sum of rewards | steps | contacts (runs with "
+            "any) | occluded | d in [1,2] m |\n"
          << "|---|---|---|---|---|---|---|---|\n";
       for (const RunEntry& e : g.runs) {
         for (const std::string& mname : g.methods) {
           const Cell& c = cells[e.scenario_file][mname];
           const auto pit = e.paper.find(mname);
-          md << "| " << e.label << " | " << mname << " | " << (pit == e.paper.end() ? "—" : pit->second) << " | "
-             << pm(c, &RunMetrics::reward_sum, "%.2f") << " | " << c.runs.front().metrics.steps << " | "
-             << c.collisions() << " (" << c.runsWithCollision() << "/" << c.runs.size() << ") | "
-             << pm(c, &RunMetrics::share_occluded, "%.2f") << " | " << pm(c, &RunMetrics::share_in_band, "%.2f") << " |\n";
+          md << "| " << e.label << " | " << mname << " | " << (pit == e.paper.end() ? "—" : pit->second)
+             << " | " << pm(c, &RunMetrics::reward_sum, "%.2f") << " | " << c.runs.front().metrics.steps
+             << " | " << c.collisions() << " (" << c.runsWithCollision() << "/" << c.runs.size() << ") | "
+             << pm(c, &RunMetrics::share_occluded, "%.2f") << " | "
+             << pm(c, &RunMetrics::share_in_band, "%.2f") << " |\n";
         }
         // The claim of Table I: MCTS-DRL above MCTS (mean) and above DRL.
         if (cells[e.scenario_file].count("mcts_drl") && cells[e.scenario_file].count("mcts") &&
@@ -320,8 +335,9 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
           const double d = cells[e.scenario_file]["drl"].mean(&RunMetrics::reward_sum);
           const bool ok = ours > m && ours > d;
           failed += !ok;
-          checks << "- " << (ok ? "PASS" : "**FAIL**") << ": " << e.label << ": mcts_drl " << fmt("%.2f", ours)
-                 << " vs mcts mean " << fmt("%.2f", m) << " and drl " << fmt("%.2f", d) << " (Table I ordering)\n";
+          checks << "- " << (ok ? "PASS" : "**FAIL**") << ": " << e.label << ": mcts_drl "
+                 << fmt("%.2f", ours) << " vs mcts mean " << fmt("%.2f", m) << " and drl " << fmt("%.2f", d)
+                 << " (Table I ordering)\n";
           if (cells[e.scenario_file].count("drl_masked")) {
             // Not a claim of the paper (its DRL knows no obstacles), so not counted; printed so it is not
             // hidden.
@@ -362,7 +378,8 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
       }
       md << "\n";
     } else {
-      md << "| scenario | method | sum of rewards | distance (m) | |alpha| (deg) | d in [1,2] m | contacts | occluded | no goal | plan ms p50 / p95 |\n"
+      md << "| scenario | method | sum of rewards | distance (m) | |alpha| (deg) | d in [1,2] m | contacts | "
+            "occluded | no goal | plan ms p50 / p95 |\n"
          << "|---|---|---|---|---|---|---|---|---|---|\n";
       for (const RunEntry& e : g.runs) {
         for (const std::string& mname : g.methods) {
@@ -376,8 +393,8 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
                                     : pm(c, &RunMetrics::alpha_mean, "%.1f"))
              << " | " << pm(c, &RunMetrics::share_in_band, "%.2f") << " | " << c.collisions() << " | "
              << pm(c, &RunMetrics::share_occluded, "%.2f") << " | " << m0.no_goal << " | "
-             << fmt("%.2f", c.mean(&RunMetrics::plan_ms_p50)) << " / " << fmt("%.2f", c.mean(&RunMetrics::plan_ms_p95))
-             << " |\n";
+             << fmt("%.2f", c.mean(&RunMetrics::plan_ms_p50)) << " / "
+             << fmt("%.2f", c.mean(&RunMetrics::plan_ms_p95)) << " |\n";
         }
       }
       md << "\n";
@@ -436,7 +453,8 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
     if (it == by_method.end()) continue;
     const int c = it->second.collisions();
     failed += c > 0;
-    checks << "- " << (c == 0 ? "PASS" : "**FAIL**") << ": " << scenarios.at(file).name << ": mcts_drl contacts = " << c << "\n";
+    checks << "- " << (c == 0 ? "PASS" : "**FAIL**") << ": " << scenarios.at(file).name
+           << ": mcts_drl contacts = " << c << "\n";
   }
 
   // Beyond the paper: the service as a robot uses it (issue #14).
@@ -449,20 +467,28 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
     failed += closed_failed;
     std::ofstream(opt.out_dir / "closed_loop_runs.csv") << closedLoopCsv(result);
     md << "## Beyond the paper: closed loop on the real maps and real tracks (issue #14)\n\n"
-       << "The suite of `examples/scenarios/real/suite.yaml`, " << spec.seeds << " seeds each (the tracker's noise and "
-       << "the rollouts): the service as a robot uses it. The tracker reports the person at 10 Hz with 0.05 m of "
-          "noise, drops 10 % of its reports, sees nothing through walls or beyond 8 m and gives no heading; the "
-          "bridge plans every 0.5 s with the last 3 s of reports, holds after 2 s without one and hands a goal over "
-          "only when it moved 0.15 m or turned 11.5 deg; the navigation stack plans over the map inflated by the "
-          "footprint + 0.15 m and follows with regulated pure pursuit (v <= 0.65 m/s, |omega| <= 2 rad/s, 1 m/s^2, "
+       << "The suite of `examples/scenarios/real/suite.yaml`, " << spec.seeds
+       << " seeds each (the tracker's noise and "
+       << "the rollouts): the service as a robot uses it. The tracker reports the person at 10 Hz with 0.05 "
+          "m of "
+          "noise, drops 10 % of its reports, sees nothing through walls or beyond 8 m and gives no heading; "
+          "the "
+          "bridge plans every 0.5 s with the last 3 s of reports, holds after 2 s without one and hands a "
+          "goal over "
+          "only when it moved 0.15 m or turned 11.5 deg; the navigation stack plans over the map inflated by "
+          "the "
+          "footprint + 0.15 m and follows with regulated pure pursuit (v <= 0.65 m/s, |omega| <= 2 rad/s, 1 "
+          "m/s^2, "
           "a 1 s collision check). Scores use the true poses. Time-weighted over every scored 0.5 s step; "
-          "\"lost\": farther than 4 m or out of sight for more than 2 s (keepable: the person walked no faster "
-          "than 0.65 m/s over the 5 s before); reversals: the heading turned more than 10 deg one way in a 0.5 s step and more than 10 deg back in the next; "
+          "\"lost\": farther than 4 m or out of sight for more than 2 s (keepable: the person walked no "
+          "faster "
+          "than 0.65 m/s over the 5 s before); reversals: the heading turned more than 10 deg one way in a "
+          "0.5 s step and more than 10 deg back in the next; "
           "loops: the heading covered a full turn within 10 s. Every run is in `closed_loop_runs.csv`.\n\n"
        << section << "\n";
     // Figures: the default beside the baseline on a few walks (the first seed).
-    const std::vector<std::string> shown{"willow_corridor_t.yaml", "house_kitchen_loop.yaml", "bookstore_shelf_loop.yaml",
-                                         "track_zara01_76.yaml"};
+    const std::vector<std::string> shown{"willow_corridor_t.yaml", "house_kitchen_loop.yaml",
+                                         "bookstore_shelf_loop.yaml", "track_zara01_76.yaml"};
     for (const std::string& file : shown) {
       auto it = result.runs.find(file);
       if (it == result.runs.end() || spec.default_method.empty()) continue;
@@ -481,23 +507,29 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory, std:
   }
   if (!opt.data_dir.empty()) {
     md << "## The person predictor on ETH/UCY (issue #14)\n\n"
-       << "`fa-sim predictors`: every window of every track of the five standard scenes, 8 observed samples at "
-          "2.5 Hz and 12 predicted (4.8 s); ADE / FDE in metres. `cv_last2` is the field's constant-velocity anchor "
-          "(the velocity of the last two samples); `linear` is the paper's line fit over 3 s; `cv` (the service's "
-          "default) and `ctrv` are ours. The second table adds 0.05 m of Gaussian noise to every observed position "
+       << "`fa-sim predictors`: every window of every track of the five standard scenes, 8 observed samples "
+          "at "
+          "2.5 Hz and 12 predicted (4.8 s); ADE / FDE in metres. `cv_last2` is the field's constant-velocity "
+          "anchor "
+          "(the velocity of the last two samples); `linear` is the paper's line fit over 3 s; `cv` (the "
+          "service's "
+          "default) and `ctrv` are ours. The second table adds 0.05 m of Gaussian noise to every observed "
+          "position "
           "(a tracker), the same draws for every predictor.\n\n";
     for (double noise : {0.0, 0.05}) {
       PredictorBenchOptions po;
       po.noise_std = noise;
       md << "**Noise " << fmt("%.2f", noise) << " m**\n\n"
-         << predictorTable(benchmarkPredictors(standardScenes(opt.data_dir), benchPredictorNames(), po)) << "\n";
+         << predictorTable(benchmarkPredictors(standardScenes(opt.data_dir), benchPredictorNames(), po))
+         << "\n";
     }
   }
 
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   std::ostringstream head;
-  head << "## What it must show (checked automatically at each regeneration)\n\n" << checks.str()
-       << "\n" << failed << " check(s) failed. Generation took " << fmt("%.0f", secs) << " s.\n\n";
+  head << "## What it must show (checked automatically at each regeneration)\n\n"
+       << checks.str() << "\n"
+       << failed << " check(s) failed. Generation took " << fmt("%.0f", secs) << " s.\n\n";
   const fs::path notes = opt.out_dir / "analysis.md";
   std::ofstream out(opt.out_dir / "REPORT.md");
   std::string body = md.str();

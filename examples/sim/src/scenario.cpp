@@ -111,11 +111,12 @@ PersonTrajectory trajectoryFromSegments(const Pose2D& start, const std::vector<P
   return PersonTrajectory(std::move(out));
 }
 
-PersonTrajectory trajectoryFromPolyline(const std::vector<Pose2D>& waypoints, const std::vector<double>& speeds,
-                                        double sample_dt) {
+PersonTrajectory trajectoryFromPolyline(const std::vector<Pose2D>& waypoints,
+                                        const std::vector<double>& speeds, double sample_dt) {
   if (waypoints.size() < 2) throw std::invalid_argument("a polyline needs at least two waypoints");
   if (speeds.size() != 1 && speeds.size() != waypoints.size() - 1)
-    throw std::invalid_argument("give one speed, or one per segment (" + std::to_string(waypoints.size() - 1) + ")");
+    throw std::invalid_argument("give one speed, or one per segment (" +
+                                std::to_string(waypoints.size() - 1) + ")");
   std::vector<TimedPose> out;
   double t = 0.0;
   for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
@@ -137,8 +138,8 @@ PersonTrajectory trajectoryFromPolyline(const std::vector<Pose2D>& waypoints, co
   return PersonTrajectory(std::move(out));
 }
 
-PersonTrajectory trajectoryFromRoute(const World& world, const std::vector<RouteWaypoint>& route, double speed,
-                                     double clearance, double sample_dt) {
+PersonTrajectory trajectoryFromRoute(const World& world, const std::vector<RouteWaypoint>& route,
+                                     double speed, double clearance, double sample_dt) {
   if (route.size() < 2) throw std::invalid_argument("a route needs at least two waypoints");
   if (!(speed > 0)) throw std::invalid_argument("the route's speed must be > 0");
   NavStackConfig cfg;
@@ -158,8 +159,9 @@ PersonTrajectory trajectoryFromRoute(const World& world, const std::vector<Route
     const Eigen::Vector2d a(route[leg].x, route[leg].y), b(route[leg + 1].x, route[leg + 1].y);
     std::vector<Eigen::Vector2d> raw = costmap.plan(a, b);
     if (raw.size() < 2)
-      throw std::invalid_argument("no walkable path (" + std::to_string(clearance) + " m from obstacles) from waypoint " +
-                                  std::to_string(leg) + " to " + std::to_string(leg + 1));
+      throw std::invalid_argument("no walkable path (" + std::to_string(clearance) +
+                                  " m from obstacles) from waypoint " + std::to_string(leg) + " to " +
+                                  std::to_string(leg + 1));
     // Straighten: from each kept point, jump to the farthest later point the straight line reaches clear.
     std::vector<Eigen::Vector2d> line{raw.front()};
     for (std::size_t i = 0; i + 1 < raw.size();) {
@@ -173,19 +175,22 @@ PersonTrajectory trajectoryFromRoute(const World& world, const std::vector<Route
       out.push_back({0.0, p.x(), p.y(), heading});
     }
     if (route[leg].wait > 0) {
-      for (double w = sample_dt; w <= route[leg].wait + 1e-9; w += sample_dt) out.push_back({t += sample_dt, p.x(), p.y(), heading});
+      for (double w = sample_dt; w <= route[leg].wait + 1e-9; w += sample_dt)
+        out.push_back({t += sample_dt, p.x(), p.y(), heading});
     }
     // Walk the polyline: steer at the point kLookahead ahead along it, turning at most kTurnRate.
     std::size_t seg = 0;
     for (int guard = 0; (p - line.back()).norm() > kArrive; ++guard) {
-      if (guard > 200000) throw std::invalid_argument("the route walker did not arrive (leg " + std::to_string(leg) + ")");
+      if (guard > 200000)
+        throw std::invalid_argument("the route walker did not arrive (leg " + std::to_string(leg) + ")");
       while (seg + 2 < line.size() && (p - line[seg + 1]).norm() < kLookahead) ++seg;
       Eigen::Vector2d target = line[seg + 1];
       // The lookahead point on the next segment once the current corner is within reach.
       const double to_corner = (line[seg + 1] - p).norm();
       if (to_corner < kLookahead && seg + 2 < line.size()) {
         const Eigen::Vector2d dir = (line[seg + 2] - line[seg + 1]).normalized();
-        target = line[seg + 1] + dir * std::min(kLookahead - to_corner, (line[seg + 2] - line[seg + 1]).norm());
+        target =
+            line[seg + 1] + dir * std::min(kLookahead - to_corner, (line[seg + 2] - line[seg + 1]).norm());
       }
       const double want = std::atan2(target.y() - p.y(), target.x() - p.x());
       const double err = wrapAngle(want - heading);
@@ -197,7 +202,8 @@ PersonTrajectory trajectoryFromRoute(const World& world, const std::vector<Route
     }
   }
   if (route.back().wait > 0) {
-    for (double w = sample_dt; w <= route.back().wait + 1e-9; w += sample_dt) out.push_back({t += sample_dt, p.x(), p.y(), heading});
+    for (double w = sample_dt; w <= route.back().wait + 1e-9; w += sample_dt)
+      out.push_back({t += sample_dt, p.x(), p.y(), heading});
   }
   return PersonTrajectory(std::move(out));
 }
@@ -216,7 +222,8 @@ std::map<int, std::vector<TimedPose>> readTracks(const fs::path& csv) {
     if (line.empty()) continue;
     std::istringstream ss(line);
     std::string a, b, c, d;
-    if (!std::getline(ss, a, ',') || !std::getline(ss, b, ',') || !std::getline(ss, c, ',') || !std::getline(ss, d))
+    if (!std::getline(ss, a, ',') || !std::getline(ss, b, ',') || !std::getline(ss, c, ',') ||
+        !std::getline(ss, d))
       throw std::invalid_argument(csv.string() + ":" + std::to_string(lineno) + ": expected 4 columns");
     try {
       tracks[std::stoi(a)].push_back({std::stod(b), std::stod(c), std::stod(d), 0.0});
@@ -244,8 +251,8 @@ std::vector<TrackInfo> listTracks(const fs::path& csv) {
   return out;
 }
 
-std::vector<int> pickTracks(const fs::path& csv, int count, double min_duration, double min_speed, double max_speed,
-                            double max_step_speed) {
+std::vector<int> pickTracks(const fs::path& csv, int count, double min_duration, double min_speed,
+                            double max_speed, double max_step_speed) {
   std::vector<TrackInfo> ok;
   for (const TrackInfo& t : listTracks(csv))
     if (t.duration >= min_duration && t.mean_speed >= min_speed && t.mean_speed <= max_speed &&
@@ -263,12 +270,14 @@ PersonTrajectory trajectoryFromTrack(const fs::path& csv, int track_id, double f
                                      const Pose2D& place) {
   auto tracks = readTracks(csv);
   auto it = tracks.find(track_id);
-  if (it == tracks.end()) throw std::invalid_argument("track id " + std::to_string(track_id) + " not in " + csv.string());
+  if (it == tracks.end())
+    throw std::invalid_argument("track id " + std::to_string(track_id) + " not in " + csv.string());
   const double t0 = it->second.front().t;
   std::vector<TimedPose> s;
   for (const TimedPose& p : it->second)
     if (p.t - t0 >= from - 1e-9 && (to < 0 || p.t - t0 <= to + 1e-9)) s.push_back(p);
-  if (s.size() < 5) throw std::invalid_argument("track " + std::to_string(track_id) + " has < 5 samples in [from, to]");
+  if (s.size() < 5)
+    throw std::invalid_argument("track " + std::to_string(track_id) + " has < 5 samples in [from, to]");
   // Initial direction: displacement over the first 1.2 s (3 samples at 2.5 Hz), robust to annotation jitter.
   std::size_t j = 1;
   while (j + 1 < s.size() && s[j].t - s[0].t < 1.2) ++j;
@@ -301,7 +310,8 @@ namespace {
 /// Reads fields of one YAML map, remembers which were used, and reports bad or unknown ones with their path.
 class Fields {
  public:
-  Fields(const YAML::Node& node, std::string path, const std::string& file) : node_(node), path_(std::move(path)), file_(file) {
+  Fields(const YAML::Node& node, std::string path, const std::string& file)
+      : node_(node), path_(std::move(path)), file_(file) {
     if (!node_.IsMap()) fail("", "must be a mapping (key: value)");
   }
 
@@ -376,7 +386,8 @@ class Fields {
   void finish() const {
     for (const auto& kv : node_) {
       const std::string key = kv.first.Scalar();
-      if (!used_.count(key)) fail(key, "unknown field (check the spelling; see examples/scenarios/README.md)");
+      if (!used_.count(key))
+        fail(key, "unknown field (check the spelling; see examples/scenarios/README.md)");
     }
   }
   const std::string& path() const { return path_; }
@@ -417,7 +428,8 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw ScenarioError(fname, "line " + std::to_string(e.mark.line + 1), std::string("not valid YAML/JSON: ") + e.msg);
+    throw ScenarioError(fname, "line " + std::to_string(e.mark.line + 1),
+                        std::string("not valid YAML/JSON: ") + e.msg);
   }
   if (!root || root.IsNull()) throw ScenarioError(fname, "(top level)", "the file is empty");
   Fields top(root, "", fname);
@@ -449,7 +461,8 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
   if (!person.has("path")) person.fail("path", "is required");
   YAML::Node path = person.get("path");
   if (path.IsSequence()) {
-    if (path.size() == 0) person.fail("path", "is empty: list at least one segment ({straight: m}, {turn_deg: deg}, {wait: s})");
+    if (path.size() == 0)
+      person.fail("path", "is empty: list at least one segment ({straight: m}, {turn_deg: deg}, {wait: s})");
     Pose2D start;
     if (!person.has("start")) person.fail("start", "is required with a segment path");
     {
@@ -510,7 +523,8 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
           } catch (const YAML::Exception&) {
             p.fail("speeds[" + std::to_string(i) + "]", "must be a number");
           }
-          if (!(v > 0)) p.fail("speeds[" + std::to_string(i) + "]", "must be > 0 (got " + Fields::fmt(v) + ")");
+          if (!(v > 0))
+            p.fail("speeds[" + std::to_string(i) + "]", "must be > 0 (got " + Fields::fmt(v) + ")");
           speeds.push_back(v);
         }
       } else {
@@ -520,11 +534,13 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
       sc.person = trajectoryFromPolyline(pts, speeds);
     } else if (p.has("route")) {
       YAML::Node rt = p.get("route");
-      if (!rt.IsSequence() || rt.size() < 2) p.fail("route", "needs at least two [x, y] (or [x, y, wait_s]) points");
+      if (!rt.IsSequence() || rt.size() < 2)
+        p.fail("route", "needs at least two [x, y] (or [x, y, wait_s]) points");
       std::vector<RouteWaypoint> via;
       for (std::size_t i = 0; i < rt.size(); ++i) {
         const std::string field = "route[" + std::to_string(i) + "]";
-        if (!rt[i].IsSequence() || (rt[i].size() != 2 && rt[i].size() != 3)) p.fail(field, "must be [x, y] or [x, y, wait_s]");
+        if (!rt[i].IsSequence() || (rt[i].size() != 2 && rt[i].size() != 3))
+          p.fail(field, "must be [x, y] or [x, y, wait_s]");
         RouteWaypoint w;
         try {
           w.x = rt[i][0].as<double>();
@@ -580,13 +596,19 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
   sc.robot.plan_margin = robot.nonNegative("plan_margin", 0.1);
   if (robot.has("drive")) {
     const std::string d = robot.text("drive");
-    if (d == "nav_stack") sc.robot.drive = DriveMode::NavStack;
-    else if (d == "direct") sc.robot.drive = DriveMode::Direct;
-    else if (d == "path") sc.robot.drive = DriveMode::Path;
-    else robot.fail("drive", "must be nav_stack, direct or path (got '" + d + "')");
+    if (d == "nav_stack")
+      sc.robot.drive = DriveMode::NavStack;
+    else if (d == "direct")
+      sc.robot.drive = DriveMode::Direct;
+    else if (d == "path")
+      sc.robot.drive = DriveMode::Path;
+    else
+      robot.fail("drive", "must be nav_stack, direct or path (got '" + d + "')");
   }
   const bool abs = robot.has("start"), rel = robot.has("start_relative");
-  if (abs == rel) robot.fail("start", "give exactly one of start {x, y, theta_deg} or start_relative {ahead, left, theta_deg}");
+  if (abs == rel)
+    robot.fail("start",
+               "give exactly one of start {x, y, theta_deg} or start_relative {ahead, left, theta_deg}");
   if (abs) {
     Fields st(robot.get("start"), "robot.start", fname);
     sc.robot.start = readPose(st);
@@ -596,14 +618,16 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
     st.finish();
     const TimedPose p0 = sc.person.poseAt(0.0);
     const double c = std::cos(p0.theta), s = std::sin(p0.theta);
-    sc.robot.start = Pose2D{p0.x + c * ahead - s * left, p0.y + s * ahead + c * left, wrapAngle(p0.theta + th)};
+    sc.robot.start =
+        Pose2D{p0.x + c * ahead - s * left, p0.y + s * ahead + c * left, wrapAngle(p0.theta + th)};
   }
   robot.finish();
 
   if (top.has("observation")) {
     const YAML::Node node = top.get("observation");
     if (node.IsScalar()) {
-      if (node.Scalar() != "ideal") top.fail("observation", "must be 'ideal' or a mapping of tracker settings");
+      if (node.Scalar() != "ideal")
+        top.fail("observation", "must be 'ideal' or a mapping of tracker settings");
       sc.observation = ObservationSpec::ideal();
     } else {
       Fields ob(node, "observation", fname);
@@ -633,7 +657,8 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
         } catch (const YAML::Exception&) {
           fig.fail("arrows_at[" + std::to_string(i) + "]", "must be a number");
         }
-        if (v < 0 || v > sc.duration) fig.fail("arrows_at[" + std::to_string(i) + "]", "must lie in [0, duration]");
+        if (v < 0 || v > sc.duration)
+          fig.fail("arrows_at[" + std::to_string(i) + "]", "must lie in [0, duration]");
         sc.arrows_at.push_back(v);
       }
     }
@@ -663,11 +688,12 @@ void checkAgainstWorld(const Scenario& sc, const World& world) {
     const TimedPose p = sc.person.poseAt(t);
     const double c = world.clearance(p.x, p.y);
     if (c < sc.person_radius)
-      throw ScenarioError(fname, "person.path",
-                          "at t = " + Fields::fmt(std::round(t * 10) / 10) + " s the person is at (" +
-                              Fields::fmt(std::round(p.x * 100) / 100) + ", " + Fields::fmt(std::round(p.y * 100) / 100) +
-                              "), " + Fields::fmt(std::round(c * 100) / 100) +
-                              " m from an obstacle (needs person.radius = " + Fields::fmt(sc.person_radius) + ")");
+      throw ScenarioError(
+          fname, "person.path",
+          "at t = " + Fields::fmt(std::round(t * 10) / 10) + " s the person is at (" +
+              Fields::fmt(std::round(p.x * 100) / 100) + ", " + Fields::fmt(std::round(p.y * 100) / 100) +
+              "), " + Fields::fmt(std::round(c * 100) / 100) +
+              " m from an obstacle (needs person.radius = " + Fields::fmt(sc.person_radius) + ")");
   }
 }
 

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <deque>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -152,14 +152,15 @@ RunMetrics computeMetrics(const std::vector<StepRecord>& steps, int collisions, 
     double sd = 0;
     meanStd(plan, m.plan_ms_mean, sd);
     std::sort(plan.begin(), plan.end());
-    auto q = [&](double f) { return plan[std::min(plan.size() - 1, static_cast<std::size_t>(f * plan.size()))]; };
+    auto q = [&](double f) {
+      return plan[std::min(plan.size() - 1, static_cast<std::size_t>(f * plan.size()))];
+    };
     m.plan_ms_p50 = q(0.5);
     m.plan_ms_p95 = q(0.95);
     m.plan_ms_max = plan.back();
   }
   return m;
 }
-
 
 namespace {
 
@@ -200,8 +201,8 @@ void finishMetrics(RunResult& run, const Scenario& sc, double top_speed, double 
     }
     lost = now_lost;
   }
-  // Heading reversals: the robot turned one way by more than 10 deg in one 0.5 s step and the other way by more
-  // than 10 deg in the next (a wiggle).
+  // Heading reversals: the robot turned one way by more than 10 deg in one 0.5 s step and the other way by
+  // more than 10 deg in the next (a wiggle).
   constexpr double kTurn = 10.0 * std::numbers::pi / 180.0;
   for (std::size_t k = 2; k < run.steps.size(); ++k) {
     const double a = wrapAngle(run.steps[k - 1].robot.theta - run.steps[k - 2].robot.theta);
@@ -213,7 +214,8 @@ void finishMetrics(RunResult& run, const Scenario& sc, double top_speed, double 
   std::vector<double> unwrapped;
   unwrapped.reserve(run.robot_trace.size());
   for (const TimedPose& p : run.robot_trace)
-    unwrapped.push_back(unwrapped.empty() ? p.theta : unwrapped.back() + wrapAngle(p.theta - unwrapped.back()));
+    unwrapped.push_back(unwrapped.empty() ? p.theta
+                                          : unwrapped.back() + wrapAngle(p.theta - unwrapped.back()));
   // The unwrapped heading's spread over the last 10 s (monotonic queues of its running maximum and minimum).
   bool looping = false;
   std::deque<std::size_t> hi, lo;
@@ -232,7 +234,8 @@ void finishMetrics(RunResult& run, const Scenario& sc, double top_speed, double 
   double ss = 0.0;
   std::size_t n = 0;
   for (std::size_t i = 2; i < run.speed_trace.size(); ++i) {
-    const double j = (run.speed_trace[i] - 2.0 * run.speed_trace[i - 1] + run.speed_trace[i - 2]) / (tick * tick);
+    const double j =
+        (run.speed_trace[i] - 2.0 * run.speed_trace[i - 1] + run.speed_trace[i - 2]) / (tick * tick);
     ss += j * j;
     ++n;
   }
@@ -336,12 +339,14 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
         if (method.oracle) {
           // Lead reads 3 s past its horizon.
           const int steps = config.max_depth + (method.search == SearchMethod::Lead ? 6 : 0);
-          for (int j = 0; j <= steps; ++j) request.prediction.push_back(sc.person.poseAt(t + j * config.time_step));
+          for (int j = 0; j <= steps; ++j)
+            request.prediction.push_back(sc.person.poseAt(t + j * config.time_step));
         }
         config.seed = opt.seed * 1000003ull + static_cast<std::uint64_t>(k);
         const auto t0 = std::chrono::steady_clock::now();
         backend->plan(request, config, sc.expansions, !method.blind, result);
-        step.plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        step.plan_ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         step.expansions = result.stats.expansions;
         step.nodes = result.stats.nodes;
         if (result.status == PlanStatus::Ok) {
@@ -356,9 +361,10 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
         step.goal = goal;
         if (drive == DriveMode::NavStack) {
           // fa-bridge hands a goal over only when it moved or turned enough, and always after a hold.
-          const bool moved = !handed_over || holding ||
-                             std::hypot(goal.x - last_handed.x, goal.y - last_handed.y) > opt.bridge.goal_min_move ||
-                             std::abs(wrapAngle(goal.theta - last_handed.theta)) > opt.bridge.goal_min_turn;
+          const bool moved =
+              !handed_over || holding ||
+              std::hypot(goal.x - last_handed.x, goal.y - last_handed.y) > opt.bridge.goal_min_move ||
+              std::abs(wrapAngle(goal.theta - last_handed.theta)) > opt.bridge.goal_min_turn;
           if (moved) {
             handed_over = true;
             last_handed = goal;
@@ -372,8 +378,9 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
                               world.segmentClear({robot.x, robot.y}, {goal.x, goal.y}, plan_radius);
           if (direct || result.path.size() < 2) {
             path = {robot, goal};
-            path_step = config.time_step *
-                        std::max<std::size_t>(1, result.path.size() > 1 ? result.path.size() - 1 : config.max_depth);
+            path_step =
+                config.time_step *
+                std::max<std::size_t>(1, result.path.size() > 1 ? result.path.size() - 1 : config.max_depth);
           } else {
             path = result.path;
             path.front() = robot;
@@ -401,7 +408,8 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
         }
       }
       const Pose2D next = integrateUnicycle(robot, c, h);
-      // Contact is decided on the exact distance (the grid's clearance is a lower bound a cell and a half short).
+      // Contact is decided on the exact distance (the grid's clearance is a lower bound a cell and a half
+      // short).
       const bool blocked = world.exactClearance(next.x, next.y, sc.robot.radius) < sc.robot.radius;
       if (blocked) {
         // A bumper: the robot cannot move into the obstacle; it may still turn.

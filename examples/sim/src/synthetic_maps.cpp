@@ -17,7 +17,8 @@ std::vector<SyntheticMap> suiteMaps() {
   empty.description = "14 x 14 m walled room, no obstacle";
   maps.push_back(empty);
 
-  // Table I circle: the person walks a 1 m circle around (0, 0); two boxes stand where a robot 1-2 m ahead goes.
+  // Table I circle: the person walks a 1 m circle around (0, 0); two boxes stand where a robot 1-2 m ahead
+  // goes.
   SyntheticMap circle = room;
   circle.name = "room_circle_obstacles";
   circle.description = "room with two boxes just outside a 1 m circle around the origin";
@@ -55,7 +56,8 @@ std::vector<SyntheticMap> suiteMaps() {
   // Fig. 8: an L-shaped corridor 2.4 m wide: east along y = 0, then south along x = 0.
   SyntheticMap l;
   l.name = "l_corridor";
-  l.description = "L-shaped corridor, 2.4 m wide: x in [-7, 1.2] at |y| <= 1.2, then |x| <= 1.2 down to y = -8";
+  l.description =
+      "L-shaped corridor, 2.4 m wide: x in [-7, 1.2] at |y| <= 1.2, then |x| <= 1.2 down to y = -8";
   l.origin_x = -8.0, l.origin_y = -9.0, l.width = 10.0, l.height = 11.0;
   l.base_occupied = true;
   l.wall = 0.0;
@@ -72,12 +74,14 @@ OccupancyGrid rasterize(const SyntheticMap& m) {
   info.origin = Pose2D{m.origin_x, m.origin_y, 0.0};
   std::vector<CellState> cells(static_cast<std::size_t>(info.width) * info.height,
                                m.base_occupied ? CellState::Occupied : CellState::Free);
-  auto at = [&](int cx, int cy) -> CellState& { return cells[static_cast<std::size_t>(cy) * info.width + cx]; };
+  auto at = [&](int cx, int cy) -> CellState& {
+    return cells[static_cast<std::size_t>(cy) * info.width + cx];
+  };
   for (int cy = 0; cy < info.height; ++cy) {
     for (int cx = 0; cx < info.width; ++cx) {
       const double x = m.origin_x + (cx + 0.5) * m.resolution, y = m.origin_y + (cy + 0.5) * m.resolution;
-      if (m.wall > 0 && (x - m.origin_x < m.wall || y - m.origin_y < m.wall || m.origin_x + m.width - x < m.wall ||
-                         m.origin_y + m.height - y < m.wall))
+      if (m.wall > 0 && (x - m.origin_x < m.wall || y - m.origin_y < m.wall ||
+                         m.origin_x + m.width - x < m.wall || m.origin_y + m.height - y < m.wall))
         at(cx, cy) = CellState::Occupied;
       for (const MapBox& b : m.boxes)
         if (std::abs(x - b.cx) <= b.w / 2 && std::abs(y - b.cy) <= b.h / 2)

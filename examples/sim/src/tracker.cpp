@@ -42,7 +42,8 @@ Pose2D AheadBaseline::goal(const std::vector<HumanSample>& history) {
     if (h.t <= last.t - 1.0 + 1e-9) before = &h;
   const double dx = last.x - before->x, dy = last.y - before->y;
   if (std::hypot(dx, dy) >= 0.15) heading_ = std::atan2(dy, dx);
-  return {last.x + kAheadDistance * std::cos(heading_), last.y + kAheadDistance * std::sin(heading_), heading_};
+  return {last.x + kAheadDistance * std::cos(heading_), last.y + kAheadDistance * std::sin(heading_),
+          heading_};
 }
 
 }  // namespace followahead::sim

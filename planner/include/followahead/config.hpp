@@ -14,9 +14,9 @@ enum class SearchMethod {
   MctsDrl,  ///< the paper's method: tree search, children valued by the Q-net
   Mcts,     ///< the same search, children valued by a seeded random rollout
   Drl,      ///< no search: the greedy Q policy for `max_depth` steps (colliding actions masked)
-  /// Ours: a search over navigation goals, each valued by the robot's predicted drive to it (the shortest path
-  /// at `max_speed`, as a navigation stack drives it) against the person's map-aware prediction, eq. 1 at every
-  /// step (-1 out of sight) plus a leaf value beyond the horizon. See planner/README.md.
+  /// Ours: a search over navigation goals, each valued by the robot's predicted drive to it (the shortest
+  /// path at `max_speed`, as a navigation stack drives it) against the person's map-aware prediction, eq. 1
+  /// at every step (-1 out of sight) plus a leaf value beyond the horizon. See planner/README.md.
   Lead,
 };
 
@@ -31,12 +31,12 @@ enum class LeafValue {
 /// std::invalid_argument naming the field.
 struct SearchConfig {
   SearchMethod method = SearchMethod::MctsDrl;
-  int max_depth = 6;            ///< steps of time_step; 6 x 0.5 s = the paper's T = 3 s
-  double exploration = 1.4;     ///< c of eq. 4
-  double time_step = 0.5;       ///< seconds per robot step (delta t)
-  double step_length = 0.3;     ///< metres per robot step (d = V * delta t, V = 0.6 m/s)
+  int max_depth = 6;         ///< steps of time_step; 6 x 0.5 s = the paper's T = 3 s
+  double exploration = 1.4;  ///< c of eq. 4
+  double time_step = 0.5;    ///< seconds per robot step (delta t)
+  double step_length = 0.3;  ///< metres per robot step (d = V * delta t, V = 0.6 m/s)
   std::vector<double> action_turns{-std::numbers::pi / 4, 0.0, std::numbers::pi / 4};  ///< psi, radians
-  double robot_radius = 0.3;    ///< metres; the robot collides closer than this to an obstacle
+  double robot_radius = 0.3;  ///< metres; the robot collides closer than this to an obstacle
   /// Metres added to robot_radius for planned moves (a costmap's inflation). A robot already inside it is
   /// planned out of it (World::moveClear); only closer than robot_radius is the root a collision.
   double safety_margin = 0.0;
@@ -46,14 +46,15 @@ struct SearchConfig {
   SightConfig sight;
 
   // Lead only.
-  double max_speed = 0.65;         ///< m/s, the robot's top speed (its navigation stack's limit)
-  double max_turn_rate = 1.8;      ///< rad/s when it turns on the spot
-  double acceleration = 1.0;       ///< m/s^2 of its speed-up and braking
-  double lead_distance = 1.5;      ///< m in front of the person: the middle of eq. 1's [1, 2] m band
-  double discount = 0.95;          ///< per time_step, of the horizon's rewards and the leaf value
+  double max_speed = 0.65;     ///< m/s, the robot's top speed (its navigation stack's limit)
+  double max_turn_rate = 1.8;  ///< rad/s when it turns on the spot
+  double acceleration = 1.0;   ///< m/s^2 of its speed-up and braking
+  double lead_distance = 1.5;  ///< m in front of the person: the middle of eq. 1's [1, 2] m band
+  double discount = 0.95;      ///< per time_step, of the horizon's rewards and the leaf value
   LeafValue leaf = LeafValue::Net;
-  bool map_aware_prediction = true;  ///< the person walks along free space (turns with corridors, round obstacles)
-  double person_clearance = 0.3;     ///< m the map-aware prediction keeps the person from obstacles
+  bool map_aware_prediction =
+      true;  ///< the person walks along free space (turns with corridors, round obstacles)
+  double person_clearance = 0.3;  ///< m the map-aware prediction keeps the person from obstacles
 
   void validate() const;
 

@@ -19,15 +19,15 @@ struct HumanSample {
 
 enum class PredictorKind {
   Linear,  ///< least-squares line through x(t), y(t) (the paper's predictor)
-  Ctrv,    ///< constant turn rate and velocity on the Cv filter's state; the turn only where it is significant
-  Cv,      ///< constant velocity from a Kalman filter whose measurement noise is estimated from the samples
+  Ctrv,  ///< constant turn rate and velocity on the Cv filter's state; the turn only where it is significant
+  Cv,    ///< constant velocity from a Kalman filter whose measurement noise is estimated from the samples
 };
 
 struct PredictorConfig {
   PredictorKind kind = PredictorKind::Linear;
-  double window = 3.0;       ///< seconds of history fitted, counted back from the newest sample
-  double time_step = 0.5;    ///< seconds between predicted poses
-  double still_speed = 0.05; ///< m/s; slower than this the person is standing and keeps its heading
+  double window = 3.0;        ///< seconds of history fitted, counted back from the newest sample
+  double time_step = 0.5;     ///< seconds between predicted poses
+  double still_speed = 0.05;  ///< m/s; slower than this the person is standing and keeps its heading
   /// Cv / Ctrv: spectral density of the person's acceleration in the filter's motion model, m^2/s^3. Larger
   /// follows changes of speed and direction sooner, smaller smooths tracker noise more. 0.02 is the best of
   /// 0.003-30 on the ETH/UCY benchmark both as annotated and with 0.05 m of noise (`fa-sim predictors`).
@@ -35,7 +35,7 @@ struct PredictorConfig {
   /// Cv / Ctrv: the smallest position noise the filter assumes (metres, standard deviation); the noise is
   /// otherwise estimated from the samples' second differences.
   double min_position_noise = 0.01;
-  void validate() const;     ///< throws std::invalid_argument
+  void validate() const;  ///< throws std::invalid_argument
 };
 
 /// Returns an empty string when `history` is usable by the predictor, else what is wrong with it
@@ -44,7 +44,7 @@ std::string validateHistory(std::span<const HumanSample> history);
 
 /// What a prediction knows beyond its poses.
 struct PredictionInfo {
-  bool standing = false;      ///< the person stands (the predicted poses do not move)
+  bool standing = false;  ///< the person stands (the predicted poses do not move)
   /// The predicted heading rests on something: the person walks, or a given theta, or (standing) a clear
   /// displacement in the history. False for a standing person seen only through noisy positions: the heading
   /// is then a guess, and a planner should not chase it.

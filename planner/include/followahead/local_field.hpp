@@ -9,24 +9,25 @@
 
 namespace followahead {
 
-/// Shortest paths from one point over a window of a World, on a grid of its own: the path a navigation stack's
-/// global planner would take to a goal, and how long it is. Cells closer than `body_radius` to an obstacle are
-/// impassable; cells inside `body_radius + margin` cost `inside_margin_cost` times more per metre, so that a
-/// robot left inside its margin is planned out of it and no path runs along a wall when there is room. The
-/// start cell is always passable. Buffers are kept between compute() calls (no allocation once grown); one
-/// LocalField serves one thread at a time.
+/// Shortest paths from one point over a window of a World, on a grid of its own: the path a navigation
+/// stack's global planner would take to a goal, and how long it is. Cells closer than `body_radius` to an
+/// obstacle are impassable; cells inside `body_radius + margin` cost `inside_margin_cost` times more per
+/// metre, so that a robot left inside its margin is planned out of it and no path runs along a wall when
+/// there is room. The start cell is always passable. Buffers are kept between compute() calls (no allocation
+/// once grown); one LocalField serves one thread at a time.
 class LocalField {
  public:
   struct Config {
-    double resolution = 0.15;          ///< m per cell
-    double body_radius = 0.3;          ///< m; closer is contact
-    double margin = 0.0;               ///< m beyond the body where paths cost more
-    double inside_margin_cost = 4.0;   ///< cost per metre inside the margin
-    int max_cells = 160 * 160;         ///< the window is shrunk round `from` to at most this many cells
+    double resolution = 0.15;         ///< m per cell
+    double body_radius = 0.3;         ///< m; closer is contact
+    double margin = 0.0;              ///< m beyond the body where paths cost more
+    double inside_margin_cost = 4.0;  ///< cost per metre inside the margin
+    int max_cells = 160 * 160;        ///< the window is shrunk round `from` to at most this many cells
   };
 
   /// Dijkstra (8-connected, no corner cutting) from `from` over `window` (map frame) of `world`.
-  void compute(const World& world, const Eigen::Vector2d& from, const WorldBounds& window, const Config& config);
+  void compute(const World& world, const Eigen::Vector2d& from, const WorldBounds& window,
+               const Config& config);
 
   /// True when (x, y) lies in the window and a path reaches its cell.
   bool reachable(double x, double y) const;
@@ -41,7 +42,8 @@ class LocalField {
   /// Path length to cell `i` (row-major over the window), +inf when not reached.
   double cellLength(int i) const { return length_[static_cast<std::size_t>(i)]; }
   Eigen::Vector2d cellCentre(int i) const {
-    return {min_x_ + (i % width_ + 0.5) * config_.resolution, min_y_ + (i / width_ + 0.5) * config_.resolution};
+    return {min_x_ + (i % width_ + 0.5) * config_.resolution,
+            min_y_ + (i / width_ + 0.5) * config_.resolution};
   }
 
  private:
@@ -51,9 +53,9 @@ class LocalField {
   Eigen::Vector2d from_{0.0, 0.0};
   double min_x_ = 0.0, min_y_ = 0.0;
   int width_ = 0, height_ = 0;
-  std::vector<float> cost_;      ///< per metre through the cell; < 0: impassable
-  std::vector<float> dist_;      ///< path cost from the start
-  std::vector<float> length_;    ///< path length from the start
+  std::vector<float> cost_;    ///< per metre through the cell; < 0: impassable
+  std::vector<float> dist_;    ///< path cost from the start
+  std::vector<float> length_;  ///< path length from the start
   std::vector<std::int32_t> parent_;
   std::vector<std::pair<float, std::int32_t>> heap_;
 };

@@ -20,9 +20,9 @@ struct LeadScratch;
 /// instance serves one thread at a time; many Planners may share one QNet and one World.
 class Planner {
  public:
-  /// `qnet` may be null; then only SearchMethod::Mcts can plan (the others answer InvalidRequest). `lead_qnet`
-  /// is Lead's leaf value (a net trained for a robot that can slow down and wait, `fa-train --actions lead`);
-  /// without it Lead's LeafValue::Net uses `qnet`.
+  /// `qnet` may be null; then only SearchMethod::Mcts can plan (the others answer InvalidRequest).
+  /// `lead_qnet` is Lead's leaf value (a net trained for a robot that can slow down and wait, `fa-train
+  /// --actions lead`); without it Lead's LeafValue::Net uses `qnet`.
   explicit Planner(std::shared_ptr<const QNet> qnet, std::shared_ptr<const QNet> lead_qnet = nullptr);
   ~Planner();
   Planner(Planner&&) noexcept;
@@ -42,9 +42,9 @@ class Planner {
   std::shared_ptr<const QNet> qnet_;
   std::shared_ptr<const QNet> lead_qnet_;
   QNet::Workspace ws_;
-  std::vector<TimedPose> person_;  ///< the person's prediction, longer than the tree for Lead
-  std::vector<Hypothesis> hypotheses_;  ///< Lead: the ways the person may go
-  LocalField person_field_;             ///< Lead: their scratch space
+  std::vector<TimedPose> person_;              ///< the person's prediction, longer than the tree for Lead
+  std::vector<Hypothesis> hypotheses_;         ///< Lead: the ways the person may go
+  LocalField person_field_;                    ///< Lead: their scratch space
   std::unique_ptr<detail::LeadScratch> lead_;  ///< Lead's buffers, made on its first plan
   std::vector<std::int32_t> frontier_;
   std::vector<float> frontier_key_;

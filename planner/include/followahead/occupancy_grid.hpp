@@ -25,9 +25,9 @@ struct GridOptions {
 };
 
 /// A 2D occupancy grid with ROS semantics: cells row-major from the origin (row 0 has the smallest y),
-/// classified Free / Occupied / Unknown. A clearance map (metres to the nearest blocking cell) is computed once
-/// at construction with cv::distanceTransform, so collision queries are O(1). Immutable and thread-safe after
-/// construction.
+/// classified Free / Occupied / Unknown. A clearance map (metres to the nearest blocking cell) is computed
+/// once at construction with cv::distanceTransform, so collision queries are O(1). Immutable and thread-safe
+/// after construction.
 class OccupancyGrid final : public World {
  public:
   /// `cells` has width * height entries. Throws std::invalid_argument on a size mismatch or bad geometry.

@@ -16,9 +16,9 @@ namespace followahead {
 /// The inputs of one plan, in the map frame.
 struct PlanRequest {
   Pose2D robot;
-  std::vector<HumanSample> history;    ///< time-ascending; at least 2 samples unless `prediction` is given
-  std::vector<TimedPose> prediction;   ///< optional: used as is in place of the predictor. prediction[0] is
-                                       ///< the person now, prediction[k] at depth k (the last one repeats)
+  std::vector<HumanSample> history;   ///< time-ascending; at least 2 samples unless `prediction` is given
+  std::vector<TimedPose> prediction;  ///< optional: used as is in place of the predictor. prediction[0] is
+                                      ///< the person now, prediction[k] at depth k (the last one repeats)
   /// Time of `robot` on the history's clock. When the person has been out of the tracker's view for a while,
   /// the newest sample is older than this and the person is predicted forward to it (at most
   /// kMaxHistoryAge seconds). Unset, or earlier than the newest sample: the newest sample's time.
@@ -37,8 +37,8 @@ struct StopCondition {
 };
 
 enum class PlanStatus {
-  Ok,       ///< a goal was found
-  NoGoal,   ///< every move from the root collides (or the root itself is in collision): no goal
+  Ok,              ///< a goal was found
+  NoGoal,          ///< every move from the root collides (or the root itself is in collision): no goal
   InvalidRequest,  ///< the request cannot be planned (reason says why); the tree is empty
 };
 
@@ -58,9 +58,9 @@ struct SearchStats {
 struct PlanResult {
   PlanStatus status = PlanStatus::InvalidRequest;
   std::string reason;
-  Pose2D goal;            ///< meaningful only with status Ok
+  Pose2D goal;  ///< meaningful only with status Ok
   std::int32_t goal_node = -1;
-  double value = 0.0;     ///< UCB at c = 0 (mean value) of the goal node
+  double value = 0.0;  ///< UCB at c = 0 (mean value) of the goal node
   /// Robot poses from the root towards the goal: the tree's branch to it (the tree methods), or for Lead the
   /// poses its navigation stack is expected to reach at each time_step (the goal may lie beyond them).
   std::vector<Pose2D> path;

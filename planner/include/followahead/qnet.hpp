@@ -34,14 +34,14 @@ struct DenseLayer {
 /// Everything a weights file holds. Plain data: the trainer fills it, weights_io reads and writes it.
 struct QNetWeights {
   ObservationKind observation = ObservationKind::RobotFramePoseSinCos;
-  Eigen::VectorXf input_mean;   ///< subtracted from each observation (inputs)
-  Eigen::VectorXf input_scale;  ///< then multiplied by this (inputs), i.e. 1 / std
+  Eigen::VectorXf input_mean;        ///< subtracted from each observation (inputs)
+  Eigen::VectorXf input_scale;       ///< then multiplied by this (inputs), i.e. 1 / std
   std::vector<double> action_turns;  ///< radians, one per output, in output order (eq. 6's psi)
   double step_length = 0.3;          ///< metres per action the net was trained with
   /// Metres of each action, in output order, where they differ (a robot that can slow down, wait or turn on
   /// the spot); empty: every action moves step_length.
   std::vector<double> action_steps;
-  double time_step = 0.5;            ///< seconds per action the net was trained with
+  double time_step = 0.5;  ///< seconds per action the net was trained with
   std::vector<DenseLayer> layers;
   std::map<std::string, std::string> metadata;  ///< training metadata, free-form strings (numbers as text)
 };
@@ -66,7 +66,8 @@ class QNet {
 
   /// `observations` is inputSize() x N (one column per sample, not yet normalised); `q` becomes
   /// actionCount() x N. Reuses `ws` and `q` storage across calls.
-  void evaluate(const Eigen::Ref<const Eigen::MatrixXf>& observations, Eigen::MatrixXf& q, Workspace& ws) const;
+  void evaluate(const Eigen::Ref<const Eigen::MatrixXf>& observations, Eigen::MatrixXf& q,
+                Workspace& ws) const;
 
   /// Q values of one (robot, person) configuration into q_out[actionCount()].
   void evaluateOne(const Pose2D& robot, const Pose2D& person, float* q_out, Workspace& ws) const;

@@ -19,13 +19,13 @@ const char* toString(NodeStatus status);
 struct Node {
   Pose2D robot;
   Pose2D human;
-  double value = 0.0;        ///< w of eq. 4: own value plus the values backpropagated from descendants
-  double own_value = 0.0;    ///< Q(o_parent, a) (or rollout value, or -1 when occluded)
-  std::int32_t parent = -1;  ///< index into the pool; -1 for the root
+  double value = 0.0;             ///< w of eq. 4: own value plus the values backpropagated from descendants
+  double own_value = 0.0;         ///< Q(o_parent, a) (or rollout value, or -1 when occluded)
+  std::int32_t parent = -1;       ///< index into the pool; -1 for the root
   std::int32_t first_child = -1;  ///< children are stored contiguously from here
-  std::uint32_t visits = 0;  ///< n of eq. 4
+  std::uint32_t visits = 0;       ///< n of eq. 4
   std::uint8_t child_count = 0;
-  std::int8_t action = -1;   ///< index into SearchConfig::action_turns; -1 for the root
+  std::int8_t action = -1;  ///< index into SearchConfig::action_turns; -1 for the root
   std::uint8_t depth = 0;
   NodeStatus status = NodeStatus::Ok;
   bool expanded = false;

@@ -15,7 +15,8 @@ struct WorldBounds {
 struct SightConfig {
   double sensor_height = 1.0;  ///< metres above the floor of the robot's camera
   double person_height = 1.2;  ///< metres above the floor of the person's torso (the target of the ray)
-  double person_radius = 0.3;  ///< metres; obstacles this close to the person belong to the person, not an occluder
+  double person_radius =
+      0.3;  ///< metres; obstacles this close to the person belong to the person, not an occluder
 };
 
 /// What the planner asks of a world. Implementations are immutable after construction, so every const
@@ -30,8 +31,8 @@ class World {
 
   /// The true distance in metres from (x, y) to the nearest obstacle when it is below `limit`, else any value
   /// >= `limit` (so a caller asks only as far as it needs); 0 on an obstacle and outside the map. Slower than
-  /// `clearance`: it is for the decisions where the lower bound's error would matter (is the robot touching?).
-  /// The default answers `clearance`, exact for worlds whose clearance is exact.
+  /// `clearance`: it is for the decisions where the lower bound's error would matter (is the robot
+  /// touching?). The default answers `clearance`, exact for worlds whose clearance is exact.
   virtual double exactClearance(double x, double y, double limit) const {
     (void)limit;
     return clearance(x, y);

@@ -11,9 +11,9 @@
 #include <utility>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <yaml-cpp/yaml.h>
 
 namespace followahead::io {
 namespace {
@@ -22,7 +22,8 @@ namespace {
   throw MapLoadError(file.string() + ": " + what);
 }
 
-[[noreturn]] void failField(const std::filesystem::path& file, const std::string& field, const std::string& what) {
+[[noreturn]] void failField(const std::filesystem::path& file, const std::string& field,
+                            const std::string& what) {
   throw MapLoadError(file.string() + ": field '" + field + "': " + what);
 }
 
@@ -100,7 +101,8 @@ OccupancyGrid gridFromImage(const cv::Mat& decoded, const MapYaml& params, GridO
   if (!(std::isfinite(params.resolution) && params.resolution > 0.0)) {
     throw MapLoadError(source + ": resolution must be a positive number");
   }
-  if (!(params.free_thresh >= 0.0 && params.free_thresh <= params.occupied_thresh && params.occupied_thresh <= 1.0)) {
+  if (!(params.free_thresh >= 0.0 && params.free_thresh <= params.occupied_thresh &&
+        params.occupied_thresh <= 1.0)) {
     throw MapLoadError(source + ": need 0 <= free_thresh <= occupied_thresh <= 1");
   }
   cv::Mat img = decoded;
@@ -125,7 +127,8 @@ OccupancyGrid gridFromImage(const cv::Mat& decoded, const MapYaml& params, GridO
   std::vector<CellState> cells(static_cast<std::size_t>(img.cols) * static_cast<std::size_t>(img.rows));
   for (int r = 0; r < img.rows; ++r) {
     const std::uint8_t* px = img.ptr<std::uint8_t>(r);
-    CellState* out = cells.data() + static_cast<std::size_t>(img.rows - 1 - r) * static_cast<std::size_t>(img.cols);
+    CellState* out =
+        cells.data() + static_cast<std::size_t>(img.rows - 1 - r) * static_cast<std::size_t>(img.cols);
     for (int c = 0; c < img.cols; ++c, px += channels) {
       int sum = 0;
       for (int k = 0; k < colour_channels; ++k) {
@@ -195,8 +198,8 @@ MapYaml readMapYaml(const std::filesystem::path& yaml_path) {
   } catch (const YAML::BadFile&) {
     fail(yaml_path, "cannot open the file");
   } catch (const YAML::ParserException& e) {
-    fail(yaml_path, "line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1) +
-                        ": " + e.msg);
+    fail(yaml_path, "line " + std::to_string(e.mark.line + 1) + ", column " +
+                        std::to_string(e.mark.column + 1) + ": " + e.msg);
   } catch (const YAML::Exception& e) {
     fail(yaml_path, e.what());
   }

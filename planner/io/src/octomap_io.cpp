@@ -13,10 +13,10 @@ namespace followahead::io {
 namespace {
 
 // OcTree::readBinaryNode recurses once per level of the stream with no depth limit, so a crafted stream of
-// "inner node" codes (2 bytes a level) overflows the reading thread's stack: a 4 MB upload is 2 million levels.
-// This walks the node codes first, iteratively, and refuses anything OctoMap could not have written: more
-// than the 16 levels of an OcTree, a stream that ends inside the tree, a resolution that is not a positive
-// finite number. The header is tokenised exactly as OctoMap's AbstractOcTree::readHeader does.
+// "inner node" codes (2 bytes a level) overflows the reading thread's stack: a 4 MB upload is 2 million
+// levels. This walks the node codes first, iteratively, and refuses anything OctoMap could not have written:
+// more than the 16 levels of an OcTree, a stream that ends inside the tree, a resolution that is not a
+// positive finite number. The header is tokenised exactly as OctoMap's AbstractOcTree::readHeader does.
 void checkBinaryStream(const std::string& bytes, const std::string& source) {
   std::istringstream in(bytes, std::ios::in | std::ios::binary);
   std::string line;
@@ -56,7 +56,8 @@ void checkBinaryStream(const std::string& bytes, const std::string& source) {
   std::vector<int> pending;
   auto readNode = [&] {
     if (pending.size() >= kTreeDepth) {
-      throw MapLoadError(source + ": the OctoMap tree is deeper than " + std::to_string(kTreeDepth) + " levels");
+      throw MapLoadError(source + ": the OctoMap tree is deeper than " + std::to_string(kTreeDepth) +
+                         " levels");
     }
     if (pos + 2 > bytes.size()) {
       throw MapLoadError(source + ": the OctoMap stream ends inside the tree");

@@ -52,9 +52,15 @@ cv::Mat gridCells(const OccupancyGrid& grid, std::uint8_t free, std::uint8_t occ
     auto* row = img.ptr<std::uint8_t>(info.height - 1 - cy);
     for (int cx = 0; cx < info.width; ++cx) {
       switch (grid.cell(cx, cy)) {
-        case CellState::Free: row[cx] = free; break;
-        case CellState::Occupied: row[cx] = occupied; break;
-        case CellState::Unknown: row[cx] = unknown; break;
+        case CellState::Free:
+          row[cx] = free;
+          break;
+        case CellState::Occupied:
+          row[cx] = occupied;
+          break;
+        case CellState::Unknown:
+          row[cx] = unknown;
+          break;
       }
     }
   }
@@ -102,8 +108,8 @@ struct Painter {
              std::max(1, static_cast<int>(std::lround(width))), cv::LINE_AA, kShift);
   }
   void disc(double x, double y, double radius_px, Rgb c) const {
-    cv::circle(img, fixedPoint(px(x, y)), static_cast<int>(std::lround(radius_px * kFixed)), bgr(c), cv::FILLED,
-               cv::LINE_AA, kShift);
+    cv::circle(img, fixedPoint(px(x, y)), static_cast<int>(std::lround(radius_px * kFixed)), bgr(c),
+               cv::FILLED, cv::LINE_AA, kShift);
   }
   void ring(double x, double y, double radius_px, Rgb c) const {
     cv::circle(img, fixedPoint(px(x, y)), static_cast<int>(std::lround(radius_px * kFixed)), bgr(c), 1,
@@ -123,7 +129,8 @@ struct Painter {
   }
 };
 
-void drawText(cv::Mat& img, const std::string& text, cv::Point at, double scale, cv::Scalar colour = {0, 0, 0}) {
+void drawText(cv::Mat& img, const std::string& text, cv::Point at, double scale,
+              cv::Scalar colour = {0, 0, 0}) {
   cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, colour, 1, cv::LINE_AA);
 }
 
@@ -160,10 +167,12 @@ void drawLegend(cv::Mat& img, const PlanResult& result, double value_min, double
   }
   for (const auto& it : items) {
     int base = 0;
-    text_w = std::max(text_w, swatch + 6 + cv::getTextSize(it.label, cv::FONT_HERSHEY_SIMPLEX, font, 1, &base).width);
+    text_w = std::max(text_w,
+                      swatch + 6 + cv::getTextSize(it.label, cv::FONT_HERSHEY_SIMPLEX, font, 1, &base).width);
   }
   const int rows = static_cast<int>(items.size()) + 2;
-  cv::Rect box(6, 6, std::min(text_w + 2 * pad, img.cols - 12), std::min(rows * row + 2 * pad, img.rows - 12));
+  cv::Rect box(6, 6, std::min(text_w + 2 * pad, img.cols - 12),
+               std::min(rows * row + 2 * pad, img.rows - 12));
   if (box.width <= 0 || box.height <= 0) return;
   cv::Mat roi = img(box);
   cv::Mat white(roi.size(), roi.type(), cv::Scalar(255, 255, 255));
@@ -179,14 +188,21 @@ void drawLegend(cv::Mat& img, const PlanResult& result, double value_min, double
     y += row;
     const int mid = y - 5;
     switch (it.kind) {
-      case 0: cv::line(img, {x, mid}, {x + swatch, mid}, bgr(it.colour), 2, cv::LINE_AA); break;
+      case 0:
+        cv::line(img, {x, mid}, {x + swatch, mid}, bgr(it.colour), 2, cv::LINE_AA);
+        break;
       case 1:
         for (int k = 0; k < swatch; ++k) {
-          cv::line(img, {x + k, mid - 1}, {x + k, mid + 1}, bgr(lerp(kLowValue, kHighValue, k / double(swatch - 1))));
+          cv::line(img, {x + k, mid - 1}, {x + k, mid + 1},
+                   bgr(lerp(kLowValue, kHighValue, k / double(swatch - 1))));
         }
         break;
-      case 2: drawStar(img, {x + swatch / 2.0, double(mid)}, 7, it.colour); break;
-      case 3: cv::circle(img, {x + swatch / 2, mid}, 5, bgr(it.colour), cv::FILLED, cv::LINE_AA); break;
+      case 2:
+        drawStar(img, {x + swatch / 2.0, double(mid)}, 7, it.colour);
+        break;
+      case 3:
+        cv::circle(img, {x + swatch / 2, mid}, 5, bgr(it.colour), cv::FILLED, cv::LINE_AA);
+        break;
       case 4:
         for (int k = 0; k < swatch; k += 6) cv::circle(img, {x + k + 2, mid}, 2, bgr(it.colour), cv::FILLED);
         break;
@@ -237,7 +253,9 @@ void RenderOptions::validate() const {
   }
 }
 
-std::vector<std::uint8_t> renderGridPng(const OccupancyGrid& grid) { return encodePng(gridCells(grid, 254, 0, 205)); }
+std::vector<std::uint8_t> renderGridPng(const OccupancyGrid& grid) {
+  return encodePng(gridCells(grid, 254, 0, 205));
+}
 
 const OccupancyGrid* drawableGrid(const World& world) {
   if (const auto* grid = dynamic_cast<const OccupancyGrid*>(&world)) return grid;
@@ -245,8 +263,8 @@ const OccupancyGrid* drawableGrid(const World& world) {
   return nullptr;
 }
 
-PixelTransform planPixelTransform(const OccupancyGrid* grid, const PlanRequest& request, const PlanResult& result,
-                                  const RenderOptions& options) {
+PixelTransform planPixelTransform(const OccupancyGrid* grid, const PlanRequest& request,
+                                  const PlanResult& result, const RenderOptions& options) {
   options.validate();
   PixelTransform tf;
   if (grid != nullptr) {
@@ -299,7 +317,8 @@ cv::Mat renderPlanImage(const OccupancyGrid* grid, const PlanRequest& request, c
     cv::Mat cells = gridCells(*grid, 255, 70, 215);
     cv::Mat scaled;
     const bool shrink = tf.width < cells.cols;
-    cv::resize(cells, scaled, cv::Size(tf.width, tf.height), 0, 0, shrink ? cv::INTER_AREA : cv::INTER_NEAREST);
+    cv::resize(cells, scaled, cv::Size(tf.width, tf.height), 0, 0,
+               shrink ? cv::INTER_AREA : cv::INTER_NEAREST);
     cv::cvtColor(scaled, img, cv::COLOR_GRAY2BGR);
   } else {
     img = cv::Mat(tf.height, tf.width, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -386,7 +405,8 @@ cv::Mat renderPlanImage(const OccupancyGrid* grid, const PlanRequest& request, c
     const cv::Point2d g = tf.toPixel(result.goal.x, result.goal.y);
     const double star = std::clamp(tf.pixels_per_metre * 0.25, 9.0, 22.0);
     // Heading tick starts outside the star so the star's centre pixel keeps the goal colour.
-    const cv::Point2d h = tf.toPixel(result.goal.x + std::cos(result.goal.theta), result.goal.y + std::sin(result.goal.theta));
+    const cv::Point2d h =
+        tf.toPixel(result.goal.x + std::cos(result.goal.theta), result.goal.y + std::sin(result.goal.theta));
     const double dx = h.x - g.x, dy = h.y - g.y, n = std::hypot(dx, dy);
     if (n > 0) {
       cv::line(img, fixedPoint({g.x + dx / n * star, g.y + dy / n * star}),
@@ -401,8 +421,8 @@ cv::Mat renderPlanImage(const OccupancyGrid* grid, const PlanRequest& request, c
   return img;
 }
 
-std::vector<std::uint8_t> renderPlanPng(const World& world, const PlanRequest& request, const PlanResult& result,
-                                        const RenderOptions& options) {
+std::vector<std::uint8_t> renderPlanPng(const World& world, const PlanRequest& request,
+                                        const PlanResult& result, const RenderOptions& options) {
   return encodePng(renderPlanImage(drawableGrid(world), request, result, options));
 }
 

@@ -95,8 +95,8 @@ const char* toString(Activation a) {
 }
 
 // The double nearest to the shortest decimal that reads back as `f` (0.1f is written "0.1", not
-// "0.10000000149011612"); falls back to the exact value in the (theoretical) case of a double-rounding miss, so
-// the round trip is always bit for bit.
+// "0.10000000149011612"); falls back to the exact value in the (theoretical) case of a double-rounding miss,
+// so the round trip is always bit for bit.
 double shortFloat(float f) {
   char buf[32];
   const auto written = std::to_chars(buf, buf + sizeof buf, f);
@@ -132,8 +132,9 @@ QNetWeights parseWeightsJson(const std::string& text) {
   if (!root.is_object()) {
     fail("", std::string("expected an object, got ") + typeName(root));
   }
-  onlyKeys(root, "", {"version", "observation", "input_mean", "input_scale", "action_turns", "action_steps", "step_length",
-                      "time_step", "layers", "metadata"});
+  onlyKeys(root, "",
+           {"version", "observation", "input_mean", "input_scale", "action_turns", "action_steps",
+            "step_length", "time_step", "layers", "metadata"});
   const json& version = member(root, "", "version");
   if (!version.is_number_integer() || version.get<int>() != kFormatVersion) {
     fail("/version", "must be the integer " + std::to_string(kFormatVersion));
@@ -271,12 +272,14 @@ std::string weightsToJson(const QNetWeights& w) {
     for (Eigen::Index r = 0; r < layer.weight.rows(); ++r) {
       rows.push_back(vectorJson(layer.weight.row(r).transpose()));
     }
-    layers.push_back({{"weight", std::move(rows)}, {"bias", vectorJson(layer.bias)},
+    layers.push_back({{"weight", std::move(rows)},
+                      {"bias", vectorJson(layer.bias)},
                       {"activation", toString(layer.activation)}});
   }
   root["layers"] = std::move(layers);
   root["metadata"] = w.metadata;
-  // dump() prints doubles in their shortest round-trip form; with shortFloat every float reads back bit for bit.
+  // dump() prints doubles in their shortest round-trip form; with shortFloat every float reads back bit for
+  // bit.
   return root.dump(1) + "\n";
 }
 

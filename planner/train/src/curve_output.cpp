@@ -31,7 +31,8 @@ std::string curveCsv(const std::vector<CurvePoint>& curve) {
 
 namespace {
 
-const cv::Scalar kBlack(0, 0, 0), kGrey(200, 200, 200), kBlue(180, 90, 20), kRed(40, 40, 200), kGreen(40, 140, 40);
+const cv::Scalar kBlack(0, 0, 0), kGrey(200, 200, 200), kBlue(180, 90, 20), kRed(40, 40, 200),
+    kGreen(40, 140, 40);
 
 std::string tickText(double v) {
   char buf[32];
@@ -71,7 +72,8 @@ void drawAxes(cv::Mat& img, const Panel& p, const std::string& title, const std:
       if (e < p.y0 - 1e-9 || e > p.y1 + 1e-9) continue;
       const cv::Point a = p.map(p.x0, std::pow(10.0, e)), b = p.map(p.x1, std::pow(10.0, e));
       cv::line(img, a, b, kGrey, 1);
-      cv::putText(img, tickText(std::pow(10.0, e)), {p.area.x - 58, a.y + 5}, font, 0.42, kBlack, 1, cv::LINE_AA);
+      cv::putText(img, tickText(std::pow(10.0, e)), {p.area.x - 58, a.y + 5}, font, 0.42, kBlack, 1,
+                  cv::LINE_AA);
     }
   } else {
     const double step = niceStep(p.y1 - p.y0, 5);
@@ -91,8 +93,8 @@ void drawAxes(cv::Mat& img, const Panel& p, const std::string& title, const std:
   }
   cv::rectangle(img, p.area, kBlack, 1);
   cv::putText(img, title, {p.area.x, p.area.y - 10}, font, 0.55, kBlack, 1, cv::LINE_AA);
-  cv::putText(img, x_label, {p.area.x + p.area.width / 2 - 30, p.area.y + p.area.height + 40}, font, 0.45, kBlack,
-              1, cv::LINE_AA);
+  cv::putText(img, x_label, {p.area.x + p.area.width / 2 - 30, p.area.y + p.area.height + 40}, font, 0.45,
+              kBlack, 1, cv::LINE_AA);
   // Vertical y label: draw horizontally on a strip and rotate it.
   int base = 0;
   const cv::Size ts = cv::getTextSize(y_label, font, 0.45, 1, &base);
@@ -119,8 +121,12 @@ std::string curvePng(const std::vector<CurvePoint>& curve, double random_return,
   for (const CurvePoint& p : curve)
     if (p.loss > 0 && std::isfinite(p.loss)) lo = std::min(lo, p.loss), hi = std::max(hi, p.loss);
   if (!std::isfinite(lo)) lo = 1e-3, hi = 1.0;
-  Panel loss{{left, top, width - left - right, panel_h}, x0, x1, std::floor(std::log10(lo)),
-             std::ceil(std::log10(hi)), true};
+  Panel loss{{left, top, width - left - right, panel_h},
+             x0,
+             x1,
+             std::floor(std::log10(lo)),
+             std::ceil(std::log10(hi)),
+             true};
   if (loss.y1 <= loss.y0) loss.y1 = loss.y0 + 1;
   drawAxes(img, loss, "training loss (Huber, mean per curve period)", "iteration", "loss (log)");
   for (std::size_t i = 1; i < curve.size(); ++i)
@@ -131,8 +137,8 @@ std::string curvePng(const std::vector<CurvePoint>& curve, double random_return,
   double rlo = random_return, rhi = random_return;
   std::vector<const CurvePoint*> evals;
   for (const CurvePoint& p : curve)
-    if (!std::isnan(p.eval_return)) evals.push_back(&p), rlo = std::min(rlo, p.eval_return),
-                                                          rhi = std::max(rhi, p.eval_return);
+    if (!std::isnan(p.eval_return))
+      evals.push_back(&p), rlo = std::min(rlo, p.eval_return), rhi = std::max(rhi, p.eval_return);
   if (!std::isfinite(rlo) || !std::isfinite(rhi)) rlo = -1, rhi = 1;
   const double pad = std::max(1.0, 0.08 * (rhi - rlo));
   Panel ret{{left, top + panel_h + gap, width - left - right, panel_h}, x0, x1, rlo - pad, rhi + pad, false};
@@ -140,19 +146,21 @@ std::string curvePng(const std::vector<CurvePoint>& curve, double random_return,
            "return");
   if (std::isfinite(random_return)) {
     const cv::Point a = ret.map(x0, random_return), b = ret.map(x1, random_return);
-    for (int x = a.x; x < b.x; x += 12) cv::line(img, {x, a.y}, {std::min(x + 6, b.x), a.y}, kRed, 1, cv::LINE_AA);
-    cv::putText(img, "random policy", {b.x - 120, a.y - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.42, kRed, 1, cv::LINE_AA);
+    for (int x = a.x; x < b.x; x += 12)
+      cv::line(img, {x, a.y}, {std::min(x + 6, b.x), a.y}, kRed, 1, cv::LINE_AA);
+    cv::putText(img, "random policy", {b.x - 120, a.y - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.42, kRed, 1,
+                cv::LINE_AA);
   }
   for (std::size_t i = 0; i < evals.size(); ++i) {
     const cv::Point pt = ret.map(static_cast<double>(evals[i]->iteration), evals[i]->eval_return);
     cv::circle(img, pt, 3, kGreen, cv::FILLED, cv::LINE_AA);
     if (i > 0)
-      cv::line(img, ret.map(static_cast<double>(evals[i - 1]->iteration), evals[i - 1]->eval_return), pt, kGreen, 2,
-               cv::LINE_AA);
+      cv::line(img, ret.map(static_cast<double>(evals[i - 1]->iteration), evals[i - 1]->eval_return), pt,
+               kGreen, 2, cv::LINE_AA);
   }
   if (!evals.empty())
-    cv::putText(img, "greedy Q (drl)", {ret.area.x + 8, ret.area.y + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.42, kGreen,
-                1, cv::LINE_AA);
+    cv::putText(img, "greedy Q (drl)", {ret.area.x + 8, ret.area.y + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.42,
+                kGreen, 1, cv::LINE_AA);
 
   std::vector<uchar> buf;
   if (!cv::imencode(".png", img, buf)) throw std::runtime_error("curvePng: PNG encoding failed");

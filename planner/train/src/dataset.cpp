@@ -30,7 +30,8 @@ void DatasetConfig::validate() const {
   if (!(gamma > 0.0 && gamma <= 1.0)) fail("gamma must be in (0, 1]");
   if (min_episode_steps < 1 || max_episode_steps < min_episode_steps || max_episode_steps > 255)
     fail("episode steps must satisfy 1 <= min_episode_steps <= max_episode_steps <= 255");
-  if (!(min_person_speed >= 0.0 && max_person_speed >= min_person_speed)) fail("person speeds are inconsistent");
+  if (!(min_person_speed >= 0.0 && max_person_speed >= min_person_speed))
+    fail("person speeds are inconsistent");
   if (!(max_turn_rate >= 0.0)) fail("max_turn_rate must not be negative");
   if (!(min_start_distance >= 0.0 && max_start_distance >= min_start_distance))
     fail("start distances are inconsistent");
@@ -68,18 +69,21 @@ void generateChunk(const DatasetConfig& c, Rng& rng, Dataset& data, std::size_t 
   while (i < end) {
     const int n = c.min_episode_steps + static_cast<int>(rng.below(static_cast<std::uint32_t>(
                                             c.max_episode_steps - c.min_episode_steps + 1)));
-    const std::uint8_t a = static_cast<std::uint8_t>(rng.below(static_cast<std::uint32_t>(c.action_turns.size())));
+    const std::uint8_t a =
+        static_cast<std::uint8_t>(rng.below(static_cast<std::uint32_t>(c.action_turns.size())));
     const PersonWalk walk = randomWalk(c, rng);
     // The observation is translation and rotation invariant; a random person heading costs nothing and
     // exercises wrapAngle everywhere.
     people[0] = {0.0, 0.0, rng.uniform(-std::numbers::pi, std::numbers::pi)};
     const double distance = rng.uniform(c.min_start_distance, c.max_start_distance);
     const bool in_front = rng.uniform() < c.front_bias;
-    const double bearing = people[0].theta + (in_front ? rng.uniform(-std::numbers::pi / 3, std::numbers::pi / 3)
-                                                       : rng.uniform(-std::numbers::pi, std::numbers::pi));
+    const double bearing =
+        people[0].theta + (in_front ? rng.uniform(-std::numbers::pi / 3, std::numbers::pi / 3)
+                                    : rng.uniform(-std::numbers::pi, std::numbers::pi));
     const bool aligned = rng.uniform() < 0.5;
-    const double heading = aligned ? people[0].theta + rng.uniform(-std::numbers::pi / 4, std::numbers::pi / 4)
-                                   : rng.uniform(-std::numbers::pi, std::numbers::pi);
+    const double heading = aligned
+                               ? people[0].theta + rng.uniform(-std::numbers::pi / 4, std::numbers::pi / 4)
+                               : rng.uniform(-std::numbers::pi, std::numbers::pi);
     robots[0] = {distance * std::cos(bearing), distance * std::sin(bearing), wrapAngle(heading)};
     const double turn = c.action_turns[a];
     const double step = c.action_steps.empty() ? c.step_length : c.action_steps[a];

@@ -83,7 +83,8 @@ Policy greedyPolicy(const QNet& net) {
 std::array<WalkScore, 3> evaluateGreedy(const QNet& net, const EvalConfig& c) {
   c.validate();
   if (net.actionCount() != static_cast<int>(c.action_turns.size()))
-    throw std::invalid_argument("evaluateGreedy: the net's action count differs from EvalConfig.action_turns");
+    throw std::invalid_argument(
+        "evaluateGreedy: the net's action count differs from EvalConfig.action_turns");
   std::array<WalkScore, 3> out;
   const Policy policy = greedyPolicy(net);
   for (std::size_t w = 0; w < kEvalWalks.size(); ++w) out[w] = runWalk(kEvalWalks[w], policy, c);
@@ -97,9 +98,8 @@ std::array<WalkScore, 3> evaluateRandom(const EvalConfig& c) {
     for (int run = 0; run < c.random_runs; ++run) {
       Rng rng(deriveSeed(c.seed, static_cast<std::uint64_t>(w * 100000 + static_cast<std::size_t>(run))));
       const auto n = static_cast<std::uint32_t>(c.action_turns.size());
-      const WalkScore s = runWalk(kEvalWalks[w], [&](const Pose2D&, const Pose2D&) {
-        return static_cast<int>(rng.below(n));
-      }, c);
+      const WalkScore s = runWalk(
+          kEvalWalks[w], [&](const Pose2D&, const Pose2D&) { return static_cast<int>(rng.below(n)); }, c);
       out[w].reward_sum += s.reward_sum / c.random_runs;
       out[w].mean_distance += s.mean_distance / c.random_runs;
     }
@@ -107,15 +107,17 @@ std::array<WalkScore, 3> evaluateRandom(const EvalConfig& c) {
   return out;
 }
 
-EvalResult evaluate(const QNet& net, const EvalConfig& c) { return {evaluateGreedy(net, c), evaluateRandom(c)}; }
+EvalResult evaluate(const QNet& net, const EvalConfig& c) {
+  return {evaluateGreedy(net, c), evaluateRandom(c)};
+}
 
 std::string formatEval(const EvalResult& r) {
   std::string out;
   char line[200];
   for (std::size_t w = 0; w < kEvalWalks.size(); ++w) {
     std::snprintf(line, sizeof line, "%-8s drl return %7.2f (mean distance %.2f m)   random %7.2f (%.2f m)\n",
-                  toString(kEvalWalks[w]), r.drl[w].reward_sum, r.drl[w].mean_distance, r.random[w].reward_sum,
-                  r.random[w].mean_distance);
+                  toString(kEvalWalks[w]), r.drl[w].reward_sum, r.drl[w].mean_distance,
+                  r.random[w].reward_sum, r.random[w].mean_distance);
     out += line;
   }
   return out;

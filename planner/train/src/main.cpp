@@ -2,8 +2,8 @@
 // JSON with its training curve. Run `fa-train --help`.
 #include <cstdio>
 #include <exception>
-#include <string>
 #include <numbers>
+#include <string>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -30,7 +30,8 @@ std::vector<int> parseHidden(const std::string& text) {
       used = 0;
     }
     if (item.empty() || used != item.size() || v < 1 || v > 4096)
-      throw std::invalid_argument("--hidden: '" + item + "' is not a layer width in 1..4096 (e.g. --hidden 64,64)");
+      throw std::invalid_argument("--hidden: '" + item +
+                                  "' is not a layer width in 1..4096 (e.g. --hidden 64,64)");
     out.push_back(v);
     pos = comma + 1;
   }
@@ -53,8 +54,10 @@ long long parseCount(const std::string& flag, const std::string& text) {
     if (mult != 0) ++used;
   }
   const double n = v * mult;
-  if (used == 0 || used != text.size() || !(n >= 1) || n > 4e9 || n != static_cast<double>(static_cast<long long>(n)))
-    throw std::invalid_argument(flag + ": '" + text + "' is not a whole number >= 1 (e.g. 200000, 200k, 10M)");
+  if (used == 0 || used != text.size() || !(n >= 1) || n > 4e9 ||
+      n != static_cast<double>(static_cast<long long>(n)))
+    throw std::invalid_argument(flag + ": '" + text +
+                                "' is not a whole number >= 1 (e.g. 200000, 200k, 10M)");
   return static_cast<long long>(n);
 }
 
@@ -79,14 +82,16 @@ int main(int argc, char** argv) {
 
   CLI::App app{"fa-train: Double DQN training of the follow-ahead Q-net (paper Section III-C)"};
   app.add_option("--out", out, "weights JSON to write (atomically)")->required();
-  app.add_option("--samples", samples, "dataset tuples (o, a, R, o'); 200k, 10M accepted")->capture_default_str();
+  app.add_option("--samples", samples, "dataset tuples (o, a, R, o'); 200k, 10M accepted")
+      ->capture_default_str();
   app.add_option("--seed", o.data.seed, "seed of the dataset, the initial weights and the batches")
       ->capture_default_str();
   app.add_option("--hidden", hidden, "hidden layer widths, comma separated")->capture_default_str();
   app.add_option("--iterations", iterations, "mini-batch updates")->capture_default_str();
   app.add_option("--batch", o.train.batch, "mini-batch size")->capture_default_str();
   std::string values = "sum";
-  app.add_option("--values", values, "sum: Q is the discounted return; mean: (1 - gamma) times it, in [-1, 1]")
+  app.add_option("--values", values,
+                 "sum: Q is the discounted return; mean: (1 - gamma) times it, in [-1, 1]")
       ->check(CLI::IsMember({"sum", "mean"}))
       ->capture_default_str();
   app.add_option("--lr", o.train.learning_rate, "Adam learning rate")->capture_default_str();
@@ -98,11 +103,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-episode-steps", o.data.max_episode_steps, "longest one-action episode (steps)")
       ->capture_default_str();
-  app.add_option("--eval-steps", o.eval.steps, "steps of each closed-loop evaluation walk")->capture_default_str();
+  app.add_option("--eval-steps", o.eval.steps, "steps of each closed-loop evaluation walk")
+      ->capture_default_str();
   std::string action_set = "paper";
-  app.add_option("--actions", action_set,
-                 "paper: turn -45/0/+45 deg and move step_length (eq. 6); lead: those three, a half step straight "
-                 "on, wait, and turn -45/+45 deg on the spot (a robot that can slow down and wait, as Lead's is)")
+  app.add_option(
+         "--actions", action_set,
+         "paper: turn -45/0/+45 deg and move step_length (eq. 6); lead: those three, a half step straight "
+         "on, wait, and turn -45/+45 deg on the spot (a robot that can slow down and wait, as Lead's is)")
       ->check(CLI::IsMember({"paper", "lead"}))
       ->capture_default_str();
   app.add_option("--curve-csv", csv, "training curve CSV (default: OUT without .json + .curve.csv)");
@@ -126,7 +133,8 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--lr must be in (0, 1]");
     if (o.data.min_episode_steps < 1 || o.data.max_episode_steps < o.data.min_episode_steps ||
         o.data.max_episode_steps > 255)
-      throw std::invalid_argument("episode steps must satisfy 1 <= --min-episode-steps <= --max-episode-steps <= 255");
+      throw std::invalid_argument(
+          "episode steps must satisfy 1 <= --min-episode-steps <= --max-episode-steps <= 255");
     if (o.eval.steps < 1) throw std::invalid_argument("--eval-steps must be at least 1");
     if (action_set == "lead") {
       const double q = std::numbers::pi / 4, step = o.data.step_length;
@@ -143,8 +151,10 @@ int main(int argc, char** argv) {
     if (!no_curve) {
       std::filesystem::path stem = o.out;
       if (stem.extension() == ".json") stem.replace_extension();
-      o.curve_csv = csv.empty() ? std::filesystem::path(stem.string() + ".curve.csv") : std::filesystem::path(csv);
-      o.curve_png = png.empty() ? std::filesystem::path(stem.string() + ".curve.png") : std::filesystem::path(png);
+      o.curve_csv =
+          csv.empty() ? std::filesystem::path(stem.string() + ".curve.csv") : std::filesystem::path(csv);
+      o.curve_png =
+          png.empty() ? std::filesystem::path(stem.string() + ".curve.png") : std::filesystem::path(png);
     }
     o.command_line = joinArgs(argc, argv);
     followahead::train::runTraining(o, stderr);

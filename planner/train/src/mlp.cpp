@@ -86,7 +86,8 @@ std::size_t Mlp::parameterCount() const {
   return n;
 }
 
-const Eigen::MatrixXf& Mlp::forward(const Eigen::Ref<const Eigen::MatrixXf>& input, ForwardCache& cache) const {
+const Eigen::MatrixXf& Mlp::forward(const Eigen::Ref<const Eigen::MatrixXf>& input,
+                                    ForwardCache& cache) const {
   if (input.rows() != inputSize()) throw std::invalid_argument("Mlp::forward: input rows != input size");
   cache.activations.resize(layers_.size() + 1);
   cache.activations[0] = input;
@@ -156,8 +157,8 @@ void Adam::step(Mlp& mlp, const MlpGradients& grads) {
   }
 }
 
-double huberLoss(const Eigen::MatrixXf& q, const std::vector<std::uint8_t>& actions, const Eigen::VectorXf& targets,
-                 Eigen::MatrixXf& d_q, double delta) {
+double huberLoss(const Eigen::MatrixXf& q, const std::vector<std::uint8_t>& actions,
+                 const Eigen::VectorXf& targets, Eigen::MatrixXf& d_q, double delta) {
   const Eigen::Index batch = q.cols();
   if (static_cast<Eigen::Index>(actions.size()) != batch || targets.size() != batch || batch == 0)
     throw std::invalid_argument("huberLoss: batch sizes differ or are zero");

@@ -76,13 +76,13 @@ void Progress::draw(std::int64_t done, const std::string& extra, bool final_line
     const int filled = static_cast<int>(fraction * width);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.append(static_cast<std::size_t>(width - filled), '.');
-    std::fprintf(stream_, "\r\033[K%s [%s] %3.0f%% %s/s ETA %s%s", label_.c_str(), bar.c_str(), fraction * 100,
-                 humanCount(rate).c_str(), humanDuration(eta).c_str(), tail.c_str());
+    std::fprintf(stream_, "\r\033[K%s [%s] %3.0f%% %s/s ETA %s%s", label_.c_str(), bar.c_str(),
+                 fraction * 100, humanCount(rate).c_str(), humanDuration(eta).c_str(), tail.c_str());
   } else {
     std::fprintf(stream_, "%s: %s/%s %s (%.0f%%), %s %s/s, ETA %s%s\n", label_.c_str(),
-                 humanCount(static_cast<double>(done)).c_str(), humanCount(static_cast<double>(total_)).c_str(),
-                 unit_.c_str(), fraction * 100, humanCount(rate).c_str(), unit_.c_str(),
-                 humanDuration(eta).c_str(), tail.c_str());
+                 humanCount(static_cast<double>(done)).c_str(),
+                 humanCount(static_cast<double>(total_)).c_str(), unit_.c_str(), fraction * 100,
+                 humanCount(rate).c_str(), unit_.c_str(), humanDuration(eta).c_str(), tail.c_str());
   }
   std::fflush(stream_);
 }

@@ -37,10 +37,11 @@ void checkWritableOutput(const std::filesystem::path& path) {
     throw std::runtime_error("cannot write " + path.string() + ": it is a directory");
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   if (!std::filesystem::is_directory(dir, ec))
-    throw std::runtime_error("cannot write " + path.string() + ": folder " + dir.string() + " does not exist");
+    throw std::runtime_error("cannot write " + path.string() + ": folder " + dir.string() +
+                             " does not exist");
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw std::runtime_error("cannot write " + path.string() + ": folder " + dir.string() + " is not writable: " +
-                             std::strerror(errno));
+    throw std::runtime_error("cannot write " + path.string() + ": folder " + dir.string() +
+                             " is not writable: " + std::strerror(errno));
   if (std::filesystem::exists(path, ec) && ::access(path.c_str(), W_OK) != 0)
     throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
 }
@@ -104,8 +105,9 @@ TrainResult runTraining(const RunOptions& o, std::FILE* log) {
     if (!o.quiet) bar.finish(extra);
   }
   const double total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!o.quiet) std::fprintf(log, "evaluation (%d steps of %.2g s, free space):\n%s", o.eval.steps,
-                             o.eval.time_step, formatEval(result.eval).c_str());
+  if (!o.quiet)
+    std::fprintf(log, "evaluation (%d steps of %.2g s, free space):\n%s", o.eval.steps, o.eval.time_step,
+                 formatEval(result.eval).c_str());
 
   auto& m = result.weights.metadata;
   m["trainer"] = "fa-train (Double DQN, n-step targets over one-action episodes)";
@@ -133,13 +135,16 @@ TrainResult runTraining(const RunOptions& o, std::FILE* log) {
   }
   m["created"] = isoTimestampUtc();
   m["weights_sha256"] = weightsSha256(result.weights);
-  m["weights_sha256_of"] = "float32 LE bytes: input_mean, input_scale, per layer weight (column-major) then bias";
+  m["weights_sha256_of"] =
+      "float32 LE bytes: input_mean, input_scale, per layer weight (column-major) then bias";
 
   io::writeWeightsFile(result.weights, o.out);
   if (!o.curve_csv.empty()) writeFileAtomic(o.curve_csv, curveCsv(result.curve));
-  if (!o.curve_png.empty()) writeFileAtomic(o.curve_png, curvePng(result.curve, result.eval.random[1].reward_sum));
-  if (!o.quiet) std::fprintf(log, "wrote %s (%zu parameters, sha256 %s) in %.1f s\n", o.out.c_str(),
-                             QNet(result.weights).parameterCount(), m["weights_sha256"].c_str(), total_seconds);
+  if (!o.curve_png.empty())
+    writeFileAtomic(o.curve_png, curvePng(result.curve, result.eval.random[1].reward_sum));
+  if (!o.quiet)
+    std::fprintf(log, "wrote %s (%zu parameters, sha256 %s) in %.1f s\n", o.out.c_str(),
+                 QNet(result.weights).parameterCount(), m["weights_sha256"].c_str(), total_seconds);
   return result;
 }
 

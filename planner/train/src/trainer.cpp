@@ -52,12 +52,13 @@ QNetWeights toQNetWeights(const Mlp& mlp, const DatasetConfig& dc, const Eigen::
   return w;
 }
 
-TrainResult trainQNet(const Dataset& data, const DatasetConfig& dc, const TrainConfig& c, const EvalConfig& ec,
-                      const TrainProgressFn& progress) {
+TrainResult trainQNet(const Dataset& data, const DatasetConfig& dc, const TrainConfig& c,
+                      const EvalConfig& ec, const TrainProgressFn& progress) {
   c.validate();
   ec.validate();
   if (data.size() == 0) throw std::invalid_argument("trainQNet: empty dataset");
-  if (std::abs(c.gamma - dc.gamma) > 1e-12) throw std::invalid_argument("trainQNet: gamma differs from the dataset's");
+  if (std::abs(c.gamma - dc.gamma) > 1e-12)
+    throw std::invalid_argument("trainQNet: gamma differs from the dataset's");
   const int inputs = static_cast<int>(data.obs.rows());
   const int actions = static_cast<int>(dc.action_turns.size());
 
@@ -115,7 +116,8 @@ TrainResult trainQNet(const Dataset& data, const DatasetConfig& dc, const TrainC
       CurvePoint p;
       p.iteration = it;
       p.loss = period_loss / static_cast<double>(period_count);
-      if (eval_every > 0 && (it % eval_every == 0 || it == c.iterations)) p.eval_return = circleReturn(online);
+      if (eval_every > 0 && (it % eval_every == 0 || it == c.iterations))
+        p.eval_return = circleReturn(online);
       result.curve.push_back(p);
       period_loss = 0.0;
       period_count = 0;

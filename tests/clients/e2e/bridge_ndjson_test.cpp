@@ -1,7 +1,7 @@
 // End-to-end: the real fa-server on a free loopback port, the real fa-bridge with the NDJSON adapter, and a
 // simulated base (unicycle driving to the goal, v <= 0.65 m/s, |omega| <= 2 rad/s) and person walking in free
-// space, stepped by this driver at 10 Hz for 60 simulated seconds. Stamps drive the bridge (ClockMode::Stamps),
-// so the run is faster than real time; a sync line after each step makes it lock-step.
+// space, stepped by this driver at 10 Hz for 60 simulated seconds. Stamps drive the bridge
+// (ClockMode::Stamps), so the run is faster than real time; a sync line after each step makes it lock-step.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -66,9 +66,15 @@ class BridgeNdjson : public ::testing::Test {
     if (!HasFailure()) std::filesystem::remove_all(dir_);
   }
   void startBridge(std::vector<std::string> extra = {}) {
-    std::vector<std::string> argv = {std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "ndjson",
-                                     "--server", server_->url(), "--write-token-file", server_->tokenFile(),
-                                     "--attempts", "2"};
+    std::vector<std::string> argv = {std::string(FA_BINARY_DIR) + "/clients/fa-bridge",
+                                     "--adapter",
+                                     "ndjson",
+                                     "--server",
+                                     server_->url(),
+                                     "--write-token-file",
+                                     server_->tokenFile(),
+                                     "--attempts",
+                                     "2"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     bridge_.start(argv, dir_ / "bridge.err", /*pipes=*/true);
   }
@@ -80,7 +86,8 @@ class BridgeNdjson : public ::testing::Test {
     for (;;) {
       auto line = bridge_.readLine(10s);
       if (!line) {
-        ADD_FAILURE() << "no sync answer from fa-bridge; its stderr:\n" << fa_test::readFile(dir_ / "bridge.err");
+        ADD_FAILURE() << "no sync answer from fa-bridge; its stderr:\n"
+                      << fa_test::readFile(dir_ / "bridge.err");
         return out;
       }
       json j = json::parse(*line, nullptr, false);
@@ -125,14 +132,19 @@ TEST_F(BridgeNdjson, StaysAheadSurvivesAServerRestartAndSkipsMalformedLines) {
       server_->start(server_->port());  // the same URL; the bridge must find it again by itself
       restarted = true;
     }
-    bridge_.writeLine(json{{"type", "person"}, {"t", t}, {"x", person.x}, {"y", person.y},
-                           {"theta", person.theta}}.dump());
-    bridge_.writeLine(json{{"type", "odom"}, {"t", t}, {"x", robot.x}, {"y", robot.y},
-                           {"theta", robot.theta}}.dump());
+    bridge_.writeLine(
+        json{{"type", "person"}, {"t", t}, {"x", person.x}, {"y", person.y}, {"theta", person.theta}}.dump());
+    bridge_.writeLine(
+        json{{"type", "odom"}, {"t", t}, {"x", robot.x}, {"y", robot.y}, {"theta", robot.theta}}.dump());
     if (std::abs(t - kGarbage) < 1e-9) {
-      const std::string lines[] = {"this is not json", R"({"type":"odom"})", R"({"type":"person","t":"x"})",
-                                   R"({"type":"warp","t":10})", "[]", std::string((16u << 20) + 100, 'x'),
-                                   json{{"type", "odom"}, {"t", t - 2.0}, {"x", 0}, {"y", 0}, {"theta", 0}}.dump()};
+      const std::string lines[] = {
+          "this is not json",
+          R"({"type":"odom"})",
+          R"({"type":"person","t":"x"})",
+          R"({"type":"warp","t":10})",
+          "[]",
+          std::string((16u << 20) + 100, 'x'),
+          json{{"type", "odom"}, {"t", t - 2.0}, {"x", 0}, {"y", 0}, {"theta", 0}}.dump()};
       for (const auto& l : lines) bridge_.writeLine(l);
       garbage_lines = static_cast<int>(std::size(lines));
     }
@@ -161,9 +173,10 @@ TEST_F(BridgeNdjson, StaysAheadSurvivesAServerRestartAndSkipsMalformedLines) {
       }
     }
     if (std::getenv("FA_E2E_TRACE") && k % 10 == 0) {
-      std::cout << "t=" << t << " robot " << robot.x << "," << robot.y << "," << robot.theta << " person " << person.x
-                << "," << person.y << "," << person.theta << " goal "
-                << (goal ? std::to_string(goal->x) + "," + std::to_string(goal->y) : "-") << " " << state << '\n';
+      std::cout << "t=" << t << " robot " << robot.x << "," << robot.y << "," << robot.theta << " person "
+                << person.x << "," << person.y << "," << person.theta << " goal "
+                << (goal ? std::to_string(goal->x) + "," + std::to_string(goal->y) : "-") << " " << state
+                << '\n';
     }
     const bool outage = killed && (t < kRestart + 3.0);
     if (state == "following" && t >= 5.0 && !outage) {
@@ -179,8 +192,8 @@ TEST_F(BridgeNdjson, StaysAheadSurvivesAServerRestartAndSkipsMalformedLines) {
   const double mean_d = sum_d / samples, mean_alpha = sum_alpha / samples;
   RecordProperty("mean_distance_m", std::to_string(mean_d));
   RecordProperty("mean_alpha_deg", std::to_string(mean_alpha));
-  std::cout << "following samples " << samples << ", mean distance " << mean_d << " m, mean alpha " << mean_alpha
-            << " deg, goals " << goals.size() << '\n';
+  std::cout << "following samples " << samples << ", mean distance " << mean_d << " m, mean alpha "
+            << mean_alpha << " deg, goals " << goals.size() << '\n';
   EXPECT_GE(mean_d, 1.0);
   EXPECT_LE(mean_d, 2.5);
   EXPECT_LT(mean_alpha, 30.0);
@@ -223,7 +236,8 @@ TEST_F(BridgeNdjson, WaitsForAFarPersonAndHoldsOnStaleOdometry) {
     bridge_.writeLine(json{{"type", "odom"}, {"t", t}, {"x", 0}, {"y", 0}, {"theta", 0}}.dump());
   }
   auto out = sync();
-  EXPECT_TRUE(std::any_of(out.begin(), out.end(), [](const json& j) { return j["text"] == "waiting: person too far (1 in view)"; }));
+  EXPECT_TRUE(std::any_of(out.begin(), out.end(),
+                          [](const json& j) { return j["text"] == "waiting: person too far (1 in view)"; }));
   for (const auto& j : out) EXPECT_NE(j["type"], "goal");
   // Close enough now; then odometry stops while the person keeps coming.
   for (int k = 11; k <= 30; ++k) {

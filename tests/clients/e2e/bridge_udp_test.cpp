@@ -1,5 +1,6 @@
-// The UDP adapter over loopback, in real time (ClockMode::Live): the real fa-server, the real fa-bridge, and this
-// test as the embedded base sending odom/person datagrams at 10 Hz and receiving goal/hold/state datagrams.
+// The UDP adapter over loopback, in real time (ClockMode::Live): the real fa-server, the real fa-bridge, and
+// this test as the embedded base sending odom/person datagrams at 10 Hz and receiving goal/hold/state
+// datagrams.
 #include <gtest/gtest.h>
 
 #include <arpa/inet.h>
@@ -60,8 +61,8 @@ TEST(BridgeUdp, GoalsOverLoopbackAndHoldWhenTheBaseGoesQuiet) {
   UdpPeer base;
   const int bridge_port = fa_test::freePort(SOCK_DGRAM);
   fa_test::Child bridge;
-  bridge.start({std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "udp", "--server", server.url(),
-                "--udp-listen", "127.0.0.1:" + std::to_string(bridge_port), "--udp-send",
+  bridge.start({std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "udp", "--server",
+                server.url(), "--udp-listen", "127.0.0.1:" + std::to_string(bridge_port), "--udp-send",
                 "127.0.0.1:" + std::to_string(base.port())},
                dir / "bridge.err");
   // A malformed datagram until its error comes back: then the bridge is bound (a fixed sleep was too short

@@ -392,8 +392,8 @@ TEST(BridgeRos, TheLaunchFileStartsTheNodeWithTheParameterFile) {
   auto map = roomMap("map");
   map_pub.publish(map);
   ros::Publisher person_pub = rig.nh().advertise<geometry_msgs::PoseStamped>("tracker/person", 10);
-  rig.launch({"fa_bridge", "fa_bridge.launch", "server:=$SERVER", "write_token_file:=$TOKEN", "map_id:=t5_launched",
-              "person_pose:=tracker/person"});
+  rig.launch({"fa_bridge", "fa_bridge.launch", "server:=$SERVER", "write_token_file:=$TOKEN",
+              "map_id:=t5_launched", "person_pose:=tracker/person"});
   rig.waitConnected({&person_pub, &map_pub});
   // The file's frames are map and base_link; this test's robot publishes t5_* frames, so first: no transform.
   ASSERT_TRUE(rig.runUntil([&] { publishRobotWithAPerson(rig, robot, person_pub); },
@@ -470,8 +470,7 @@ TEST(BridgeRos, ABagReplaysThroughTheToolWithoutRosAndThroughRosbagPlay) {
   fa_test::Child replay;
   replay.start({std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "ndjson", "--server",
                 rig.server().url(), "--write-token-file", rig.server().tokenFile(), "--map-frame", "t6_map",
-                "--upload-map", "--map-id", "t6_replayed",
-                "--expansions", "300", "--tree", "full"},
+                "--upload-map", "--map-id", "t6_replayed", "--expansions", "300", "--tree", "full"},
                rig.dir() / "replay.err", /*pipes=*/true);
   for (const auto& j : lines) replay.writeLine(j.dump());
   replay.writeLine(R"({"type":"sync","id":"end"})");

@@ -127,8 +127,13 @@ Rig::~Rig() {
 void Rig::start(const std::vector<std::string>& args, const std::vector<std::string>& server_args) {
   server_ = std::make_unique<fa_test::Server>(dir_);
   server_->start(0, (dir_ / "maps").string(), server_args);
-  std::vector<std::string> argv = {std::string(FA_BINARY_DIR) + "/clients/fa-bridge", "--adapter", "ros2",
-                                   "--server", server_->url(), "--write-token-file", server_->tokenFile()};
+  std::vector<std::string> argv = {std::string(FA_BINARY_DIR) + "/clients/fa-bridge",
+                                   "--adapter",
+                                   "ros2",
+                                   "--server",
+                                   server_->url(),
+                                   "--write-token-file",
+                                   server_->tokenFile()};
   // Plans may take longer than the 0.4 s deadline on a loaded CI machine; these tests are not about that.
   if (std::find(args.begin(), args.end(), "--call-deadline") == args.end()) {
     argv.insert(argv.end(), {"--call-deadline", "2"});

@@ -9,8 +9,8 @@ namespace followahead::server {
 /// Start-up settings of fa-server (flags, or FA_* environment variables in main.cpp). Plain data.
 struct ServerConfig {
   std::string host = "127.0.0.1";
-  int port = 8080;                               ///< 0 = any free port (the bound one is logged and returned)
-  std::filesystem::path weights;                 ///< Q-net weights JSON; required
+  int port = 8080;                     ///< 0 = any free port (the bound one is logged and returned)
+  std::filesystem::path weights;       ///< Q-net weights JSON; required
   std::filesystem::path lead_weights;  ///< method lead's leaf net (fa-train --actions lead); empty: `weights`
   std::filesystem::path maps = "examples/maps";  ///< map folder: <id>.yaml (+ image), <id>.bt, <id>.ot
   std::size_t map_cache_mb =

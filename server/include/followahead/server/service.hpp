@@ -32,7 +32,7 @@ struct ServiceState {
   ServerConfig config;
   std::string weights_sha256;
   std::shared_ptr<const QNet> qnet;
-  std::string lead_weights_sha256;       ///< empty without lead weights
+  std::string lead_weights_sha256;        ///< empty without lead weights
   std::shared_ptr<const QNet> lead_qnet;  ///< null without lead weights
   SchemaValidator validator;
   MapCache maps;

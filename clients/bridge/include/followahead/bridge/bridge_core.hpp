@@ -37,21 +37,21 @@ struct BridgeConfig {
   double goal_min_turn = 0.2;        ///< ... or turned more than this (rad)
   double call_deadline = 0.4;        ///< s per plan call, retries included; later = "service too slow"
   std::optional<std::string> track_id;  ///< follow this track only; unset = lock on the nearest at start
-  std::string map_frame = "map";     ///< odometry and goals are in this frame
-  std::string person_frame;          ///< if set, person poses in this frame are mapped with person_tf
-  StaticTransform2D person_tf;       ///< person_frame -> map_frame
-  bool person_heading = true;        ///< pass the person's heading to the service (false: position only)
-  std::optional<std::string> map_id;  ///< the service's map; unset = free space
-  client::PlanOptions options;       ///< forwarded to the service as is
-  std::size_t max_tracks = 64;       ///< people remembered at once (the oldest is dropped)
-  double association_gate = 1.0;     ///< m: a detection without a track id (addPeople) farther than this
-                                     ///< from every track's prediction starts a new track
+  std::string map_frame = "map";        ///< odometry and goals are in this frame
+  std::string person_frame;             ///< if set, person poses in this frame are mapped with person_tf
+  StaticTransform2D person_tf;          ///< person_frame -> map_frame
+  bool person_heading = true;           ///< pass the person's heading to the service (false: position only)
+  std::optional<std::string> map_id;    ///< the service's map; unset = free space
+  client::PlanOptions options;          ///< forwarded to the service as is
+  std::size_t max_tracks = 64;          ///< people remembered at once (the oldest is dropped)
+  double association_gate = 1.0;        ///< m: a detection without a track id (addPeople) farther than this
+                                        ///< from every track's prediction starts a new track
   std::string robot_pose_name = "odometry";  ///< what the robot pose is called in state reasons: "odometry"
                                              ///< or, from tf, "transform map -> base_link"
-  bool upload_map = false;           ///< the robot sends its map (addMap): upload it as map_id, plan only on it
-  double map_retry_initial = 0.5;    ///< s: first wait after a failed map upload (doubled per failure)
-  double map_retry_max = 10.0;       ///< s: the longest wait between map upload retries
-  void validate() const;             ///< throws std::invalid_argument
+  bool upload_map = false;         ///< the robot sends its map (addMap): upload it as map_id, plan only on it
+  double map_retry_initial = 0.5;  ///< s: first wait after a failed map upload (doubled per failure)
+  double map_retry_max = 10.0;     ///< s: the longest wait between map upload retries
+  void validate() const;           ///< throws std::invalid_argument
 };
 
 struct OdomInput {
@@ -91,14 +91,15 @@ enum class InputStatus { Accepted, Ignored, Refused };
 /// that did not change), Refused carries why (stale stamp, wrong frame, out of order, not finite).
 struct InputResult {
   InputStatus status = InputStatus::Accepted;
-  std::string why;     ///< refused or ignored: with the numbers, for the log
-  std::string reason;  ///< refused: a fixed phrase, shown in the state while it keeps the bridge from planning
+  std::string why;  ///< refused or ignored: with the numbers, for the log
+  std::string
+      reason;  ///< refused: a fixed phrase, shown in the state while it keeps the bridge from planning
 };
 
 /// What addPeople did with each detection.
 struct PeopleResult {
   InputResult result;
-  std::vector<std::string> track_ids;  ///< per detection (same order), the track it went to; empty = refused
+  std::vector<std::string> track_ids;   ///< per detection (same order), the track it went to; empty = refused
   std::optional<std::size_t> followed;  ///< the detection the followed track took
   double followed_offset = 0.0;         ///< m between that detection and the track's prediction
 };
@@ -118,12 +119,13 @@ enum class Mode { Waiting, Following, Holding };
 struct State {
   Mode mode = Mode::Waiting;
   std::string reason;
-  std::string target;  ///< the followed track's id; empty when none, or the source has no ids
-  int others = 0;      ///< people in view other than the followed one (everyone in view while none is)
+  std::string target;   ///< the followed track's id; empty when none, or the source has no ids
+  int others = 0;       ///< people in view other than the followed one (everyone in view while none is)
   bool locked = false;  ///< a person is followed (or picked): `others` excludes them
   std::string text() const;
   bool operator==(const State& o) const {
-    return mode == o.mode && reason == o.reason && target == o.target && others == o.others && locked == o.locked;
+    return mode == o.mode && reason == o.reason && target == o.target && others == o.others &&
+           locked == o.locked;
   }
   bool operator!=(const State& o) const { return !(*this == o); }
 };
@@ -259,7 +261,7 @@ class BridgeCore {
   std::optional<double> lost_since_;  // first tick at which the locked person was lost
   std::vector<OtherPerson> others_;
   std::optional<Refusal> robot_refusal_, person_refusal_;
-  std::uint64_t input_seq_ = 0;       // inputs seen; the last accepted robot / person pose's number
+  std::uint64_t input_seq_ = 0;  // inputs seen; the last accepted robot / person pose's number
   std::uint64_t robot_accepted_seq_ = 0;
   std::uint64_t person_accepted_seq_ = 0;
   double tick_now_ = 0.0;             // the running tick's time (others_ is computed at it)

@@ -22,7 +22,8 @@
 //        {"type":"sync","id":...}    answered with the same object once every earlier line is processed
 //   out: {"type":"goal","seq":1,"t":12.5,"frame":"map","x":..,"y":..,"theta":..}
 //        {"type":"hold","t":..,"reason":"service unreachable"}
-//        {"type":"state","t":..,"state":"holding","reason":"...","target":"p2"|null,"others":1,"text":"holding: ..."}
+//        {"type":"state","t":..,"state":"holding","reason":"...","target":"p2"|null,"others":1,"text":"holding:
+//        ..."}
 //        {"type":"error","line":N,"message":"..."}    a malformed or refused input (it is skipped)
 namespace followahead::bridge {
 

@@ -60,8 +60,8 @@ struct BridgeSettings {
   std::int64_t seed = -1;
   double robot_radius = -1.0;
   double safety_margin = -1.0;
-  double max_speed = -1.0;     ///< m/s; < 0: the service's default
-  double acceleration = -1.0;  ///< m/s^2; < 0: the service's default
+  double max_speed = -1.0;         ///< m/s; < 0: the service's default
+  double acceleration = -1.0;      ///< m/s^2; < 0: the service's default
   double goal_min_turn_deg = 0.0;  ///< set from core.goal_min_turn by the constructor
   bool person_heading = true;
   bool upload_map = false;

@@ -74,9 +74,9 @@ class LineProcessor {
   bool ticked_ = false;
 };
 
-/// NDJSON over a file descriptor (stdin), outputs to `out` (stdout), logs to `log` (stderr). Returns at end of
-/// input or when `stop` becomes true. Lines longer than 16 MiB are reported and skipped. `put_map` uploads the
-/// map lines' maps (BridgeConfig::upload_map).
+/// NDJSON over a file descriptor (stdin), outputs to `out` (stdout), logs to `log` (stderr). Returns at end
+/// of input or when `stop` becomes true. Lines longer than 16 MiB are reported and skipped. `put_map` uploads
+/// the map lines' maps (BridgeConfig::upload_map).
 int runNdjson(BridgeCore& core, const PlanFunction& plan, ClockMode mode, int in_fd, std::ostream& out,
               std::ostream& log, const std::atomic<bool>& stop, const PutMapFunction& put_map = {});
 

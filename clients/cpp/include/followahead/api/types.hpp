@@ -35,7 +35,8 @@ struct HumanSample {
 
 /// Every field optional: an unset field is left out of the request and the server's default applies.
 struct PlanOptions {
-  std::optional<std::string> method;  ///< "lead" (default) | "mcts_drl" | "mcts" | "drl" (GET /v1/info lists them)
+  std::optional<std::string>
+      method;  ///< "lead" (default) | "mcts_drl" | "mcts" | "drl" (GET /v1/info lists them)
   std::optional<int> expansions;
   std::optional<double> deadline_ms;  ///< the server's search deadline (not the HTTP timeout)
   std::optional<int> depth;
@@ -47,11 +48,11 @@ struct PlanOptions {
   std::optional<double> safety_margin;   ///< m added to robot_radius for planned moves
   std::optional<std::string> tree;       ///< "full" | "path" | "none"
   // lead only
-  std::optional<double> max_speed;              ///< m/s, the robot's top speed (its navigation stack's)
-  std::optional<double> acceleration;           ///< m/s^2 of its speed-up and braking
-  std::optional<double> lead_distance;          ///< m in front of the person
-  std::optional<std::string> leaf;              ///< "net" | "zero" | "rollout"
-  std::optional<bool> map_aware_prediction;     ///< the person walks along free space
+  std::optional<double> max_speed;           ///< m/s, the robot's top speed (its navigation stack's)
+  std::optional<double> acceleration;        ///< m/s^2 of its speed-up and braking
+  std::optional<double> lead_distance;       ///< m in front of the person
+  std::optional<std::string> leaf;           ///< "net" | "zero" | "rollout"
+  std::optional<bool> map_aware_prediction;  ///< the person walks along free space
   std::optional<std::uint64_t> seed;
 };
 
@@ -173,7 +174,7 @@ struct Info {
     double time_step = 0.0;
     std::map<std::string, std::string> metadata;
   };
-  Weights weights;  ///< the paper's net: methods mcts_drl and drl
+  Weights weights;                      ///< the paper's net: methods mcts_drl and drl
   std::optional<Weights> lead_weights;  ///< the leaf value of method lead (absent: it uses `weights`)
   std::vector<std::string> methods;     ///< what options.method accepts
   /// The defaults a request's options override.

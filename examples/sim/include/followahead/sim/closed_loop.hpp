@@ -38,7 +38,7 @@ struct ClosedLoopSpec {
   std::vector<ClosedLoopFamily> families;
   std::vector<std::string> methods;
   std::string baseline = "ahead";
-  std::string default_method;  ///< the method the checks apply to (the service's default)
+  std::string default_method;           ///< the method the checks apply to (the service's default)
   std::vector<std::string> track_pick;  ///< the rule that picked the tracks, as text for the report
   int seeds = 3;
   ClosedLoopChecks checks;
@@ -85,8 +85,8 @@ struct ClosedLoopTotals {
 struct ClosedLoopResult {
   /// (scenario file, method) -> one run per seed.
   std::map<std::string, std::map<std::string, std::vector<RunResult>>> runs;
-  /// Per scenario file: share of the walk at which the formation point (1.5 m straight ahead of the person) is
-  /// inside an obstacle or out of the person's sight. A property of the walk, not of a method: above 0 the
+  /// Per scenario file: share of the walk at which the formation point (1.5 m straight ahead of the person)
+  /// is inside an obstacle or out of the person's sight. A property of the walk, not of a method: above 0 the
   /// obstacles hide the person from a robot that stays in formation.
   std::map<std::string, double> formation_blocked;
   std::map<std::string, std::string> family_of;  ///< scenario file -> family id
@@ -99,8 +99,8 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
 /// Totals of `method` over the family (every seed), or over the whole suite when `family` is empty.
 ClosedLoopTotals totals(const ClosedLoopResult& result, const std::string& family, const std::string& method);
 
-/// The report's closed-loop section: the checks (counting failures into `failed`), one table per family and one
-/// for the whole suite, every method and the baseline, then a per-walk table.
+/// The report's closed-loop section: the checks (counting failures into `failed`), one table per family and
+/// one for the whole suite, every method and the baseline, then a per-walk table.
 std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResult& result, int& failed);
 
 /// One CSV row per run (scenario, family, method, seed and the run's metrics).

@@ -18,9 +18,10 @@ struct BenchScene {
 std::vector<BenchScene> standardScenes(const std::filesystem::path& data_dir);
 
 struct PredictorBenchOptions {
-  int observed = 8;        ///< samples given to the predictor (2.5 Hz: 2.8 s)
-  int predicted = 12;      ///< samples predicted and scored (4.8 s)
-  double noise_std = 0.0;  ///< m of Gaussian noise added to each observed x and y (tracker noise); 0: as annotated
+  int observed = 8;    ///< samples given to the predictor (2.5 Hz: 2.8 s)
+  int predicted = 12;  ///< samples predicted and scored (4.8 s)
+  double noise_std =
+      0.0;  ///< m of Gaussian noise added to each observed x and y (tracker noise); 0: as annotated
   std::uint64_t seed = 1;  ///< seeds the noise
 };
 
@@ -37,10 +38,10 @@ struct PredictorScore {
 /// `cv_last2` (a constant velocity from the last two observed samples).
 std::vector<std::string> benchPredictorNames();
 
-/// Scores every predictor on every scene: each window of `observed + predicted` consecutive samples of a track
-/// (sliding by one sample) gives the first `observed` (noised) to the predictor at the samples' own spacing and
-/// scores its next `predicted` positions against the annotation. Throws std::invalid_argument for an unknown
-/// predictor name or an unreadable file.
+/// Scores every predictor on every scene: each window of `observed + predicted` consecutive samples of a
+/// track (sliding by one sample) gives the first `observed` (noised) to the predictor at the samples' own
+/// spacing and scores its next `predicted` positions against the annotation. Throws std::invalid_argument for
+/// an unknown predictor name or an unreadable file.
 std::vector<PredictorScore> benchmarkPredictors(const std::vector<BenchScene>& scenes,
                                                 const std::vector<std::string>& predictors,
                                                 const PredictorBenchOptions& options);

@@ -17,23 +17,23 @@
 
 namespace followahead::sim {
 
-/// A named way of choosing the robot's goal. The three paper methods map onto SearchMethod; each added variant
-/// has its own name so that "mcts_drl" always means the paper's method.
+/// A named way of choosing the robot's goal. The three paper methods map onto SearchMethod; each added
+/// variant has its own name so that "mcts_drl" always means the paper's method.
 struct MethodSpec {
   std::string name;  ///< "drl", "mcts", "mcts_drl", "drl_masked", "mcts_drl_ctrv", "mcts_drl_oracle", "stand"
   SearchMethod search = SearchMethod::MctsDrl;
   PredictorKind predictor = PredictorKind::Linear;
-  bool stand = false;                ///< the robot never moves (a baseline for tests: no planner call)
-  bool random = false;               ///< results depend on the seed (run over many seeds)
+  bool stand = false;   ///< the robot never moves (a baseline for tests: no planner call)
+  bool random = false;  ///< results depend on the seed (run over many seeds)
   /// A diagnostic, not a method: the planner gets the person's true future poses (the request's
   /// `prediction`) instead of predicting them, so its row shows what the predictor costs.
   bool oracle = false;
   /// The planner is not given the map (it plans in free space); the robot still meets the obstacles. This is
   /// `drl`, the paper's DRL baseline as it describes it: trained without obstacles, unable to avoid them.
   bool blind = false;
-  /// No planner: the goal is `ahead_distance` metres ahead of the newest observed position along the direction
-  /// of the last second's observed displacement (kept while that is shorter than 0.15 m), facing that way. What a
-  /// robotics team tries first; the `ahead` baseline beside every method.
+  /// No planner: the goal is `ahead_distance` metres ahead of the newest observed position along the
+  /// direction of the last second's observed displacement (kept while that is shorter than 0.15 m), facing
+  /// that way. What a robotics team tries first; the `ahead` baseline beside every method.
   bool ahead = false;
   LeafValue leaf = LeafValue::Net;  ///< Lead's value beyond its horizon
   bool map_aware = true;            ///< Lead's prediction follows free space
@@ -73,9 +73,9 @@ class LocalBackend final : public PlanBackend {
   std::shared_ptr<const World> world_;
 };
 
-/// A running fa-server at `url` (http://host:port). The scenario's map is uploaded once with PUT /v1/maps/{id}
-/// (nav_msgs/OccupancyGrid-shaped JSON); `map_id` empty plans in free space. Keep-alive, TCP_NODELAY.
-/// Throws std::runtime_error when the server cannot be reached or answers an error.
+/// A running fa-server at `url` (http://host:port). The scenario's map is uploaded once with PUT
+/// /v1/maps/{id} (nav_msgs/OccupancyGrid-shaped JSON); `map_id` empty plans in free space. Keep-alive,
+/// TCP_NODELAY. Throws std::runtime_error when the server cannot be reached or answers an error.
 class HttpBackend final : public PlanBackend {
  public:
   HttpBackend(const std::string& url, std::string map_id, const World* world_to_upload);
@@ -91,19 +91,19 @@ class HttpBackend final : public PlanBackend {
 
 /// One planning step of a run, scored at its time (the end of the previous control interval).
 struct StepRecord {
-  double t = 0.0;             ///< s
-  Pose2D robot;               ///< true robot pose
-  Pose2D person;              ///< true person pose
-  double distance = 0.0;      ///< m
-  double alpha_deg = 0.0;     ///< eq. 1's alpha, [0, 180]
+  double t = 0.0;                 ///< s
+  Pose2D robot;                   ///< true robot pose
+  Pose2D person;                  ///< true person pose
+  double distance = 0.0;          ///< m
+  double alpha_deg = 0.0;         ///< eq. 1's alpha, [0, 180]
   double alpha_signed_deg = 0.0;  ///< signed: + when the robot is to the person's left
-  double reward = 0.0;        ///< eq. 1
-  bool occluded = false;      ///< no line of sight from robot to person (World::lineOfSight)
-  bool in_collision = false;  ///< the robot touched an obstacle during the interval that ended here
-  bool has_goal = false;      ///< the plan made at this step returned a goal (the bridge did not hold)
+  double reward = 0.0;            ///< eq. 1
+  bool occluded = false;          ///< no line of sight from robot to person (World::lineOfSight)
+  bool in_collision = false;      ///< the robot touched an obstacle during the interval that ended here
+  bool has_goal = false;          ///< the plan made at this step returned a goal (the bridge did not hold)
   Pose2D goal;
-  std::string hold;           ///< why the robot got no goal at this step (RunMetrics::hold_reasons); empty: it did
-  double plan_ms = 0.0;       ///< wall-clock of the plan call (0 without one)
+  std::string hold;      ///< why the robot got no goal at this step (RunMetrics::hold_reasons); empty: it did
+  double plan_ms = 0.0;  ///< wall-clock of the plan call (0 without one)
   int expansions = 0;
   int nodes = 0;
 };
@@ -112,28 +112,29 @@ struct StepRecord {
 struct RunMetrics {
   int steps = 0;
   double reward_sum = 0.0;
-  double reward_mean = 0.0;        ///< eq. 1 per scored step
+  double reward_mean = 0.0;  ///< eq. 1 per scored step
   double distance_mean = 0.0, distance_std = 0.0;
-  double alpha_mean = 0.0, alpha_std = 0.0;                 ///< unsigned, degrees
-  double alpha_signed_mean = 0.0, alpha_signed_std = 0.0;   ///< signed, degrees (the paper's Table II)
-  double share_in_band = 0.0;      ///< distance in [1, 2] m
-  int collisions = 0;              ///< contact events: free -> touching an obstacle (20 Hz)
-  int contact_ticks = 0;           ///< 20 Hz ticks spent touching
-  double collision_time = 0.0;     ///< s spent touching
+  double alpha_mean = 0.0, alpha_std = 0.0;                ///< unsigned, degrees
+  double alpha_signed_mean = 0.0, alpha_signed_std = 0.0;  ///< signed, degrees (the paper's Table II)
+  double share_in_band = 0.0;                              ///< distance in [1, 2] m
+  int collisions = 0;           ///< contact events: free -> touching an obstacle (20 Hz)
+  int contact_ticks = 0;        ///< 20 Hz ticks spent touching
+  double collision_time = 0.0;  ///< s spent touching
   double share_occluded = 0.0;
   /// Entries into "lost": the person farther than 4 m, or out of sight for more than 2 s.
   int lost = 0;
   /// Of those, the ones a walking robot could have prevented: the person's mean speed over the 5 s before was
   /// within the robot's top speed.
   int lost_keepable = 0;
-  int no_goal = 0;                 ///< planner answers without a goal
-  int holds = 0;                   ///< plan steps at which the robot was given no goal (those answers included)
-  /// Holds by reason: "no goal: <the planner's reason>", "person lost" (no report for BridgeSpec::hold_after),
-  /// "navigation stack: no path to the goal" (the goal was handed over but the stack found no path).
+  int no_goal = 0;  ///< planner answers without a goal
+  int holds = 0;    ///< plan steps at which the robot was given no goal (those answers included)
+  /// Holds by reason: "no goal: <the planner's reason>", "person lost" (no report for
+  /// BridgeSpec::hold_after), "navigation stack: no path to the goal" (the goal was handed over but the stack
+  /// found no path).
   std::map<std::string, int> hold_reasons;
-  int reversals = 0;               ///< heading reversals: > 10 deg one way in a 0.5 s step, > 10 deg back the next
-  int loops = 0;                   ///< times the heading's range within 10 s reached a full turn
-  double jerk_rms = 0.0;           ///< m/s^3, of the forward speed at 20 Hz
+  int reversals = 0;      ///< heading reversals: > 10 deg one way in a 0.5 s step, > 10 deg back the next
+  int loops = 0;          ///< times the heading's range within 10 s reached a full turn
+  double jerk_rms = 0.0;  ///< m/s^3, of the forward speed at 20 Hz
   double plan_ms_mean = 0.0, plan_ms_p50 = 0.0, plan_ms_p95 = 0.0, plan_ms_max = 0.0;
 };
 
@@ -142,42 +143,42 @@ struct RunResult {
   std::string method;
   std::uint64_t seed = 0;
   std::string backend;
-  std::vector<StepRecord> steps;      ///< index 0 is t = 0 (not scored)
-  std::vector<TimedPose> robot_trace; ///< every control tick (20 Hz), for figures
-  std::vector<double> speed_trace;    ///< forward speed at every control tick, m/s
+  std::vector<StepRecord> steps;       ///< index 0 is t = 0 (not scored)
+  std::vector<TimedPose> robot_trace;  ///< every control tick (20 Hz), for figures
+  std::vector<double> speed_trace;     ///< forward speed at every control tick, m/s
   RunMetrics metrics;
 };
 
 /// What fa-bridge does between the tracker and the planner, and between the planner and the base.
 struct BridgeSpec {
-  double hold_after = 2.0;      ///< s without a detection: hold (fa-bridge: occlusion_after 0.5 + tolerance 1.5)
+  double hold_after = 2.0;  ///< s without a detection: hold (fa-bridge: occlusion_after 0.5 + tolerance 1.5)
   double goal_min_move = 0.15;  ///< m: a new goal is handed over only when it moved this much ...
   double goal_min_turn = 0.2;   ///< rad (11.5 deg) ... or turned this much from the last one handed over
 };
 
 struct SimOptions {
-  UnicycleLimits limits;   ///< the Direct and Path drives
-  NavStackConfig nav;      ///< the NavStack drive
+  UnicycleLimits limits;  ///< the Direct and Path drives
+  NavStackConfig nav;     ///< the NavStack drive
   /// The NavStack drive's costmap, built once per world and radius; built by simulate() when null.
   std::shared_ptr<const NavCostmap> costmap;
   BridgeSpec bridge;
   std::uint64_t seed = 0;  ///< seeds the tracker and the MCTS rollouts
 };
 
-/// Runs one closed loop: every scenario.dt the bridge plans from the true robot pose and the tracker's history of
-/// the person (scenario.observation), or holds; the robot drives the answer (scenario.robot.drive); it cannot
-/// enter obstacles (a blocked move is a contact, counted). Scoring uses the true poses.
-/// `world` is the simulator's ground truth (collisions, occlusion, the tracker's sight); the backend plans on its
-/// own copy.
-RunResult simulate(const Scenario& scenario, const World& world, PlanBackend* backend, const MethodSpec& method,
-                   const SimOptions& options);
+/// Runs one closed loop: every scenario.dt the bridge plans from the true robot pose and the tracker's
+/// history of the person (scenario.observation), or holds; the robot drives the answer
+/// (scenario.robot.drive); it cannot enter obstacles (a blocked move is a contact, counted). Scoring uses the
+/// true poses. `world` is the simulator's ground truth (collisions, occlusion, the tracker's sight); the
+/// backend plans on its own copy.
+RunResult simulate(const Scenario& scenario, const World& world, PlanBackend* backend,
+                   const MethodSpec& method, const SimOptions& options);
 
 /// Metrics of a list of steps (index 0 skipped) plus the collision figures. Lost events, smoothness and the
 /// no-goal reasons need the run: finishMetrics() adds them.
 RunMetrics computeMetrics(const std::vector<StepRecord>& steps, int collisions, double collision_time);
 
-/// Adds to run.metrics what needs the whole run: lost events (and the keepable ones, against `top_speed` m/s),
-/// reversals, loops, jerk (from the traces at `tick` s) and the holds by reason. simulate() calls it.
+/// Adds to run.metrics what needs the whole run: lost events (and the keepable ones, against `top_speed`
+/// m/s), reversals, loops, jerk (from the traces at `tick` s) and the holds by reason. simulate() calls it.
 void finishMetrics(RunResult& run, const Scenario& scenario, double top_speed, double tick);
 
 /// Earliest time (s, on a 0.05 s grid) at which a robot leaving the scenario's start at `v_max` in a straight

@@ -12,9 +12,9 @@
 
 namespace followahead::sim {
 
-/// The person tracker of ObservationSpec: noisy position reports, dropped ones, none through walls or beyond its
-/// range. Every report draws the same random numbers whether or not it is delivered, so that one seed gives
-/// every method the same noise.
+/// The person tracker of ObservationSpec: noisy position reports, dropped ones, none through walls or beyond
+/// its range. Every report draws the same random numbers whether or not it is delivered, so that one seed
+/// gives every method the same noise.
 class Tracker {
  public:
   Tracker(const ObservationSpec& spec, std::uint64_t seed);

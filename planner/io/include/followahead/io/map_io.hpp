@@ -29,7 +29,8 @@ class MapLoadError : public std::runtime_error {
 /// Parses a map_server YAML file. Throws MapLoadError naming the file and the field.
 MapYaml readMapYaml(const std::filesystem::path& yaml_path);
 
-/// Loads a map_server map (YAML + PGM/PNG/any OpenCV-readable image; colour images averaged as map_server does).
+/// Loads a map_server map (YAML + PGM/PNG/any OpenCV-readable image; colour images averaged as map_server
+/// does).
 OccupancyGrid loadMapServerMap(const std::filesystem::path& yaml_path, GridOptions options = {});
 
 /// Largest map image gridFromImageBytes decodes by default: 2^26 pixels (8192 x 8192, 410 m square at 5 cm).

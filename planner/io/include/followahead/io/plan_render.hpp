@@ -35,8 +35,8 @@ struct PixelTransform {
 
 /// How renderPlanImage draws. validate() throws std::invalid_argument naming the field.
 struct RenderOptions {
-  int max_size = 1400;    ///< pixels of the image's longer side at most (big maps are shrunk); <= 4096
-  int min_size = 700;     ///< pixels of the longer side at least (small maps are enlarged)
+  int max_size = 1400;  ///< pixels of the image's longer side at most (big maps are shrunk); <= 4096
+  int min_size = 700;   ///< pixels of the longer side at least (small maps are enlarged)
   double free_space_margin = 1.0;  ///< metres of white canvas around everything drawn, free space only
   bool legend = true;
   bool scale_bar = true;
@@ -52,8 +52,8 @@ std::vector<std::uint8_t> renderGridPng(const OccupancyGrid& grid);
 const OccupancyGrid* drawableGrid(const World& world);
 
 /// The transform renderPlanImage uses for this grid (grid != null) or for free space around the plan.
-PixelTransform planPixelTransform(const OccupancyGrid* grid, const PlanRequest& request, const PlanResult& result,
-                                  const RenderOptions& options);
+PixelTransform planPixelTransform(const OccupancyGrid* grid, const PlanRequest& request,
+                                  const PlanResult& result, const RenderOptions& options);
 
 /// The plan drawn as the paper's Fig. 1, as an 8-bit BGR image: the map (or a white canvas for free space),
 /// tree edges (ok edges shaded by the node's mean value, collision red, occlusion blue), the person's history
@@ -63,7 +63,7 @@ cv::Mat renderPlanImage(const OccupancyGrid* grid, const PlanRequest& request, c
                         const RenderOptions& options = {}, PixelTransform* transform_out = nullptr);
 
 /// renderPlanImage of drawableGrid(world), PNG-encoded (RGB).
-std::vector<std::uint8_t> renderPlanPng(const World& world, const PlanRequest& request, const PlanResult& result,
-                                        const RenderOptions& options = {});
+std::vector<std::uint8_t> renderPlanPng(const World& world, const PlanRequest& request,
+                                        const PlanResult& result, const RenderOptions& options = {});
 
 }  // namespace followahead::io

@@ -21,16 +21,16 @@ struct DatasetConfig {
   std::vector<double> action_turns = SearchConfig{}.action_turns;  ///< radians, psi of eq. 6
   double step_length = SearchConfig{}.step_length;                 ///< metres per step
   std::vector<double> action_steps;  ///< metres of each action where they differ (empty: step_length)
-  double time_step = SearchConfig{}.time_step;                     ///< seconds per step
-  double gamma = 0.99;                                             ///< discount of eq. 7
+  double time_step = SearchConfig{}.time_step;  ///< seconds per step
+  double gamma = 0.99;                          ///< discount of eq. 7
   /// Each episode holds one action for a length drawn from [min, max]. Short on purpose: a tuple's target
   /// values "hold a for k steps, then act greedily", so long episodes teach that turning is bad (holding a
   /// 45 deg turn for 6-10 steps is a full loop); see planner/train/README.md for the measured effect.
   int min_episode_steps = 1;
   int max_episode_steps = 3;
-  double min_person_speed = 0.3;  ///< m/s
-  double max_person_speed = 0.6;  ///< m/s
-  double max_turn_rate = 0.6;     ///< rad/s, bound of the constant turns and of the wave amplitude
+  double min_person_speed = 0.3;    ///< m/s
+  double max_person_speed = 0.6;    ///< m/s
+  double max_turn_rate = 0.6;       ///< rad/s, bound of the constant turns and of the wave amplitude
   double min_start_distance = 0.2;  ///< metres between robot and person at the episode start
   double max_start_distance = 4.0;
   double front_bias = 0.5;  ///< probability that the robot starts within +-60 deg in front of the person

@@ -22,10 +22,10 @@ PersonWalk evalPersonWalk(EvalWalk walk);
 
 /// Closed-loop evaluation settings. Plain data; validate() throws std::invalid_argument naming the field.
 struct EvalConfig {
-  int steps = 60;              ///< robot steps of time_step (60 x 0.5 s = 30 s)
-  int random_runs = 32;        ///< the random policy's figures are the mean over this many seeds
-  std::uint64_t seed = 7;      ///< seeds the random policy
-  double start_ahead = 1.5;    ///< metres: the robot starts this far ahead of the person, facing the same way
+  int steps = 60;            ///< robot steps of time_step (60 x 0.5 s = 30 s)
+  int random_runs = 32;      ///< the random policy's figures are the mean over this many seeds
+  std::uint64_t seed = 7;    ///< seeds the random policy
+  double start_ahead = 1.5;  ///< metres: the robot starts this far ahead of the person, facing the same way
   std::vector<double> action_turns = SearchConfig{}.action_turns;
   double step_length = SearchConfig{}.step_length;
   std::vector<double> action_steps;  ///< metres of each action where they differ (empty: step_length)

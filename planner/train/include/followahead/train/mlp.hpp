@@ -45,7 +45,8 @@ class Mlp {
 
   /// Given d loss / d output (outputs x batch) for the pass stored in `cache`, writes the parameter
   /// gradients into `grads` (resized as needed). Overwrites the cache's activations as scratch.
-  void backward(ForwardCache& cache, const Eigen::Ref<const Eigen::MatrixXf>& d_output, MlpGradients& grads) const;
+  void backward(ForwardCache& cache, const Eigen::Ref<const Eigen::MatrixXf>& d_output,
+                MlpGradients& grads) const;
 
  private:
   std::vector<DenseLayer> layers_;
@@ -75,7 +76,7 @@ class Adam {
 /// Huber loss (delta 1 by default) of the Q values of the taken actions against targets, averaged over the
 /// batch. `q` is actions x batch, `actions` and `targets` have batch entries. Writes d loss / d q into
 /// `d_q` (zero except at the taken actions) and returns the loss.
-double huberLoss(const Eigen::MatrixXf& q, const std::vector<std::uint8_t>& actions, const Eigen::VectorXf& targets,
-                 Eigen::MatrixXf& d_q, double delta = 1.0);
+double huberLoss(const Eigen::MatrixXf& q, const std::vector<std::uint8_t>& actions,
+                 const Eigen::VectorXf& targets, Eigen::MatrixXf& d_q, double delta = 1.0);
 
 }  // namespace followahead::train

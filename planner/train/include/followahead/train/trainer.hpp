@@ -25,9 +25,9 @@ struct TrainConfig {
   /// Multiplies the returns in the targets. 1 - gamma makes Q the discount-weighted mean reward, in [-1, 1]
   /// like eq. 1 and like the paper's node values ("values within the range of [-1, 1]", occlusion -1).
   double value_scale = 1.0;
-  std::uint64_t seed = 1;        ///< initial weights and mini-batch draws
+  std::uint64_t seed = 1;           ///< initial weights and mini-batch draws
   std::int64_t curve_period = 500;  ///< iterations per training-curve point (mean loss over the period)
-  int eval_points = 20;              ///< closed-loop evaluations along the curve (0: none)
+  int eval_points = 20;             ///< closed-loop evaluations along the curve (0: none)
   void validate() const;
 };
 
