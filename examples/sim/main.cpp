@@ -1,12 +1,15 @@
 // fa-sim: the closed-loop follow-ahead simulator (see examples/sim/README.md).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "followahead/io/map_io.hpp"
 #include "followahead/io/weights_io.hpp"
+#include "followahead/sim/closed_loop.hpp"
 #include "followahead/sim/figure.hpp"
 #include "followahead/sim/predictor_bench.hpp"
 #include "followahead/sim/report.hpp"
@@ -28,20 +31,23 @@ std::shared_ptr<const QNet> loadQNet(const fs::path& file, bool required) {
   return std::make_shared<const QNet>(io::readWeightsFile(file));
 }
 
-BackendFactory makeFactory(const std::string& server, std::shared_ptr<const QNet> qnet) {
-  return [server, qnet](const Scenario& sc, std::shared_ptr<const World> world) -> std::unique_ptr<PlanBackend> {
+BackendFactory makeFactory(const std::string& server, std::shared_ptr<const QNet> qnet,
+                           std::shared_ptr<const QNet> lead_qnet = nullptr) {
+  return [server, qnet, lead_qnet](const Scenario& sc,
+                                   std::shared_ptr<const World> world) -> std::unique_ptr<PlanBackend> {
     if (!server.empty()) return std::make_unique<HttpBackend>(server, sc.map.id, world.get());
-    return std::make_unique<LocalBackend>(qnet, world);
+    return std::make_unique<LocalBackend>(qnet, world, lead_qnet);
   };
 }
 
 void printMetrics(const RunResult& r) {
   const RunMetrics& m = r.metrics;
-  std::printf("%-28s %-14s seed %-3llu reward %7.2f  d %.2f±%.2f m  |alpha| %5.1f±%5.1f deg  in[1,2] %.2f  "
-              "contacts %d  occluded %.2f  no_goal %d  plan %.2f ms (p95 %.2f)\n",
-              r.scenario.c_str(), r.method.c_str(), static_cast<unsigned long long>(r.seed), m.reward_sum,
-              m.distance_mean, m.distance_std, m.alpha_mean, m.alpha_std, m.share_in_band, m.collisions,
-              m.share_occluded, m.no_goal, m.plan_ms_mean, m.plan_ms_p95);
+  std::printf(
+      "%-28s %-14s seed %-3llu reward %7.2f  d %.2f±%.2f m  |alpha| %5.1f±%5.1f deg  in[1,2] %.2f  "
+      "contacts %d  occluded %.2f  no_goal %d  plan %.2f ms (p95 %.2f)\n",
+      r.scenario.c_str(), r.method.c_str(), static_cast<unsigned long long>(r.seed), m.reward_sum,
+      m.distance_mean, m.distance_std, m.alpha_mean, m.alpha_std, m.share_in_band, m.collisions,
+      m.share_occluded, m.no_goal, m.plan_ms_mean, m.plan_ms_p95);
 }
 
 }  // namespace
@@ -53,6 +59,9 @@ int main(int argc, char** argv) {
   std::string weights = (source_dir / "models/qnet-default.json").string();
   std::string server;
   app.add_option("--weights", weights, "Q-net weights JSON")->capture_default_str();
+  std::string lead_weights = (source_dir / "models/qnet-lead.json").string();
+  app.add_option("--lead-weights", lead_weights, "Lead's leaf-value Q-net (fa-train --actions lead)")
+      ->capture_default_str();
   app.add_option("--server", server, "plan through a running fa-server at this URL (http://127.0.0.1:8080)");
 
   auto* run = app.add_subcommand("run", "run one scenario with one method");
@@ -60,7 +69,9 @@ int main(int argc, char** argv) {
   std::string method_name = "mcts_drl", png, csv;
   int seed = 0, seeds = 1;
   double noise = -1.0;
-  run->add_option("scenario", scenario_files, "scenario file(s) (YAML or JSON)")->required()->check(CLI::ExistingFile);
+  run->add_option("scenario", scenario_files, "scenario file(s) (YAML or JSON)")
+      ->required()
+      ->check(CLI::ExistingFile);
   run->add_option("--method", method_name,
                   "drl | mcts | mcts_drl | drl_masked | mcts_drl_ctrv | mcts_drl_oracle | stand")
       ->capture_default_str();
@@ -82,10 +93,17 @@ int main(int argc, char** argv) {
   report->add_option("--jobs", jobs, "threads for the seeds of random methods")->capture_default_str();
   report->add_option("--weights-note", weights_note, "a note on the weights put into the report");
   bool report_check = false;
+  bool no_closed_loop = false;
+  std::string closed_loop_suite = (source_dir / "examples/scenarios/real/suite.yaml").string();
+  report->add_option("--closed-loop", closed_loop_suite, "the closed-loop suite of its section")
+      ->capture_default_str();
+  report->add_flag("--no-closed-loop", no_closed_loop,
+                   "leave the closed-loop section out (the paper's part only)");
   report->add_flag("--check", report_check,
                    "exit with 1 when a check of \"what it must show\" fails (for ctest)");
 
-  auto* maps = app.add_subcommand("make-maps", "write the synthetic maps of the suite (map_server YAML + PGM)");
+  auto* maps =
+      app.add_subcommand("make-maps", "write the synthetic maps of the suite (map_server YAML + PGM)");
   std::string maps_dir = (source_dir / "examples/scenarios/maps").string();
   maps->add_option("dir", maps_dir, "output folder")->capture_default_str();
 
@@ -99,6 +117,8 @@ int main(int argc, char** argv) {
   show->add_option("png", show_png, "output PNG")->required();
   double show_ppm = 20.0;
   show->add_option("--ppm", show_ppm, "pixels per metre")->capture_default_str();
+  std::vector<double> show_area;
+  show->add_option("--area", show_area, "min_x min_y max_x max_y (m): draw only this part")->expected(4);
 
   auto* tracks = app.add_subcommand("tracks", "list the tracks of an ETH/UCY CSV (to pick one to replay)");
   std::string track_csv;
@@ -108,14 +128,35 @@ int main(int argc, char** argv) {
   tracks->add_option("--max-mean-speed", max_speed, "m/s")->capture_default_str();
 
   auto* predictors = app.add_subcommand(
-      "predictors", "ADE / FDE of the person predictors on the ETH/UCY scenes (8 observed, 12 predicted at 2.5 Hz)");
+      "predictors",
+      "ADE / FDE of the person predictors on the ETH/UCY scenes (8 observed, 12 predicted at 2.5 Hz)");
   std::string data_dir = defaultDataDir().string();
   std::vector<double> bench_noise{0.0};
   std::vector<std::string> bench_predictors = benchPredictorNames();
   predictors->add_option("--data", data_dir, "folder with trajectories/")->capture_default_str();
-  predictors->add_option("--noise", bench_noise, "m of Gaussian noise on the observed positions; one table each")
+  predictors
+      ->add_option("--noise", bench_noise, "m of Gaussian noise on the observed positions; one table each")
       ->capture_default_str();
   predictors->add_option("--predictor", bench_predictors, "predictors to score")->capture_default_str();
+
+  auto* closed = app.add_subcommand(
+      "closed-loop", "run the closed-loop suite (real maps, real tracks) and print its tables");
+  std::string closed_suite = (source_dir / "examples/scenarios/real/suite.yaml").string();
+  std::vector<std::string> closed_methods;
+  std::vector<std::string> closed_only;
+  int closed_seeds = -1, closed_jobs = 2;
+  std::string closed_csv;
+  closed->add_option("suite", closed_suite, "suite file")->capture_default_str();
+  closed->add_option("--methods", closed_methods,
+                     "methods to run in place of the suite's (the baseline is kept)");
+  closed->add_option("--only", closed_only, "run only these scenario files (names as in the suite)");
+  closed->add_option("--seeds", closed_seeds, "seeds in place of the suite's");
+  std::string closed_default;
+  closed->add_option("--default", closed_default, "the method the checks and the per-walk table are for");
+  closed->add_option("--jobs", closed_jobs, "runs at a time")->capture_default_str();
+  closed->add_option("--csv", closed_csv, "write one row per run");
+  bool closed_check = false;
+  closed->add_flag("--check", closed_check, "exit with 1 when a gated check fails (for ctest)");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -129,7 +170,8 @@ int main(int argc, char** argv) {
         try {
           const Scenario sc = loadScenario(f);
           checkAgainstWorld(sc, *loadWorld(sc));
-          std::cout << "ok " << f << " (" << sc.duration << " s, person path " << sc.person.length() << " m)\n";
+          std::cout << "ok " << f << " (" << sc.duration << " s, person path " << sc.person.length()
+                    << " m)\n";
         } catch (const ScenarioError& e) {
           std::cerr << e.what() << "\n";
           ++bad;
@@ -138,7 +180,10 @@ int main(int argc, char** argv) {
       return bad ? 2 : 0;
     }
     if (*show) {
-      writePng(drawMap(io::loadMapServerMap(show_map), show_ppm), show_png);
+      const OccupancyGrid grid = io::loadMapServerMap(show_map);
+      WorldBounds area = grid.bounds();
+      if (show_area.size() == 4) area = WorldBounds{show_area[0], show_area[1], show_area[2], show_area[3]};
+      writePng(drawMap(grid, show_ppm, &area), show_png);
       return 0;
     }
     if (*predictors) {
@@ -146,7 +191,8 @@ int main(int argc, char** argv) {
         PredictorBenchOptions po;
         po.noise_std = n;
         std::cout << "noise " << n << " m:\n"
-                  << predictorTable(benchmarkPredictors(standardScenes(data_dir), bench_predictors, po)) << "\n";
+                  << predictorTable(benchmarkPredictors(standardScenes(data_dir), bench_predictors, po))
+                  << "\n";
       }
       return 0;
     }
@@ -156,6 +202,38 @@ int main(int argc, char** argv) {
         if (t.duration >= min_duration && t.mean_speed <= max_speed)
           std::printf("%6d %9.1f %9.1f %9.2f %9.2f\n", t.id, t.duration, t.length, t.mean_speed, t.max_speed);
       return 0;
+    }
+    if (*closed) {
+      ClosedLoopSpec spec = readClosedLoopSpec(closed_suite);
+      if (!closed_methods.empty()) {
+        std::vector<std::string> m{spec.baseline};
+        for (const std::string& x : closed_methods)
+          if (x != spec.baseline) m.push_back(x);
+        spec.methods = m;
+        if (std::find(m.begin(), m.end(), spec.default_method) == m.end()) spec.default_method = m.back();
+      }
+      if (closed_seeds > 0) spec.seeds = closed_seeds;
+      if (!closed_default.empty()) spec.default_method = closed_default;
+      if (!closed_only.empty()) {
+        for (ClosedLoopFamily& f : spec.families) {
+          std::vector<std::string> keep;
+          for (const std::string& s : f.scenarios)
+            if (std::find(closed_only.begin(), closed_only.end(), s) != closed_only.end()) keep.push_back(s);
+          f.scenarios = keep;
+        }
+        std::erase_if(spec.families, [](const ClosedLoopFamily& f) { return f.scenarios.empty(); });
+      }
+      auto qnet = loadQNet(weights, false);
+      const ClosedLoopResult result =
+          runClosedLoop(spec, makeFactory(server, qnet, loadQNet(lead_weights, false)), closed_jobs);
+      int failed = 0;
+      std::cout << closedLoopMarkdown(spec, result, failed) << "\n(" << result.seconds << " s, " << failed
+                << " check(s) failed)\n";
+      if (!closed_csv.empty()) {
+        std::ofstream out(closed_csv);
+        out << closedLoopCsv(result);
+      }
+      return closed_check && failed > 0 ? 1 : 0;
     }
     if (*report) {
       auto qnet = loadQNet(weights, false);
@@ -170,8 +248,11 @@ int main(int argc, char** argv) {
       ro.seeds = report_seeds;
       ro.weights_note = weights_note;
       ro.jobs = jobs;
-      const int failed = generateReport(ro, makeFactory(server, qnet), qnet);
-      std::cout << "wrote " << (fs::path(out_dir) / "REPORT.md").string() << " (" << failed << " check(s) failed)\n";
+      if (!no_closed_loop) ro.closed_loop_suite = closed_loop_suite;
+      ro.data_dir = defaultDataDir();
+      const int failed = generateReport(ro, makeFactory(server, qnet, loadQNet(lead_weights, false)), qnet);
+      std::cout << "wrote " << (fs::path(out_dir) / "REPORT.md").string() << " (" << failed
+                << " check(s) failed)\n";
       return report_check && failed > 0 ? 1 : 0;
     }
     if (*run) {
@@ -186,7 +267,8 @@ int main(int argc, char** argv) {
         if (noise >= 0) sc.observation.noise_std = noise;
         auto world = loadWorld(sc);
         checkAgainstWorld(sc, *world);
-        auto backend = method.stand ? nullptr : makeFactory(server, qnet)(sc, world);
+        auto backend =
+            method.stand ? nullptr : makeFactory(server, qnet, loadQNet(lead_weights, false))(sc, world);
         RunResult last;
         for (int s = seed; s < seed + seeds; ++s) {
           SimOptions so;

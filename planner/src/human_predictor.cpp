@@ -28,8 +28,8 @@ std::size_t windowStart(std::span<const HumanSample> history, double window) {
   return std::min(first, history.size() - 2);
 }
 
-// Least squares of x(t) and y(t) against tau = t - t_now (centred on the newest sample, so the intercept is the
-// fitted position now). Needs two samples with distinct times, which validateHistory guarantees.
+// Least squares of x(t) and y(t) against tau = t - t_now (centred on the newest sample, so the intercept is
+// the fitted position now). Needs two samples with distinct times, which validateHistory guarantees.
 LinearFit fitLine(std::span<const HumanSample> samples) {
   const double t_now = samples.back().t;
   const auto n = static_cast<Eigen::Index>(samples.size());
@@ -85,8 +85,8 @@ std::vector<TimedPose> predictLinear(std::span<const HumanSample> history, int s
 }
 
 // Standard deviation of the position noise, from the residuals of each sample against the line through its
-// two neighbours (for smooth motion sampled densely these are noise, with variance sigma^2 (1 + w0^2 + w2^2)).
-// The median of their magnitudes makes it robust to a turn or a bad detection; pooled over x and y.
+// two neighbours (for smooth motion sampled densely these are noise, with variance sigma^2 (1 + w0^2 +
+// w2^2)). The median of their magnitudes makes it robust to a turn or a bad detection; pooled over x and y.
 double estimatePositionNoise(std::span<const HumanSample> s, double floor) {
   if (s.size() < 3) {
     return floor;
@@ -109,9 +109,9 @@ double estimatePositionNoise(std::span<const HumanSample> s, double floor) {
 }
 
 struct CvState {
-  Eigen::Vector2d position;  // at the newest sample's time
-  Eigen::Vector2d velocity;  // m/s
-  double velocity_std = 0.0; // m/s, per axis, from the filter's covariance
+  Eigen::Vector2d position;   // at the newest sample's time
+  Eigen::Vector2d velocity;   // m/s
+  double velocity_std = 0.0;  // m/s, per axis, from the filter's covariance
   double position_noise = 0.0;
 };
 
@@ -151,8 +151,8 @@ CvState filterCv(std::span<const HumanSample> samples, const PredictorConfig& co
   return {{px[0], px[1]}, {vx[0], vx[1]}, std::sqrt(std::max(0.0, c)), sigma};
 }
 
-// Whether the samples show a walk rather than a standing person's noise: the window's least-squares velocity is
-// faster than still_speed and than twice its standard error under the estimated position noise.
+// Whether the samples show a walk rather than a standing person's noise: the window's least-squares velocity
+// is faster than still_speed and than twice its standard error under the estimated position noise.
 bool walking(std::span<const HumanSample> samples, const CvState& cv, const PredictorConfig& config) {
   const LinearFit fit = fitLine(samples);
   double mean_t = 0.0;
@@ -164,14 +164,36 @@ bool walking(std::span<const HumanSample> samples, const CvState& cv, const Pred
   return fit.velocity.norm() >= std::max(config.still_speed, 2.0 * se);
 }
 
+// Heading of a standing person seen through noisy positions: the newest given theta, else the direction of
+// the newest displacement (from the newest sample back through the whole history) clearly longer than the
+// noise (4 sigma sqrt 2, at least 0.15 m). `known` is false when there is neither: the heading is then a
+// guess.
+double standingHeadingOverNoise(std::span<const HumanSample> history, double sigma, bool& known) {
+  known = true;
+  for (auto it = history.rbegin(); it != history.rend(); ++it) {
+    if (it->theta) return wrapAngle(*it->theta);
+  }
+  const double clear = std::max(0.15, 4.0 * std::sqrt(2.0) * sigma);
+  const HumanSample& last = history.back();
+  for (auto it = history.rbegin() + 1; it != history.rend(); ++it) {
+    const double dx = last.x - it->x, dy = last.y - it->y;
+    if (std::hypot(dx, dy) >= clear) return std::atan2(dy, dx);
+  }
+  known = false;
+  return standingHeading(history);
+}
+
 std::vector<TimedPose> predictCv(std::span<const HumanSample> history, int steps, double t_from,
-                                 const PredictorConfig& config) {
+                                 const PredictorConfig& config, PredictionInfo* info) {
   const std::span<const HumanSample> samples = history.subspan(windowStart(history, config.window));
   const CvState cv = filterCv(samples, config);
   const double t_now = history.back().t;
   const bool moving = walking(samples, cv, config);
   const Eigen::Vector2d velocity = moving ? cv.velocity : Eigen::Vector2d::Zero();
-  const double theta = moving ? std::atan2(cv.velocity.y(), cv.velocity.x()) : standingHeading(history);
+  bool known = true;
+  const double theta = moving ? std::atan2(cv.velocity.y(), cv.velocity.x())
+                              : standingHeadingOverNoise(history, cv.position_noise, known);
+  if (info) *info = {!moving, known, moving ? std::atan2(cv.velocity_std, cv.velocity.norm()) : 0.0};
   std::vector<TimedPose> out;
   out.reserve(static_cast<std::size_t>(steps) + 1);
   for (int k = 0; k <= steps; ++k) {
@@ -192,23 +214,24 @@ Eigen::Vector2d arcOffset(double heading_now, double omega, double speed, double
   return {r * (std::sin(h) - std::sin(heading_now)), -r * (std::cos(h) - std::cos(heading_now))};
 }
 
-// Constant turn rate and velocity. Chord headings of the samples, placed at the chords' mid-times (exact for a
-// uniform circular walk), are fitted by a line whose slope is the turn rate; the speed is the arc length
+// Constant turn rate and velocity. Chord headings of the samples, placed at the chords' mid-times (exact for
+// a uniform circular walk), are fitted by a line whose slope is the turn rate; the speed is the arc length
 // (chords corrected for the turn) over the time; the current position is the least-squares translation of the
-// fitted arc onto the samples. Against tracker noise the chords are taken between samples far enough apart that
-// a chord is at least 4 noise standard deviations long, and the turn is kept only where it is significant
-// (more than 2.5 standard errors of the fitted slope); otherwise, and wherever the fit has too little to go on,
-// the Cv prediction answers.
+// fitted arc onto the samples. Against tracker noise the chords are taken between samples far enough apart
+// that a chord is at least 4 noise standard deviations long, and the turn is kept only where it is
+// significant (more than 2.5 standard errors of the fitted slope); otherwise, and wherever the fit has too
+// little to go on, the Cv prediction answers.
 std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int steps, double t_from,
-                                   const PredictorConfig& config) {
+                                   const PredictorConfig& config, PredictionInfo* info) {
   const std::span<const HumanSample> samples = history.subspan(windowStart(history, config.window));
   if (samples.size() < 3) {
-    return predictCv(history, steps, t_from, config);
+    return predictCv(history, steps, t_from, config, info);
   }
   const CvState cv = filterCv(samples, config);
   if (!walking(samples, cv, config)) {
-    return predictCv(history, steps, t_from, config);
+    return predictCv(history, steps, t_from, config, info);
   }
+  if (info) *info = {false, true, std::atan2(cv.velocity_std, cv.velocity.norm())};
   const double t_now = history.back().t;
   const double min_chord = std::max(kMinDisplacement, 4.0 * cv.position_noise);
   std::vector<std::size_t> knots;  // sample indices, newest last, consecutive ones >= min_chord apart
@@ -222,7 +245,7 @@ std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int ste
   }
   std::reverse(knots.begin(), knots.end());
   if (knots.size() < 4) {
-    return predictCv(history, steps, t_from, config);
+    return predictCv(history, steps, t_from, config, info);
   }
   std::vector<double> seg_t, seg_h;
   seg_t.reserve(knots.size());
@@ -254,7 +277,7 @@ std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int ste
   const double heading_now = coef(0);
   const double omega = coef(1);
   if (!(std::abs(omega) > 2.5 * slope_se) || std::abs(omega) > 2.0) {
-    return predictCv(history, steps, t_from, config);
+    return predictCv(history, steps, t_from, config, info);
   }
 
   double arc = 0.0;
@@ -332,8 +355,8 @@ std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> hist
   return predict(history, steps, history.back().t);
 }
 
-std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> history, int steps,
-                                               double t_from) const {
+std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> history, int steps, double t_from,
+                                               PredictionInfo* info) const {
   if (std::string error = validateHistory(history); !error.empty()) {
     throw std::invalid_argument("history: " + error);
   }
@@ -345,13 +368,15 @@ std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> hist
   }
   switch (config_.kind) {
     case PredictorKind::Ctrv:
-      return predictCtrv(history, steps, t_from, config_);
+      return predictCtrv(history, steps, t_from, config_, info);
     case PredictorKind::Cv:
-      return predictCv(history, steps, t_from, config_);
+      return predictCv(history, steps, t_from, config_, info);
     case PredictorKind::Linear:
       break;
   }
-  return predictLinear(history, steps, t_from, config_);
+  std::vector<TimedPose> out = predictLinear(history, steps, t_from, config_);
+  if (info) *info = {out.size() > 1 && out[1].x == out[0].x && out[1].y == out[0].y, true, 0.0};
+  return out;
 }
 
 }  // namespace followahead

@@ -7,7 +7,9 @@
 #include <string>
 #include <utility>
 
+#include "followahead/map_prediction.hpp"
 #include "followahead/reward.hpp"
+#include "lead.hpp"
 
 namespace followahead {
 
@@ -29,9 +31,18 @@ namespace {
 // in the tens of megabytes.
 constexpr int kMaxExpansions = 100000;
 
-bool finitePose(const Pose2D& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta); }
+bool finitePose(const Pose2D& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+}
 
 Pose2D toPose(const TimedPose& p) { return {p.x, p.y, wrapAngle(p.theta)}; }
+
+// Poses of the person's prediction the method reads: the tree's depths, and for Lead 3 s more (its formation
+// "ahead along the path" and its leaf rollouts look beyond the horizon).
+int predictionSteps(const SearchConfig& config) {
+  if (config.method != SearchMethod::Lead) return config.max_depth;
+  return config.max_depth + static_cast<int>(std::ceil(3.0 / config.time_step - 1e-9));
+}
 
 // Nodes of the complete tree of `depth` levels below the root with `branching` children each, saturated at
 // `cap`.
@@ -56,8 +67,8 @@ std::size_t fullTreeSize(std::size_t branching, int depth, std::size_t cap) {
 class Search {
  public:
   Search(const World& world, const SearchConfig& config, const QNet* qnet, QNet::Workspace& ws,
-         std::vector<std::int32_t>& frontier, std::vector<float>& frontier_key, std::vector<std::int32_t>& slot,
-         int max_expansions, PlanResult& out)
+         std::vector<std::int32_t>& frontier, std::vector<float>& frontier_key,
+         std::vector<std::int32_t>& slot, int max_expansions, PlanResult& out)
       : max_expansions_(max_expansions),
         world_(world),
         config_(config),
@@ -102,9 +113,9 @@ class Search {
     return false;
   }
 
-  // Discounted eq.-1 rewards of a uniformly random walk from the child at `depth` down to max_depth. The child
-  // itself scores the first term, in phase with the person's predicted pose at its depth; a colliding step
-  // scores -1 and ends the walk.
+  // Discounted eq.-1 rewards of a uniformly random walk from the child at `depth` down to max_depth. The
+  // child itself scores the first term, in phase with the person's predicted pose at its depth; a colliding
+  // step scores -1 and ends the walk.
   double rollout(const Pose2D& start, int depth) {
     Pose2D robot = start;
     double discount = 1.0;
@@ -197,7 +208,8 @@ class Search {
   // Eq. 4 for a frontier leaf (one visit, value = own value) under a parent with `parent_visits`.
   float leafUcb(std::int32_t child, std::uint32_t parent_visits) const {
     const double own = tree_[static_cast<std::size_t>(child)].own_value;
-    return static_cast<float>(own + config_.exploration * std::sqrt(std::log(static_cast<double>(parent_visits))));
+    return static_cast<float>(own +
+                              config_.exploration * std::sqrt(std::log(static_cast<double>(parent_visits))));
   }
 
   // The frontier is kept per parent: slot_[node] indexes frontier_ / frontier_key_, which hold that parent's
@@ -209,7 +221,8 @@ class Search {
     if (best < 0) {
       if (s >= 0) {
         const auto last = static_cast<std::int32_t>(frontier_.size() - 1);
-        const std::int32_t moved_parent = tree_[static_cast<std::size_t>(frontier_[static_cast<std::size_t>(last)])].parent;
+        const std::int32_t moved_parent =
+            tree_[static_cast<std::size_t>(frontier_[static_cast<std::size_t>(last)])].parent;
         frontier_[static_cast<std::size_t>(s)] = frontier_[static_cast<std::size_t>(last)];
         frontier_key_[static_cast<std::size_t>(s)] = frontier_key_[static_cast<std::size_t>(last)];
         slot_[static_cast<std::size_t>(moved_parent)] = s;
@@ -238,8 +251,8 @@ class Search {
     }
   }
 
-  // Highest key; ties go to the lowest node index so the result does not depend on slot order. Keys are floats
-  // (the header's buffer type): UCBs closer than a float's precision count as ties.
+  // Highest key; ties go to the lowest node index so the result does not depend on slot order. Keys are
+  // floats (the header's buffer type): UCBs closer than a float's precision count as ties.
   std::int32_t selectFrontier() const {
     std::size_t best = 0;
     for (std::size_t s = 1; s < frontier_key_.size(); ++s) {
@@ -340,8 +353,9 @@ class Search {
       out_.reason = "every move from the robot pose collides";
       return;
     }
-    finish(node, tree_[static_cast<std::size_t>(node)].status == NodeStatus::Occluded ? "person occluded at the goal"
-                                                                                       : std::string());
+    finish(node, tree_[static_cast<std::size_t>(node)].status == NodeStatus::Occluded
+                     ? "person occluded at the goal"
+                     : std::string());
   }
 
   void finish(std::int32_t goal, std::string reason) {
@@ -375,7 +389,11 @@ class Search {
 
 }  // namespace
 
-Planner::Planner(std::shared_ptr<const QNet> qnet) : qnet_(std::move(qnet)) {}
+Planner::Planner(std::shared_ptr<const QNet> qnet, std::shared_ptr<const QNet> lead_qnet)
+    : qnet_(std::move(qnet)), lead_qnet_(std::move(lead_qnet)) {}
+Planner::~Planner() = default;
+Planner::Planner(Planner&&) noexcept = default;
+Planner& Planner::operator=(Planner&&) noexcept = default;
 
 PlanResult Planner::plan(const PlanRequest& request, const World& world, const SearchConfig& config,
                          const StopCondition& stop) {
@@ -402,17 +420,22 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     out.reason = std::move(reason);
     out.human_prediction.clear();
     out.stats.elapsed_us =
-        std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start).count();
+        std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start)
+            .count();
     return out.status;
   };
 
-  const bool needs_net = config.method != SearchMethod::Mcts;
-  if (needs_net && !qnet_) {
-    return invalid(std::string("method ") + toString(config.method) + " needs a Q-network and none is loaded");
+  const bool tree_net = config.method == SearchMethod::MctsDrl || config.method == SearchMethod::Drl;
+  const bool lead_net = config.method == SearchMethod::Lead && config.leaf == LeafValue::Net;
+  const QNet* net = lead_net && lead_qnet_ ? lead_qnet_.get() : qnet_.get();
+  const bool needs_net = tree_net || lead_net;
+  if (needs_net && net == nullptr) {
+    return invalid(std::string("method ") + toString(config.method) +
+                   " needs a Q-network and none is loaded");
   }
-  if (needs_net && static_cast<std::size_t>(qnet_->actionCount()) != config.action_turns.size()) {
-    return invalid("the Q-network has " + std::to_string(qnet_->actionCount()) + " actions but action_turns has " +
-                   std::to_string(config.action_turns.size()));
+  if (tree_net && static_cast<std::size_t>(qnet_->actionCount()) != config.action_turns.size()) {
+    return invalid("the Q-network has " + std::to_string(qnet_->actionCount()) +
+                   " actions but action_turns has " + std::to_string(config.action_turns.size()));
   }
   if (stop.max_expansions < 1 || stop.max_expansions > kMaxExpansions) {
     return invalid("max_expansions must be in [1, " + std::to_string(kMaxExpansions) + "], got " +
@@ -428,10 +451,12 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
         return invalid("prediction[" + std::to_string(i) + "] has a non-finite number");
       }
     }
-    // The poses used per depth: the given ones, the last repeated up to max_depth.
-    for (int k = 0; k <= config.max_depth; ++k) {
-      const TimedPose& p = request.prediction[std::min(static_cast<std::size_t>(k), request.prediction.size() - 1)];
-      out.human_prediction.push_back({p.t, p.x, p.y, wrapAngle(p.theta)});
+    // The poses used per depth: the given ones, the last repeated up to max_depth (Lead looks further).
+    person_.clear();
+    for (int k = 0; k <= predictionSteps(config); ++k) {
+      const TimedPose& p =
+          request.prediction[std::min(static_cast<std::size_t>(k), request.prediction.size() - 1)];
+      person_.push_back({p.t, p.x, p.y, wrapAngle(p.theta)});
     }
   } else {
     if (std::string error = validateHistory(request.history); !error.empty()) {
@@ -449,14 +474,29 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     PredictorConfig pc;
     pc.kind = config.predictor;
     pc.time_step = config.time_step;
-    const std::vector<TimedPose> predicted = HumanPredictor(pc).predict(request.history, config.max_depth, t_from);
-    out.human_prediction.assign(predicted.begin(), predicted.end());
+    PredictionInfo info;
+    person_ = HumanPredictor(pc).predict(request.history, predictionSteps(config), t_from, &info);
+    // A standing person whose heading is only noise: Lead does not chase the guess, it takes the robot's own
+    // side as the person's front (so where it stands counts as ahead).
+    if (config.method == SearchMethod::Lead && info.standing && !info.heading_known) {
+      const double bearing = std::atan2(request.robot.y - person_[0].y, request.robot.x - person_[0].x);
+      for (TimedPose& p : person_) p.theta = bearing;
+    }
   }
+  if (config.method == SearchMethod::Lead) {
+    if (config.map_aware_prediction) {
+      predictAlongFreeSpace(world, config.person_clearance, person_, person_field_, hypotheses_);
+    } else {
+      hypotheses_.assign(1, Hypothesis{person_, 1.0});
+    }
+    person_ = hypotheses_.front().poses;
+  }
+  out.human_prediction.assign(person_.begin(), person_.begin() + config.max_depth + 1);
 
   const std::size_t actions = config.action_turns.size();
-  const std::size_t expansions =
-      config.method == SearchMethod::Drl ? static_cast<std::size_t>(config.max_depth)
-                                         : static_cast<std::size_t>(stop.max_expansions);
+  const std::size_t expansions = config.method == SearchMethod::Drl
+                                     ? static_cast<std::size_t>(config.max_depth)
+                                     : static_cast<std::size_t>(stop.max_expansions);
   const std::size_t budget = fullTreeSize(actions, config.max_depth, 1 + actions * expansions);
   out.tree.reserve(budget);
 
@@ -476,6 +516,9 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
   if (!(root_clearance > 0.0 && root_clearance >= config.robot_radius)) {
     out.status = PlanStatus::NoGoal;
     out.reason = "robot pose is in collision";
+  } else if (config.method == SearchMethod::Lead) {
+    if (!lead_) lead_ = std::make_unique<detail::LeadScratch>();
+    detail::planLead(world, config, hypotheses_, lead_net ? net : nullptr, ws_, *lead_, out);
   } else {
     Search search(world, config, needs_net ? qnet_.get() : nullptr, ws_, frontier_, frontier_key_, scratch_,
                   stop.max_expansions, out);

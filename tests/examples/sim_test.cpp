@@ -47,9 +47,12 @@ duration: 11
 // Eq. 1 written out again here, independently of the library's reward.cpp.
 double eq1(double d, double alpha_deg) {
   double rd = -1.0;
-  if (d > 0.5 && d < 1.0) rd = -(1.0 - d);
-  else if (d >= 1.0 && d <= 2.0) rd = 0.0;
-  else if (d > 2.0 && d < 5.0) rd = -0.25 * (d - 1.0);
+  if (d > 0.5 && d < 1.0)
+    rd = -(1.0 - d);
+  else if (d >= 1.0 && d <= 2.0)
+    rd = 0.0;
+  else if (d > 2.0 && d < 5.0)
+    rd = -0.25 * (d - 1.0);
   return std::max(rd + (45.0 - alpha_deg) / 45.0, -1.0);
 }
 
@@ -89,7 +92,9 @@ TEST(SimScoring, RobotStandingStillScoresEq1) {
   EXPECT_EQ(run.metrics.collisions, 0);
   // 10 of the 22 scored distances lie in [1, 2] m: 1.85, 1.65, 1.45, 1.25, 1.05 while approaching...
   int in_band = 0;
-  for (int k = 1; k <= 22; ++k) in_band += std::abs(3.05 - std::min(0.2 * k, 4.0)) >= 1.0 && std::abs(3.05 - std::min(0.2 * k, 4.0)) <= 2.0;
+  for (int k = 1; k <= 22; ++k)
+    in_band +=
+        std::abs(3.05 - std::min(0.2 * k, 4.0)) >= 1.0 && std::abs(3.05 - std::min(0.2 * k, 4.0)) <= 2.0;
   EXPECT_NEAR(run.metrics.share_in_band, in_band / 22.0, 1e-12);
 }
 
@@ -120,6 +125,8 @@ person:
   path: [{straight: 1.0}, {turn_deg: 90}]
 robot:
   start_relative: {ahead: -1.0, left: 1.0, theta_deg: 90}
+  drive: direct
+observation: ideal
 expansions: 60
 )");
   FreeSpace world;
@@ -135,7 +142,8 @@ expansions: 60
     const double step = std::hypot(q.x - p.x, q.y - p.y);
     EXPECT_LE(step, lim.v_max * h + 1e-9);
     EXPECT_LE(std::abs(wrapAngle(q.theta - p.theta)), lim.omega_max * h + 1e-9);
-    EXPECT_TRUE(step < 1e-12 || step >= 0.99 * lim.v_min * h * std::sin(lim.omega_max * h / 2) / (lim.omega_max * h / 2))
+    EXPECT_TRUE(step < 1e-12 ||
+                step >= 0.99 * lim.v_min * h * std::sin(lim.omega_max * h / 2) / (lim.omega_max * h / 2))
         << "chord " << step << " at tick " << i;
     moving += step > 1e-12;
   }
@@ -205,7 +213,8 @@ robot: {start: {x: -4, y: 2}}
 
 TEST(SimScenario, SegmentPathsHaveThePaperGeometry) {
   // A 360 deg turn at 0.3 m/s and 0.3 rad/s is a closed circle of radius 1 m taking 2 pi / 0.3 s.
-  const PersonTrajectory c = trajectoryFromSegments({0, 0, 0}, {{PathSegment::Kind::Turn, 2 * M_PI, 0.3, 0.3}});
+  const PersonTrajectory c =
+      trajectoryFromSegments({0, 0, 0}, {{PathSegment::Kind::Turn, 2 * M_PI, 0.3, 0.3}});
   EXPECT_NEAR(c.duration(), 2 * M_PI / 0.3, 1e-9);
   EXPECT_NEAR(c.length(), 2 * M_PI, 1e-3);
   // Between the 20 Hz samples the pose is interpolated on the chord: off the arc by < 1e-4 m.
@@ -223,7 +232,7 @@ TEST(SimScenario, SegmentPathsHaveThePaperGeometry) {
 
 TEST(SimScenario, ReplayedTrackIsRigidlyPlaced) {
   const fs::path csv = fs::path(FA_DATA_DIR) / "trajectories/students001.csv";
-  if (!fs::exists(csv)) GTEST_SKIP() << "shared data not present: " << csv;
+  ASSERT_TRUE(fs::exists(csv)) << "the tracks are part of the repository: " << csv;
   const auto tracks = listTracks(csv);
   ASSERT_FALSE(tracks.empty());
   const TrackInfo& t = tracks.front();
@@ -275,7 +284,7 @@ TEST(SimFigure, RainbowRunsFromPurpleToRed) {
 
 TEST(SimClosedLoop, MctsDrlKeepsOffTheWallsAndTheBox) {
   const auto qnet = bundledNet();
-  if (!qnet) GTEST_SKIP() << "no bundled weights yet";
+  ASSERT_TRUE(qnet) << "the bundled weights are part of the repository";
   Scenario sc = loadScenario(kScenarios / "room_straight_obstacle.yaml");
   sc.duration = 12.0;
   auto world = loadWorld(sc);
@@ -293,7 +302,7 @@ TEST(SimClosedLoop, MctsDrlKeepsOffTheWallsAndTheBox) {
 // forever.
 TEST(SimClosedLoop, ARobotFacingAWallTurnsInPlaceUntilItHasAGoal) {
   const auto qnet = bundledNet();
-  if (!qnet) GTEST_SKIP() << "no bundled weights yet";
+  ASSERT_TRUE(qnet) << "the bundled weights are part of the repository";
   const Scenario sc = parse(R"(
 map: maps/l_corridor.yaml
 person:
@@ -302,6 +311,8 @@ person:
   path: [{straight: 0.6}]
 robot:
   start: {x: 0.6, y: 0.7, theta_deg: 0}
+  drive: direct
+observation: ideal
 duration: 5
 )");
   auto world = loadWorld(sc);
@@ -324,7 +335,7 @@ duration: 5
 // line fit's, and its plans' person poses are the scenario's.
 TEST(SimClosedLoop, TheOracleDiagnosticPlansWithTheTrueFuture) {
   const auto qnet = bundledNet();
-  if (!qnet) GTEST_SKIP() << "no bundled weights yet";
+  ASSERT_TRUE(qnet) << "the bundled weights are part of the repository";
   Scenario sc = loadScenario(kScenarios / "free_u_ahead.yaml");
   sc.duration = 20.0;
   auto world = loadWorld(sc);
@@ -356,7 +367,7 @@ TEST(SimClosedLoop, TheOracleDiagnosticPlansWithTheTrueFuture) {
 // the robot, which still meets the box, touches it; drl_masked (the service's drl given the map) does not.
 TEST(SimClosedLoop, ThePapersDrlBaselinePlansWithoutTheMap) {
   const auto qnet = bundledNet();
-  if (!qnet) GTEST_SKIP() << "no bundled weights yet";
+  ASSERT_TRUE(qnet) << "the bundled weights are part of the repository";
   const Scenario sc = loadScenario(kScenarios / "table1_s_obstacles.yaml");
   auto world = loadWorld(sc);
   const MethodSpec blind = method("drl"), drl = method("drl_masked");

@@ -11,80 +11,10 @@
 #include "followahead/io/map_io.hpp"
 #include "followahead/occupancy_grid.hpp"
 #include "followahead/reward.hpp"
+#include "planner_fixtures.hpp"
 
 namespace followahead {
 namespace {
-
-constexpr double kPi = std::numbers::pi;
-
-// The person walks from (x0, y0) along `heading` at `speed` m/s; samples every 0.25 s for 2 s, newest at t = 2.
-std::vector<HumanSample> walk(double x0, double y0, double heading, double speed) {
-  std::vector<HumanSample> h;
-  for (int i = 0; i <= 8; ++i) {
-    const double t = 0.25 * i;
-    h.push_back({t, x0 + speed * t * std::cos(heading), y0 + speed * t * std::sin(heading), std::nullopt});
-  }
-  return h;
-}
-
-// A hand-made Q-net (observation [x, y, cos, sin] of the person in the robot frame): it steers toward the point
-// 1.5 m ahead of the person. y_t = y + 1.5 sin is that point's lateral offset; hidden relu(y_t), relu(-y_t);
-// Q(right) = 0.5 (relu(-y_t) - relu(y_t)), Q(straight) = 0.5 - 0.5 |y_t|, Q(left) = -Q(right).
-std::shared_ptr<const QNet> steeringNet() {
-  QNetWeights w;
-  w.observation = ObservationKind::RobotFramePoseSinCos;
-  w.action_turns = {-kPi / 4, 0.0, kPi / 4};
-  DenseLayer hidden;
-  hidden.weight.resize(2, 4);
-  hidden.weight << 0, 1, 0, 1.5,  //
-      0, -1, 0, -1.5;
-  hidden.bias = Eigen::VectorXf::Zero(2);
-  hidden.activation = Activation::Relu;
-  DenseLayer out;
-  out.weight.resize(3, 2);
-  out.weight << -0.5, 0.5,  //
-      -0.5, -0.5,           //
-      0.5, -0.5;
-  out.bias = Eigen::VectorXf::Zero(3);
-  out.bias(1) = 0.5f;
-  w.layers = {hidden, out};
-  return std::make_shared<const QNet>(w);
-}
-
-// A grid of `w` x `h` metres at 5 cm, origin (x0, y0), all free; `box` marks rectangles occupied.
-struct GridBuilder {
-  GridInfo info;
-  std::vector<CellState> cells;
-  GridBuilder(double w, double h, double x0, double y0) {
-    info.resolution = 0.05;
-    info.width = static_cast<int>(std::lround(w / 0.05));
-    info.height = static_cast<int>(std::lround(h / 0.05));
-    info.origin = {x0, y0, 0.0};
-    cells.assign(static_cast<std::size_t>(info.width * info.height), CellState::Free);
-  }
-  GridBuilder& box(double x_min, double y_min, double x_max, double y_max, CellState s = CellState::Occupied) {
-    for (int cy = 0; cy < info.height; ++cy) {
-      for (int cx = 0; cx < info.width; ++cx) {
-        const double x = info.origin.x + (cx + 0.5) * 0.05, y = info.origin.y + (cy + 0.5) * 0.05;
-        if (x >= x_min && x <= x_max && y >= y_min && y <= y_max) {
-          cells[static_cast<std::size_t>(cy * info.width + cx)] = s;
-        }
-      }
-    }
-    return *this;
-  }
-  OccupancyGrid build() const { return OccupancyGrid(info, cells); }
-};
-
-StopCondition budget(int expansions,
-                     std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt,
-                     const std::atomic<bool>* cancel = nullptr) {
-  StopCondition stop;
-  stop.max_expansions = expansions;
-  stop.deadline = deadline;
-  stop.cancel = cancel;
-  return stop;
-}
 
 bool sameTree(const SearchTree& a, const SearchTree& b) {
   if (a.size() != b.size()) {
@@ -93,10 +23,10 @@ bool sameTree(const SearchTree& a, const SearchTree& b) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     const Node &x = a[i], &y = b[i];
     if (x.robot.x != y.robot.x || x.robot.y != y.robot.y || x.robot.theta != y.robot.theta ||
-        x.human.x != y.human.x || x.human.y != y.human.y || x.value != y.value || x.own_value != y.own_value ||
-        x.parent != y.parent || x.first_child != y.first_child || x.visits != y.visits ||
-        x.child_count != y.child_count || x.action != y.action || x.depth != y.depth || x.status != y.status ||
-        x.expanded != y.expanded) {
+        x.human.x != y.human.x || x.human.y != y.human.y || x.value != y.value ||
+        x.own_value != y.own_value || x.parent != y.parent || x.first_child != y.first_child ||
+        x.visits != y.visits || x.child_count != y.child_count || x.action != y.action ||
+        x.depth != y.depth || x.status != y.status || x.expanded != y.expanded) {
       return false;
     }
   }
@@ -104,7 +34,8 @@ bool sameTree(const SearchTree& a, const SearchTree& b) {
 }
 
 // Invariants every tree must keep: children contiguous and stepped from their parent; collision children
-// unvalued and unexpanded; occluded children -1 and unexpanded; visits and values are the backpropagated sums.
+// unvalued and unexpanded; occluded children -1 and unexpanded; visits and values are the backpropagated
+// sums.
 void checkTree(const PlanResult& r, const SearchConfig& config, const World& world) {
   const SearchTree& t = r.tree;
   ASSERT_FALSE(t.empty());
@@ -120,7 +51,8 @@ void checkTree(const PlanResult& r, const SearchConfig& config, const World& wor
     ASSERT_LT(static_cast<std::int32_t>(i), p.first_child + p.child_count);
     EXPECT_EQ(n.depth, p.depth + 1);
     EXPECT_EQ(static_cast<std::int32_t>(i) - p.first_child, n.action);
-    const Pose2D step = applyStep(p.robot, config.action_turns[static_cast<std::size_t>(n.action)], config.step_length);
+    const Pose2D step =
+        applyStep(p.robot, config.action_turns[static_cast<std::size_t>(n.action)], config.step_length);
     EXPECT_EQ(step.x, n.robot.x);
     EXPECT_EQ(step.y, n.robot.y);
     const bool clear =
@@ -184,13 +116,6 @@ void checkTree(const PlanResult& r, const SearchConfig& config, const World& wor
                                   config.robot_radius));
     }
   }
-}
-
-PlanRequest walkRequest(Pose2D robot, double px = 0.0, double py = 0.0, double heading = 0.0, double speed = 0.6) {
-  PlanRequest req;
-  req.robot = robot;
-  req.history = walk(px - 2.0 * speed * std::cos(heading), py - 2.0 * speed * std::sin(heading), heading, speed);
-  return req;
 }
 
 TEST(Planner, EqualInputsGiveEqualTrees) {
@@ -269,14 +194,15 @@ TEST(Planner, FreeSpaceGoalIsOneToTwoMetresAheadOfThePerson) {
     int expansions;
   };
   // Start poses from which 1-2 m ahead is reachable at the robot's speed (equal to the person's here).
-  const Case cases[] = {{{1.5, 0.0, 0.0}, 0.0, 364},   {{1.5, 0.0, 0.0}, 0.0, 100},  {{2.5, 0.0, 0.0}, 0.0, 364},
-                        {{1.8, 0.6, -0.3}, 0.0, 200},  {{1.5, 0.0, 0.7}, 0.0, 364},  {{0.0, 1.5, kPi / 2}, kPi / 2, 364},
-                        {{-1.5, 0.2, kPi}, kPi, 200},  {{1.2, 0.8, 0.3}, 0.3, 100}};
+  const Case cases[] = {{{1.5, 0.0, 0.0}, 0.0, 364},  {{1.5, 0.0, 0.0}, 0.0, 100},
+                        {{2.5, 0.0, 0.0}, 0.0, 364},  {{1.8, 0.6, -0.3}, 0.0, 200},
+                        {{1.5, 0.0, 0.7}, 0.0, 364},  {{0.0, 1.5, kPi / 2}, kPi / 2, 364},
+                        {{-1.5, 0.2, kPi}, kPi, 200}, {{1.2, 0.8, 0.3}, 0.3, 100}};
   for (const Case& c : cases) {
     for (std::uint64_t seed : {1u, 2u, 3u}) {
       config.seed = seed;
-      const PlanResult r = planner.plan(walkRequest(c.robot, 0.0, 0.0, c.heading), world, config,
-                                        budget(c.expansions));
+      const PlanResult r =
+          planner.plan(walkRequest(c.robot, 0.0, 0.0, c.heading), world, config, budget(c.expansions));
       ASSERT_EQ(r.status, PlanStatus::Ok);
       const TimedPose& person = r.human_prediction.back();
       EXPECT_NEAR(person.x, 1.8 * std::cos(c.heading), 1e-9);
@@ -329,7 +255,8 @@ TEST(Planner, GoalAvoidsAnObstacleAheadOfThePerson) {
   ASSERT_EQ(free_plan.status, PlanStatus::Ok);
   // A block right where the free-space goal is.
   const Pose2D g = free_plan.goal;
-  const OccupancyGrid blocked = GridBuilder(10, 6, -3, -3).box(g.x - 0.3, g.y - 0.5, g.x + 0.3, g.y + 0.5).build();
+  const OccupancyGrid blocked =
+      GridBuilder(10, 6, -3, -3).box(g.x - 0.3, g.y - 0.5, g.x + 0.3, g.y + 0.5).build();
   const PlanResult r = planner.plan(req, blocked, config, budget(364));
   ASSERT_EQ(r.status, PlanStatus::Ok);
   EXPECT_GT(r.stats.collisions, 0);
@@ -423,10 +350,8 @@ TEST(Planner, OccludedChildrenGetMinusOneAndAreNotExpanded) {
   Planner planner(steeringNet());
   // The person stands inside a closed ring of wall (0.6 m out, beyond its own 0.3 m radius); the robot is
   // outside, so every child loses sight.
-  const OccupancyGrid ring = GridBuilder(8, 8, -4, -4)
-                                 .box(-0.7, -0.7, 0.7, 0.7)
-                                 .box(-0.6, -0.6, 0.6, 0.6, CellState::Free)
-                                 .build();
+  const OccupancyGrid ring =
+      GridBuilder(8, 8, -4, -4).box(-0.7, -0.7, 0.7, 0.7).box(-0.6, -0.6, 0.6, 0.6, CellState::Free).build();
   PlanRequest req;
   req.robot = {2.0, 0.0, 0.0};
   req.prediction = {{0.0, 0.0, 0.0, 0.0}};

@@ -1,5 +1,5 @@
-// fa-sim's --server mode: plans through the C++ client library (followahead_client), which speaks the API with
-// its one codec, instead of JSON of its own.
+// fa-sim's --server mode: plans through the C++ client library (followahead_client), which speaks the API
+// with its one codec, instead of JSON of its own.
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -26,7 +26,8 @@ std::string writeToken() {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(std::string("FA_WRITE_TOKEN_FILE: cannot read ") + path);
   std::string token((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  while (!token.empty() && (token.back() == '\n' || token.back() == '\r' || token.back() == ' ')) token.pop_back();
+  while (!token.empty() && (token.back() == '\n' || token.back() == '\r' || token.back() == ' '))
+    token.pop_back();
   return token;
 }
 
@@ -89,8 +90,16 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
   o.robot_radius = config.robot_radius;
   o.safety_margin = config.safety_margin;
   o.tree = "path";
-  // Only the random method reads the seed; leaving it out elsewhere keeps those requests minimal.
-  if (config.method == SearchMethod::Mcts) o.seed = config.seed;
+  // Only the random rollouts read the seed; leaving it out elsewhere keeps those requests minimal.
+  if (config.method == SearchMethod::Mcts || config.leaf == LeafValue::Rollout) o.seed = config.seed;
+  r.now = request.now;
+  if (config.method == SearchMethod::Lead) {
+    o.max_speed = config.max_speed;
+    o.acceleration = config.acceleration;
+    o.lead_distance = config.lead_distance;
+    o.leaf = toString(config.leaf);
+    o.map_aware_prediction = config.map_aware_prediction;
+  }
 
   auto result = impl_->client->plan(r);
   const client::PlanAnswer& a = valueOr(result, "POST /v1/plan");

@@ -11,6 +11,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "followahead/io/map_io.hpp"
+#include "followahead/occupancy_grid.hpp"
+#include "followahead/sim/nav_stack.hpp"
 
 namespace followahead::sim {
 
@@ -109,11 +111,12 @@ PersonTrajectory trajectoryFromSegments(const Pose2D& start, const std::vector<P
   return PersonTrajectory(std::move(out));
 }
 
-PersonTrajectory trajectoryFromPolyline(const std::vector<Pose2D>& waypoints, const std::vector<double>& speeds,
-                                        double sample_dt) {
+PersonTrajectory trajectoryFromPolyline(const std::vector<Pose2D>& waypoints,
+                                        const std::vector<double>& speeds, double sample_dt) {
   if (waypoints.size() < 2) throw std::invalid_argument("a polyline needs at least two waypoints");
   if (speeds.size() != 1 && speeds.size() != waypoints.size() - 1)
-    throw std::invalid_argument("give one speed, or one per segment (" + std::to_string(waypoints.size() - 1) + ")");
+    throw std::invalid_argument("give one speed, or one per segment (" +
+                                std::to_string(waypoints.size() - 1) + ")");
   std::vector<TimedPose> out;
   double t = 0.0;
   for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
@@ -135,6 +138,76 @@ PersonTrajectory trajectoryFromPolyline(const std::vector<Pose2D>& waypoints, co
   return PersonTrajectory(std::move(out));
 }
 
+PersonTrajectory trajectoryFromRoute(const World& world, const std::vector<RouteWaypoint>& route,
+                                     double speed, double clearance, double sample_dt) {
+  if (route.size() < 2) throw std::invalid_argument("a route needs at least two waypoints");
+  if (!(speed > 0)) throw std::invalid_argument("the route's speed must be > 0");
+  NavStackConfig cfg;
+  cfg.inflation = 0.0;
+  cfg.cost_range = 0.8;
+  cfg.cost_weight = 4.0;
+  cfg.goal_search = 0.6;
+  const NavCostmap costmap(world, clearance, cfg);
+  // The straightened path keeps a margin more than the walk's clearance, so that rounding a corner on the way
+  // (the walker cuts it by up to about a tenth of its lookahead) keeps the clearance.
+  constexpr double kTurnRate = 1.5, kLookahead = 0.35, kArrive = 0.08, kShortcutMargin = 0.15;
+  std::vector<TimedPose> out;
+  double t = 0.0;
+  Eigen::Vector2d p(route[0].x, route[0].y);
+  double heading = 0.0;
+  for (std::size_t leg = 0; leg + 1 < route.size(); ++leg) {
+    const Eigen::Vector2d a(route[leg].x, route[leg].y), b(route[leg + 1].x, route[leg + 1].y);
+    std::vector<Eigen::Vector2d> raw = costmap.plan(a, b);
+    if (raw.size() < 2)
+      throw std::invalid_argument("no walkable path (" + std::to_string(clearance) +
+                                  " m from obstacles) from waypoint " + std::to_string(leg) + " to " +
+                                  std::to_string(leg + 1));
+    // Straighten: from each kept point, jump to the farthest later point the straight line reaches clear.
+    std::vector<Eigen::Vector2d> line{raw.front()};
+    for (std::size_t i = 0; i + 1 < raw.size();) {
+      std::size_t j = raw.size() - 1;
+      while (j > i + 1 && !world.segmentClear(raw[i], raw[j], clearance + kShortcutMargin)) --j;
+      line.push_back(raw[j]);
+      i = j;
+    }
+    if (leg == 0) {
+      heading = std::atan2(line[1].y() - line[0].y(), line[1].x() - line[0].x());
+      out.push_back({0.0, p.x(), p.y(), heading});
+    }
+    if (route[leg].wait > 0) {
+      for (double w = sample_dt; w <= route[leg].wait + 1e-9; w += sample_dt)
+        out.push_back({t += sample_dt, p.x(), p.y(), heading});
+    }
+    // Walk the polyline: steer at the point kLookahead ahead along it, turning at most kTurnRate.
+    std::size_t seg = 0;
+    for (int guard = 0; (p - line.back()).norm() > kArrive; ++guard) {
+      if (guard > 200000)
+        throw std::invalid_argument("the route walker did not arrive (leg " + std::to_string(leg) + ")");
+      while (seg + 2 < line.size() && (p - line[seg + 1]).norm() < kLookahead) ++seg;
+      Eigen::Vector2d target = line[seg + 1];
+      // The lookahead point on the next segment once the current corner is within reach.
+      const double to_corner = (line[seg + 1] - p).norm();
+      if (to_corner < kLookahead && seg + 2 < line.size()) {
+        const Eigen::Vector2d dir = (line[seg + 2] - line[seg + 1]).normalized();
+        target =
+            line[seg + 1] + dir * std::min(kLookahead - to_corner, (line[seg + 2] - line[seg + 1]).norm());
+      }
+      const double want = std::atan2(target.y() - p.y(), target.x() - p.x());
+      const double err = wrapAngle(want - heading);
+      heading = wrapAngle(heading + std::clamp(err, -kTurnRate * sample_dt, kTurnRate * sample_dt));
+      const double v = speed * std::max(0.45, std::cos(err));
+      const double step = std::min(v * sample_dt, (line.back() - p).norm());
+      p += step * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+      out.push_back({t += sample_dt, p.x(), p.y(), heading});
+    }
+  }
+  if (route.back().wait > 0) {
+    for (double w = sample_dt; w <= route.back().wait + 1e-9; w += sample_dt)
+      out.push_back({t += sample_dt, p.x(), p.y(), heading});
+  }
+  return PersonTrajectory(std::move(out));
+}
+
 std::map<int, std::vector<TimedPose>> readTracks(const fs::path& csv) {
   std::ifstream in(csv);
   if (!in) throw std::invalid_argument("cannot read track file " + csv.string());
@@ -149,7 +222,8 @@ std::map<int, std::vector<TimedPose>> readTracks(const fs::path& csv) {
     if (line.empty()) continue;
     std::istringstream ss(line);
     std::string a, b, c, d;
-    if (!std::getline(ss, a, ',') || !std::getline(ss, b, ',') || !std::getline(ss, c, ',') || !std::getline(ss, d))
+    if (!std::getline(ss, a, ',') || !std::getline(ss, b, ',') || !std::getline(ss, c, ',') ||
+        !std::getline(ss, d))
       throw std::invalid_argument(csv.string() + ":" + std::to_string(lineno) + ": expected 4 columns");
     try {
       tracks[std::stoi(a)].push_back({std::stod(b), std::stod(c), std::stod(d), 0.0});
@@ -177,16 +251,33 @@ std::vector<TrackInfo> listTracks(const fs::path& csv) {
   return out;
 }
 
+std::vector<int> pickTracks(const fs::path& csv, int count, double min_duration, double min_speed,
+                            double max_speed, double max_step_speed) {
+  std::vector<TrackInfo> ok;
+  for (const TrackInfo& t : listTracks(csv))
+    if (t.duration >= min_duration && t.mean_speed >= min_speed && t.mean_speed <= max_speed &&
+        t.max_speed <= max_step_speed)
+      ok.push_back(t);
+  std::sort(ok.begin(), ok.end(), [](const TrackInfo& a, const TrackInfo& b) {
+    return a.duration != b.duration ? a.duration > b.duration : a.id < b.id;
+  });
+  std::vector<int> ids;
+  for (std::size_t i = 0; i < ok.size() && static_cast<int>(i) < count; ++i) ids.push_back(ok[i].id);
+  return ids;
+}
+
 PersonTrajectory trajectoryFromTrack(const fs::path& csv, int track_id, double from, double to,
                                      const Pose2D& place) {
   auto tracks = readTracks(csv);
   auto it = tracks.find(track_id);
-  if (it == tracks.end()) throw std::invalid_argument("track id " + std::to_string(track_id) + " not in " + csv.string());
+  if (it == tracks.end())
+    throw std::invalid_argument("track id " + std::to_string(track_id) + " not in " + csv.string());
   const double t0 = it->second.front().t;
   std::vector<TimedPose> s;
   for (const TimedPose& p : it->second)
     if (p.t - t0 >= from - 1e-9 && (to < 0 || p.t - t0 <= to + 1e-9)) s.push_back(p);
-  if (s.size() < 5) throw std::invalid_argument("track " + std::to_string(track_id) + " has < 5 samples in [from, to]");
+  if (s.size() < 5)
+    throw std::invalid_argument("track " + std::to_string(track_id) + " has < 5 samples in [from, to]");
   // Initial direction: displacement over the first 1.2 s (3 samples at 2.5 Hz), robust to annotation jitter.
   std::size_t j = 1;
   while (j + 1 < s.size() && s[j].t - s[0].t < 1.2) ++j;
@@ -219,7 +310,8 @@ namespace {
 /// Reads fields of one YAML map, remembers which were used, and reports bad or unknown ones with their path.
 class Fields {
  public:
-  Fields(const YAML::Node& node, std::string path, const std::string& file) : node_(node), path_(std::move(path)), file_(file) {
+  Fields(const YAML::Node& node, std::string path, const std::string& file)
+      : node_(node), path_(std::move(path)), file_(file) {
     if (!node_.IsMap()) fail("", "must be a mapping (key: value)");
   }
 
@@ -294,7 +386,8 @@ class Fields {
   void finish() const {
     for (const auto& kv : node_) {
       const std::string key = kv.first.Scalar();
-      if (!used_.count(key)) fail(key, "unknown field (check the spelling; see examples/scenarios/README.md)");
+      if (!used_.count(key))
+        fail(key, "unknown field (check the spelling; see examples/scenarios/README.md)");
     }
   }
   const std::string& path() const { return path_; }
@@ -335,7 +428,8 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw ScenarioError(fname, "line " + std::to_string(e.mark.line + 1), std::string("not valid YAML/JSON: ") + e.msg);
+    throw ScenarioError(fname, "line " + std::to_string(e.mark.line + 1),
+                        std::string("not valid YAML/JSON: ") + e.msg);
   }
   if (!root || root.IsNull()) throw ScenarioError(fname, "(top level)", "the file is empty");
   Fields top(root, "", fname);
@@ -367,7 +461,8 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
   if (!person.has("path")) person.fail("path", "is required");
   YAML::Node path = person.get("path");
   if (path.IsSequence()) {
-    if (path.size() == 0) person.fail("path", "is empty: list at least one segment ({straight: m}, {turn_deg: deg}, {wait: s})");
+    if (path.size() == 0)
+      person.fail("path", "is empty: list at least one segment ({straight: m}, {turn_deg: deg}, {wait: s})");
     Pose2D start;
     if (!person.has("start")) person.fail("start", "is required with a segment path");
     {
@@ -428,7 +523,8 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
           } catch (const YAML::Exception&) {
             p.fail("speeds[" + std::to_string(i) + "]", "must be a number");
           }
-          if (!(v > 0)) p.fail("speeds[" + std::to_string(i) + "]", "must be > 0 (got " + Fields::fmt(v) + ")");
+          if (!(v > 0))
+            p.fail("speeds[" + std::to_string(i) + "]", "must be > 0 (got " + Fields::fmt(v) + ")");
           speeds.push_back(v);
         }
       } else {
@@ -436,6 +532,38 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
       }
       p.finish();
       sc.person = trajectoryFromPolyline(pts, speeds);
+    } else if (p.has("route")) {
+      YAML::Node rt = p.get("route");
+      if (!rt.IsSequence() || rt.size() < 2)
+        p.fail("route", "needs at least two [x, y] (or [x, y, wait_s]) points");
+      std::vector<RouteWaypoint> via;
+      for (std::size_t i = 0; i < rt.size(); ++i) {
+        const std::string field = "route[" + std::to_string(i) + "]";
+        if (!rt[i].IsSequence() || (rt[i].size() != 2 && rt[i].size() != 3))
+          p.fail(field, "must be [x, y] or [x, y, wait_s]");
+        RouteWaypoint w;
+        try {
+          w.x = rt[i][0].as<double>();
+          w.y = rt[i][1].as<double>();
+          if (rt[i].size() == 3) w.wait = rt[i][2].as<double>();
+        } catch (const YAML::Exception&) {
+          p.fail(field, "must be numbers");
+        }
+        if (!(w.wait >= 0)) p.fail(field, "wait must be >= 0");
+        via.push_back(w);
+      }
+      const double speed = p.positive("speed", 0.5);
+      const double clearance = p.positive("clearance", 0.4);
+      p.finish();
+      if (sc.map.file.empty()) p.fail("route", "needs a map (route planning walks the map's free space)");
+      try {
+        const OccupancyGrid grid = io::loadMapServerMap(sc.map.file);
+        sc.person = trajectoryFromRoute(grid, via, speed, clearance);
+      } catch (const std::invalid_argument& e) {
+        p.fail("route", e.what());
+      } catch (const std::exception& e) {
+        top.fail("map", std::string("cannot load: ") + e.what());
+      }
     } else if (p.has("track")) {
       const fs::path csv = resolvePath(p.text("track"), base, data_dir);
       if (!fs::is_regular_file(csv)) p.fail("track", "track file '" + csv.string() + "' not found");
@@ -453,7 +581,7 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
         p.fail("id", e.what());
       }
     } else {
-      p.fail("", "must be a list of segments, or a mapping with waypoints or track");
+      p.fail("", "must be a list of segments, or a mapping with waypoints, route or track");
     }
   } else {
     person.fail("path", "must be a list of segments, or a mapping with waypoints or track");
@@ -466,8 +594,21 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
   Fields robot(top.get("robot"), "robot", fname);
   sc.robot.radius = robot.positive("radius", 0.3);
   sc.robot.plan_margin = robot.nonNegative("plan_margin", 0.1);
+  if (robot.has("drive")) {
+    const std::string d = robot.text("drive");
+    if (d == "nav_stack")
+      sc.robot.drive = DriveMode::NavStack;
+    else if (d == "direct")
+      sc.robot.drive = DriveMode::Direct;
+    else if (d == "path")
+      sc.robot.drive = DriveMode::Path;
+    else
+      robot.fail("drive", "must be nav_stack, direct or path (got '" + d + "')");
+  }
   const bool abs = robot.has("start"), rel = robot.has("start_relative");
-  if (abs == rel) robot.fail("start", "give exactly one of start {x, y, theta_deg} or start_relative {ahead, left, theta_deg}");
+  if (abs == rel)
+    robot.fail("start",
+               "give exactly one of start {x, y, theta_deg} or start_relative {ahead, left, theta_deg}");
   if (abs) {
     Fields st(robot.get("start"), "robot.start", fname);
     sc.robot.start = readPose(st);
@@ -477,17 +618,31 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
     st.finish();
     const TimedPose p0 = sc.person.poseAt(0.0);
     const double c = std::cos(p0.theta), s = std::sin(p0.theta);
-    sc.robot.start = Pose2D{p0.x + c * ahead - s * left, p0.y + s * ahead + c * left, wrapAngle(p0.theta + th)};
+    sc.robot.start =
+        Pose2D{p0.x + c * ahead - s * left, p0.y + s * ahead + c * left, wrapAngle(p0.theta + th)};
   }
   robot.finish();
 
   if (top.has("observation")) {
-    Fields ob(top.get("observation"), "observation", fname);
-    sc.observation.window = ob.positive("window", 3.0);
-    sc.observation.rate = ob.positive("rate", 10.0);
-    sc.observation.noise_std = ob.nonNegative("noise_std", 0.0);
-    sc.observation.heading = ob.flag("heading", true);
-    ob.finish();
+    const YAML::Node node = top.get("observation");
+    if (node.IsScalar()) {
+      if (node.Scalar() != "ideal")
+        top.fail("observation", "must be 'ideal' or a mapping of tracker settings");
+      sc.observation = ObservationSpec::ideal();
+    } else {
+      Fields ob(node, "observation", fname);
+      const ObservationSpec d;
+      sc.observation.window = ob.positive("window", d.window);
+      sc.observation.rate = ob.positive("rate", d.rate);
+      sc.observation.noise_std = ob.nonNegative("noise_std", d.noise_std);
+      sc.observation.drop_rate = ob.nonNegative("drop_rate", d.drop_rate);
+      if (sc.observation.drop_rate >= 1.0) ob.fail("drop_rate", "must be below 1");
+      sc.observation.range = ob.positive("range", d.range);
+      sc.observation.needs_sight = ob.flag("needs_sight", d.needs_sight);
+      sc.observation.heading = ob.flag("heading", d.heading);
+      sc.observation.heading_noise_std = ob.nonNegative("heading_noise_std", d.heading_noise_std);
+      ob.finish();
+    }
   }
   sc.duration = top.positive("duration", sc.person.duration() + 2.0);
   if (top.has("figure")) {
@@ -502,7 +657,8 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
         } catch (const YAML::Exception&) {
           fig.fail("arrows_at[" + std::to_string(i) + "]", "must be a number");
         }
-        if (v < 0 || v > sc.duration) fig.fail("arrows_at[" + std::to_string(i) + "]", "must lie in [0, duration]");
+        if (v < 0 || v > sc.duration)
+          fig.fail("arrows_at[" + std::to_string(i) + "]", "must lie in [0, duration]");
         sc.arrows_at.push_back(v);
       }
     }
@@ -532,11 +688,12 @@ void checkAgainstWorld(const Scenario& sc, const World& world) {
     const TimedPose p = sc.person.poseAt(t);
     const double c = world.clearance(p.x, p.y);
     if (c < sc.person_radius)
-      throw ScenarioError(fname, "person.path",
-                          "at t = " + Fields::fmt(std::round(t * 10) / 10) + " s the person is at (" +
-                              Fields::fmt(std::round(p.x * 100) / 100) + ", " + Fields::fmt(std::round(p.y * 100) / 100) +
-                              "), " + Fields::fmt(std::round(c * 100) / 100) +
-                              " m from an obstacle (needs person.radius = " + Fields::fmt(sc.person_radius) + ")");
+      throw ScenarioError(
+          fname, "person.path",
+          "at t = " + Fields::fmt(std::round(t * 10) / 10) + " s the person is at (" +
+              Fields::fmt(std::round(p.x * 100) / 100) + ", " + Fields::fmt(std::round(p.y * 100) / 100) +
+              "), " + Fields::fmt(std::round(c * 100) / 100) +
+              " m from an obstacle (needs person.radius = " + Fields::fmt(sc.person_radius) + ")");
   }
 }
 

@@ -58,7 +58,8 @@ WalkScore runWalk(EvalWalk walk_kind, const Policy& policy, const EvalConfig& c)
   for (int s = 0; s < c.steps; ++s) {
     const int a = policy(robot, person);
     if (a < 0 || a >= static_cast<int>(c.action_turns.size())) throw std::logic_error("runWalk: bad action");
-    robot = applyStep(robot, c.action_turns[static_cast<std::size_t>(a)], c.step_length);
+    const std::size_t ai = static_cast<std::size_t>(a);
+    robot = applyStep(robot, c.action_turns[ai], c.action_steps.empty() ? c.step_length : c.action_steps[ai]);
     person = advancePerson(person, walk, s * c.time_step, c.time_step);
     score.reward_sum += followAheadReward(robot, person);
     score.mean_distance += std::hypot(robot.x - person.x, robot.y - person.y);
@@ -82,7 +83,8 @@ Policy greedyPolicy(const QNet& net) {
 std::array<WalkScore, 3> evaluateGreedy(const QNet& net, const EvalConfig& c) {
   c.validate();
   if (net.actionCount() != static_cast<int>(c.action_turns.size()))
-    throw std::invalid_argument("evaluateGreedy: the net's action count differs from EvalConfig.action_turns");
+    throw std::invalid_argument(
+        "evaluateGreedy: the net's action count differs from EvalConfig.action_turns");
   std::array<WalkScore, 3> out;
   const Policy policy = greedyPolicy(net);
   for (std::size_t w = 0; w < kEvalWalks.size(); ++w) out[w] = runWalk(kEvalWalks[w], policy, c);
@@ -96,9 +98,8 @@ std::array<WalkScore, 3> evaluateRandom(const EvalConfig& c) {
     for (int run = 0; run < c.random_runs; ++run) {
       Rng rng(deriveSeed(c.seed, static_cast<std::uint64_t>(w * 100000 + static_cast<std::size_t>(run))));
       const auto n = static_cast<std::uint32_t>(c.action_turns.size());
-      const WalkScore s = runWalk(kEvalWalks[w], [&](const Pose2D&, const Pose2D&) {
-        return static_cast<int>(rng.below(n));
-      }, c);
+      const WalkScore s = runWalk(
+          kEvalWalks[w], [&](const Pose2D&, const Pose2D&) { return static_cast<int>(rng.below(n)); }, c);
       out[w].reward_sum += s.reward_sum / c.random_runs;
       out[w].mean_distance += s.mean_distance / c.random_runs;
     }
@@ -106,15 +107,17 @@ std::array<WalkScore, 3> evaluateRandom(const EvalConfig& c) {
   return out;
 }
 
-EvalResult evaluate(const QNet& net, const EvalConfig& c) { return {evaluateGreedy(net, c), evaluateRandom(c)}; }
+EvalResult evaluate(const QNet& net, const EvalConfig& c) {
+  return {evaluateGreedy(net, c), evaluateRandom(c)};
+}
 
 std::string formatEval(const EvalResult& r) {
   std::string out;
   char line[200];
   for (std::size_t w = 0; w < kEvalWalks.size(); ++w) {
     std::snprintf(line, sizeof line, "%-8s drl return %7.2f (mean distance %.2f m)   random %7.2f (%.2f m)\n",
-                  toString(kEvalWalks[w]), r.drl[w].reward_sum, r.drl[w].mean_distance, r.random[w].reward_sum,
-                  r.random[w].mean_distance);
+                  toString(kEvalWalks[w]), r.drl[w].reward_sum, r.drl[w].mean_distance,
+                  r.random[w].reward_sum, r.random[w].mean_distance);
     out += line;
   }
   return out;
