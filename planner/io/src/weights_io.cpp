@@ -78,22 +78,6 @@ void onlyKeys(const json& obj, const std::string& pointer, std::initializer_list
   }
 }
 
-const char* toString(ObservationKind kind) {
-  return kind == ObservationKind::RobotFramePose ? "robot_frame_pose" : "robot_frame_pose_sincos";
-}
-
-const char* toString(Activation a) {
-  switch (a) {
-    case Activation::Identity:
-      return "identity";
-    case Activation::Tanh:
-      return "tanh";
-    case Activation::Relu:
-      return "relu";
-  }
-  return "unknown";
-}
-
 // The double nearest to the shortest decimal that reads back as `f` (0.1f is written "0.1", not
 // "0.10000000149011612"); falls back to the exact value in the (theoretical) case of a double-rounding miss,
 // so the round trip is always bit for bit.
@@ -257,7 +241,7 @@ QNetWeights readWeightsFile(const std::filesystem::path& path) {
 std::string weightsToJson(const QNetWeights& w) {
   json root;
   root["version"] = kFormatVersion;
-  root["observation"] = toString(w.observation);
+  root["observation"] = observationName(w.observation);
   root["input_mean"] = vectorJson(w.input_mean);
   root["input_scale"] = vectorJson(w.input_scale);
   root["action_turns"] = w.action_turns;
@@ -274,7 +258,7 @@ std::string weightsToJson(const QNetWeights& w) {
     }
     layers.push_back({{"weight", std::move(rows)},
                       {"bias", vectorJson(layer.bias)},
-                      {"activation", toString(layer.activation)}});
+                      {"activation", activationName(layer.activation)}});
   }
   root["layers"] = std::move(layers);
   root["metadata"] = w.metadata;
@@ -312,6 +296,22 @@ void writeWeightsFile(const QNetWeights& weights, const std::filesystem::path& p
     std::filesystem::remove(tmp, ec);
     throw WeightsError("cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
   }
+}
+
+const char* activationName(Activation activation) {
+  switch (activation) {
+    case Activation::Identity:
+      return "identity";
+    case Activation::Tanh:
+      return "tanh";
+    case Activation::Relu:
+      return "relu";
+  }
+  return "unknown";
+}
+
+const char* observationName(ObservationKind kind) {
+  return kind == ObservationKind::RobotFramePose ? "robot_frame_pose" : "robot_frame_pose_sincos";
 }
 
 }  // namespace followahead::io

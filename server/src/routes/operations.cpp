@@ -1,32 +1,20 @@
 // GET /livez, /healthz, /readyz, /metrics, /v1/info: constant-time answers, on the I/O thread.
 #include "followahead/api/codec.hpp"
+#include "followahead/io/weights_io.hpp"
 #include "routes.hpp"
 
 namespace followahead::server::routes {
 namespace {
-
-const char* activationName(Activation a) {
-  switch (a) {
-    case Activation::Identity:
-      return "identity";
-    case Activation::Tanh:
-      return "tanh";
-    case Activation::Relu:
-      return "relu";
-  }
-  return "identity";
-}
 
 api::Info::Weights weightsInfo(const QNet& net, const std::string& sha256, const std::string& path) {
   const QNetWeights& w = net.weights();
   api::Info::Weights out;
   out.sha256 = sha256;
   out.path = path;
-  out.observation =
-      w.observation == ObservationKind::RobotFramePose ? "robot_frame_pose" : "robot_frame_pose_sincos";
+  out.observation = io::observationName(w.observation);
   for (const auto& l : w.layers)
-    out.layers.push_back(
-        {static_cast<int>(l.weight.cols()), static_cast<int>(l.weight.rows()), activationName(l.activation)});
+    out.layers.push_back({static_cast<int>(l.weight.cols()), static_cast<int>(l.weight.rows()),
+                          io::activationName(l.activation)});
   out.parameters = static_cast<long long>(net.parameterCount());
   out.action_turns = w.action_turns;
   out.step_length = w.step_length;

@@ -22,5 +22,8 @@ std::string weightsToJson(const QNetWeights& weights);
 void writeWeightsFile(const QNetWeights& weights, const std::filesystem::path& path);
 /// Lower-case hex SHA-256 of a byte string (for the weights file's identity in logs and /v1/info).
 std::string sha256Hex(const std::string& bytes);
+/// The names the weights format gives an activation and an observation ("tanh", "robot_frame_pose", ...).
+const char* activationName(Activation activation);
+const char* observationName(ObservationKind kind);
 
 }  // namespace followahead::io
