@@ -80,6 +80,13 @@ struct Harness {
   }
 };
 
+// The hold rules without the seeking that follows them (BridgeConfig::seek_time).
+BridgeConfig holdAtOnce() {
+  BridgeConfig c;
+  c.seek_time = 0.0;
+  return c;
+}
+
 TEST(BridgeCore, WaitsUntilThePersonIsCloseEnough) {
   Harness h;
   h.odom(0.0);
@@ -206,7 +213,7 @@ TEST(BridgeCore, PosesLessThanAMillisecondApartKeepOnlyTheNewest) {
 }
 
 TEST(BridgeCore, ShortOcclusionPlansOnTheShiftedPredictionThenHolds) {
-  Harness h;
+  Harness h(holdAtOnce());
   h.walk(0.0, 1.0);
   ASSERT_TRUE(h.tick(1.0).goal);  // prediction: x = -0.5 + 0.25 k at t = 1.0 + 0.5 k
   // Person unseen from here on; odometry keeps coming.
@@ -236,8 +243,49 @@ TEST(BridgeCore, ShortOcclusionPlansOnTheShiftedPredictionThenHolds) {
   EXPECT_EQ(*out.hold, "person lost");
 }
 
-TEST(BridgeCore, WithoutAPredictionAPersonUnseenForOneSecondHolds) {
+TEST(BridgeCore, ALostPersonIsSoughtWhereTheServicePredictsThemThenHeld) {
+  Harness h;  // occlusion_tolerance 1.5 s, seek_time 8 s
+  h.walk(0.0, 1.0);
+  ASSERT_TRUE(h.tick(1.0).goal);
+  // Person unseen from here on; odometry keeps coming.
+  for (double t = 1.1; t <= 2.7 + 1e-9; t += 0.1) h.odom(t);
+  const int calls = h.calls;
+  auto out = h.tick(2.7);  // 1.7 s unseen: past the tolerance, seeking
+  EXPECT_EQ(h.calls, calls + 1);
+  EXPECT_FALSE(out.hold);
+  EXPECT_EQ(h.core.state().mode, Mode::Following);
+  ASSERT_TRUE(h.last_request);
+  EXPECT_TRUE(h.last_request->prediction.empty()) << "planned from the history, not the old prediction";
+  ASSERT_TRUE(h.last_request->now);
+  EXPECT_DOUBLE_EQ(*h.last_request->now, 2.7);
+  EXPECT_DOUBLE_EQ(h.last_request->history.back().t, 1.0);
+  for (double t = 2.8; t <= 10.6 + 1e-9; t += 0.1) h.odom(t);
+  h.tick(10.4);  // 9.4 s unseen: still within 1.5 + 8 s
+  EXPECT_EQ(h.calls, calls + 2);
+  out = h.tick(10.6);  // 9.6 s
+  EXPECT_EQ(h.calls, calls + 2);
+  ASSERT_TRUE(out.hold);
+  EXPECT_EQ(*out.hold, "person lost");
+}
+
+TEST(BridgeCore, RefusedPersonPosesAreHeldNotSought) {
   Harness h;
+  h.walk(0.0, 1.0);
+  ASSERT_TRUE(h.tick(1.0).goal);
+  const int calls = h.calls;
+  for (int i = 11; i <= 27; ++i) {
+    const double t = 0.1 * i;
+    h.odom(t);
+    EXPECT_EQ(h.core.addPerson({t, std::nan(""), 0.0, 0.0, "", ""}, t).status, InputStatus::Refused);
+  }
+  auto out = h.tick(2.7);
+  EXPECT_EQ(h.calls, calls);
+  ASSERT_TRUE(out.hold);
+  EXPECT_EQ(h.core.state().mode, Mode::Holding);
+}
+
+TEST(BridgeCore, WithoutAPredictionAPersonUnseenForOneSecondHolds) {
+  Harness h(holdAtOnce());
   h.walk(0.0, 1.0);
   // The answer carries no prediction: nothing to ride on.
   auto no_prediction = [&](double now) {
@@ -390,7 +438,7 @@ TEST(BridgeCore, FollowsOnlyTheConfiguredTrack) {
 }
 
 TEST(BridgeCore, ReleasesTheLockAfterThePersonIsLostLong) {
-  Harness h;
+  Harness h(holdAtOnce());
   h.walk(0.0, 1.0);
   ASSERT_TRUE(h.tick(1.0).goal);
   double t = 1.1;
@@ -456,7 +504,7 @@ TEST(BridgeCore, APoseArrayFollowsTheLockedPersonThroughACrossing) {
 }
 
 TEST(BridgeCore, APoseArrayWithoutTheFollowedPersonIsOcclusion) {
-  Harness h;
+  Harness h(holdAtOnce());
   for (int i = 0; i <= 10; ++i) {
     const double t = 0.1 * i;
     h.odom(t);
@@ -480,7 +528,7 @@ TEST(BridgeCore, APoseArrayWithoutTheFollowedPersonIsOcclusion) {
 }
 
 TEST(BridgeCore, ATargetCanBePickedByIdOrPointAndReleased) {
-  Harness h;
+  Harness h(holdAtOnce());
   for (int i = 0; i <= 10; ++i) {
     const double t = 0.1 * i;
     h.odom(t);

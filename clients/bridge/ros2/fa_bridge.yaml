@@ -30,7 +30,8 @@
     history: 3.0                     # s of person poses sent
     person_timeout: 1.0              # s; older person poses are refused
     occlusion_after: 0.5             # s unseen = occluded: plan on the last prediction ...
-    occlusion_tolerance: 1.5         # s ... for this long, then "holding: person lost"
+    occlusion_tolerance: 1.5         # s ... for this long, then seek ...
+    seek_time: 8.0                   # s planning from the last history at the robot's time, then "holding: person lost"
     lock_release: 5.0                # s lost before the lock on a person is released (not a picked target)
     start_distance: 2.2              # m; start following once the person is this close
     goal_min_move: 0.15              # m; a new goal is sent only if it moved more than this ...

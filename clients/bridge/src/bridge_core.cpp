@@ -106,6 +106,9 @@ void BridgeConfig::validate() const {
   positive(call_deadline, "call_deadline");
   if (!(occlusion_tolerance >= 0.0))
     throw std::invalid_argument("BridgeConfig.occlusion_tolerance must be >= 0");
+  if (!(seek_time >= 0.0 && seek_time <= 25.0))
+    throw std::invalid_argument(
+        "BridgeConfig.seek_time must be in [0, 25] s (the service predicts 30 s at most)");
   if (!(goal_min_move >= 0.0) || !(goal_min_turn >= 0.0)) {
     throw std::invalid_argument("BridgeConfig.goal_min_move / goal_min_turn must be >= 0");
   }
@@ -602,8 +605,16 @@ BridgeCore::Begin BridgeCore::beginTick(double now) {
   const bool occluded = person_age > config_.occlusion_after;
   const bool have_prediction = last_prediction_.size() >= 2;
   const bool can_ride = occluded && have_prediction && person_age <= config_.occlusion_tolerance;
-  if (!can_ride && (!track || track->samples.size() < 2 || person_age > config_.person_timeout ||
-                    (occluded && have_prediction))) {
+  // Lost from view: for seek_time more, plan from the last history at the robot's time, so that the robot
+  // goes where the service predicts the person went (round the corner they took) instead of stopping where it
+  // lost them, and the tracker can find them again.
+  const double lost_after = have_prediction ? config_.occlusion_tolerance : config_.person_timeout;
+  const bool seeking = !can_ride && track && track->samples.size() >= 2 && person_age > lost_after &&
+                       person_age <= lost_after + config_.seek_time &&
+                       personReason("", now).empty();  // refused poses are why: hold and say so
+  if (!can_ride && !seeking &&
+      (!track || track->samples.size() < 2 || person_age > config_.person_timeout ||
+       (occluded && have_prediction))) {
     if (!lost_since_) lost_since_ = now;
     if (now - *lost_since_ >= config_.lock_release && !pinned_) {
       locked_.reset();
@@ -624,6 +635,8 @@ BridgeCore::Begin BridgeCore::beginTick(double now) {
   if (can_ride) {
     req.prediction = shiftedPrediction(now);
     out.detail = "person occluded for " + fmt(person_age) + " s: planning on the last prediction";
+  } else if (seeking) {
+    out.detail = "person unseen for " + fmt(person_age) + " s: seeking where the service predicts them";
   }
   pending_ = true;
   pending_from_history_ = !can_ride;

@@ -46,6 +46,9 @@ std::vector<Setting> settingTable(BridgeSettings& s) {
        "s; a robot pose (tf map -> base, or odometry) older than this: hold"},
       {"--occlusion-after", &c.occlusion_after, "s unseen = occluded"},
       {"--occlusion-tolerance", &c.occlusion_tolerance, "s planning on the last prediction"},
+      {"--seek-time", &c.seek_time,
+       "s more planning from the last history once the person is lost (the robot seeks them); 0: hold at "
+       "once"},
       {"--lock-release", &c.lock_release, "s lost before the lock on a person is released"},
       {"--start-distance", &c.start_distance, "m; start when the person is this close"},
       {"--goal-min-move", &c.goal_min_move, "m; smaller goal changes are not re-sent"},

@@ -30,12 +30,15 @@ struct BridgeConfig {
                                      ///< ride on, a person unseen this long means hold
   double odom_timeout = 0.5;         ///< odometry older than this: hold (and such stamps are refused)
   double occlusion_after = 0.5;      ///< unseen this long = occluded: plan on the last prediction, shifted
-  double occlusion_tolerance = 1.5;  ///< occluded longer than this: hold ("person lost")
-  double lock_release = 5.0;         ///< the followed person lost this long: release the lock, wait again
-  double start_distance = 2.2;       ///< start following once the person is this close to the robot
-  double goal_min_move = 0.15;       ///< a new goal is sent only if it moved more than this from the last one
-  double goal_min_turn = 0.2;        ///< ... or turned more than this (rad)
-  double call_deadline = 0.4;        ///< s per plan call, retries included; later = "service too slow"
+  double occlusion_tolerance = 1.5;  ///< occluded longer than this: seek, then hold ("person lost")
+  double seek_time = 8.0;  ///< after the tolerance (or, without a prediction, person_timeout), plan this long
+                           ///< more from the last history with the request's `now`: the service predicts
+                           ///< where the person went and the robot goes to find them; 0 = hold at once
+  double lock_release = 5.0;    ///< the followed person lost this long: release the lock, wait again
+  double start_distance = 2.2;  ///< start following once the person is this close to the robot
+  double goal_min_move = 0.15;  ///< a new goal is sent only if it moved more than this from the last one
+  double goal_min_turn = 0.2;   ///< ... or turned more than this (rad)
+  double call_deadline = 0.4;   ///< s per plan call, retries included; later = "service too slow"
   std::optional<std::string> track_id;  ///< follow this track only; unset = lock on the nearest at start
   std::string map_frame = "map";        ///< odometry and goals are in this frame
   std::string person_frame;             ///< if set, person poses in this frame are mapped with person_tf
