@@ -155,6 +155,9 @@ int main(int argc, char** argv) {
   closed->add_option("--default", closed_default, "the method the checks and the per-walk table are for");
   closed->add_option("--jobs", closed_jobs, "runs at a time")->capture_default_str();
   closed->add_option("--csv", closed_csv, "write one row per run");
+  std::string closed_png_dir;
+  closed->add_option("--png", closed_png_dir,
+                     "write a figure of every run into this folder (to read a failure)");
   bool closed_check = false;
   closed->add_flag("--check", closed_check, "exit with 1 when a gated check fails (for ctest)");
 
@@ -232,6 +235,21 @@ int main(int argc, char** argv) {
       if (!closed_csv.empty()) {
         std::ofstream out(closed_csv);
         out << closedLoopCsv(result);
+      }
+      if (!closed_png_dir.empty()) {
+        const fs::path suite_dir = fs::path(closed_suite).parent_path();
+        for (const auto& [file, by_method] : result.runs) {
+          const Scenario sc = loadScenario(suite_dir / file);
+          const auto world = loadWorld(sc);
+          for (const auto& [name, runs] : by_method)
+            for (std::size_t seed = 0; seed < runs.size(); ++seed) {
+              FigureOptions fo;
+              fo.title = sc.name + "  [" + name + ", seed " + std::to_string(seed) + "]";
+              writePng(
+                  drawRun(runs[seed], *world, fo),
+                  fs::path(closed_png_dir) / (sc.name + "__" + name + "__" + std::to_string(seed) + ".png"));
+            }
+        }
       }
       return closed_check && failed > 0 ? 1 : 0;
     }

@@ -11,13 +11,14 @@
 # regression guard. The others are printed as "FAIL (open)" while they fail: issue #14 stays open on them.
 #
 # Methods: the baseline; the paper's three and our variants of them; `lead` (the service's default) and its
-# ablations (the leaf value: net / zero / rollouts; the predictor: the paper's line fit; the map-aware ways);
+# ablations (the leaf value: net / zero / rollouts; the predictor: the paper's line fit; the map-aware ways; the
+# bridge's seeking of a lost person, which every lead row has as fa-bridge does by default, and `lead_hold` not);
 # `lead_oracle`, a diagnostic (lead given the person's true future), to show what the prediction costs.
 seeds: 3
 baseline: ahead
 default: lead
 methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_zero, lead_rollout, lead_linear,
-          lead_no_map_prediction, lead_oracle]
+          lead_no_map_prediction, lead_hold, lead_oracle]
 checks:
   min_share_in_band: 0.85      # the default's time at 1-2 m, pooled over the suite
   max_alpha_mean_deg: 20.0     # the default's mean |alpha|, pooled over the suite

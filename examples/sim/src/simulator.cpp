@@ -39,20 +39,30 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec ahead = row("ahead", SearchMethod::MctsDrl, PredictorKind::Linear);
   ahead.ahead = true;
   t.push_back(ahead);
-  // Lead (ours) and its ablations: the leaf value, the predictor, the map-aware prediction.
-  t.push_back(row("lead", SearchMethod::Lead, PredictorKind::Cv));
-  MethodSpec zero = row("lead_zero", SearchMethod::Lead, PredictorKind::Cv);
+  // Lead (ours) and its ablations: the leaf value, the predictor, the map-aware prediction, the bridge's
+  // seeking. Every Lead row seeks a lost person as fa-bridge does by default (BridgeConfig::seek_time);
+  // `lead_hold` holds at once, as the bridge did before and as it still does for the other rows.
+  auto lead = [](const char* name, PredictorKind predictor) {
+    MethodSpec m = row(name, SearchMethod::Lead, predictor);
+    m.seek = true;
+    return m;
+  };
+  t.push_back(lead("lead", PredictorKind::Cv));
+  MethodSpec zero = lead("lead_zero", PredictorKind::Cv);
   zero.leaf = LeafValue::Zero;
   t.push_back(zero);
-  MethodSpec rollout = row("lead_rollout", SearchMethod::Lead, PredictorKind::Cv);
+  MethodSpec rollout = lead("lead_rollout", PredictorKind::Cv);
   rollout.leaf = LeafValue::Rollout;
   rollout.random = true;
   t.push_back(rollout);
-  t.push_back(row("lead_linear", SearchMethod::Lead, PredictorKind::Linear));
-  MethodSpec nomap = row("lead_no_map_prediction", SearchMethod::Lead, PredictorKind::Cv);
+  t.push_back(lead("lead_linear", PredictorKind::Linear));
+  MethodSpec nomap = lead("lead_no_map_prediction", PredictorKind::Cv);
   nomap.map_aware = false;
   t.push_back(nomap);
-  MethodSpec lead_oracle = row("lead_oracle", SearchMethod::Lead, PredictorKind::Cv);
+  MethodSpec hold = lead("lead_hold", PredictorKind::Cv);
+  hold.seek = false;
+  t.push_back(hold);
+  MethodSpec lead_oracle = lead("lead_oracle", PredictorKind::Cv);
   lead_oracle.oracle = true;
   t.push_back(lead_oracle);
   t.push_back(row("drl_masked", SearchMethod::Drl, PredictorKind::Linear));
@@ -330,7 +340,12 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
       tracker.history(t, request.history);
       bool have_goal = false;
       Pose2D goal;
-      if (request.history.size() < 2 || t - tracker.lastSeen() > opt.bridge.hold_after + 1e-9) {
+      const double unseen = t - tracker.lastSeen();
+      if (method.seek && unseen > opt.bridge.hold_after + 1e-9 &&
+          unseen <= opt.bridge.hold_after + opt.bridge.seek_for + 1e-9)
+        tracker.history(tracker.lastSeen(), request.history);  // the last window before the person was lost
+      const bool seeking = method.seek && unseen <= opt.bridge.hold_after + opt.bridge.seek_for + 1e-9;
+      if (request.history.size() < 2 || (unseen > opt.bridge.hold_after + 1e-9 && !seeking)) {
         hold("person lost");
       } else if (method.ahead) {
         goal = ahead.goal(request.history);

@@ -37,6 +37,10 @@ struct MethodSpec {
   bool ahead = false;
   LeafValue leaf = LeafValue::Net;  ///< Lead's value beyond its horizon
   bool map_aware = true;            ///< Lead's prediction follows free space
+  /// The bridge keeps planning for BridgeSpec::seek_for seconds after it would hold for a person out of
+  /// sight: from the last history, the request's `now` the robot's time, so the service predicts the person
+  /// forward and the robot goes where they are likely to be instead of stopping where it lost them.
+  bool seek = false;
 };
 
 /// Metres ahead of the person the `ahead` baseline puts its goal (the middle of eq. 1's [1, 2] m band).
@@ -152,6 +156,7 @@ struct RunResult {
 /// What fa-bridge does between the tracker and the planner, and between the planner and the base.
 struct BridgeSpec {
   double hold_after = 2.0;  ///< s without a detection: hold (fa-bridge: occlusion_after 0.5 + tolerance 1.5)
+  double seek_for = 8.0;    ///< s after hold_after that a seeking method (MethodSpec::seek) still plans
   double goal_min_move = 0.15;  ///< m: a new goal is handed over only when it moved this much ...
   double goal_min_turn = 0.2;   ///< rad (11.5 deg) ... or turned this much from the last one handed over
 };
