@@ -261,7 +261,10 @@ class Ros2Node {
   dds_entity_t rd_select_ = 0, rd_select_point_ = 0, rd_clock_ = 0;
   dds_entity_t wr_goal_ = 0, wr_start_goal_ = 0, wr_tree_ = 0, wr_people_ = 0, wr_state_ = 0;
   double sim_now_ = 0.0;
-  bool start_goal_due_ = true;  // the next goal starts a run (start_goal_topic)
+  bool start_goal_due_ = true;            // the next goal starts a run (start_goal_topic)
+  std::optional<PoseStamped> last_goal_;  // the goal out last, while following (for late goal readers) ...
+  std::string last_goal_frame_;           // ... and the frame name its header points to
+  uint32_t goal_readers_seen_ = 0;        // goal readers ever matched, as of the last tick
 };
 
 void Ros2Node::onTf(const TFMessage& m, bool is_static) {
@@ -413,6 +416,16 @@ void Ros2Node::tick(double now) {
     // the base stops at the last goal, at most a few metres away.
     if (wr_tree_) dds_write(wr_tree_, MarkerSample(deleteAllMarkers(), map_frame_, now, lifetime).get());
   }
+  if (out.hold || core_.state().mode != Mode::Following) last_goal_.reset();
+  // Goals are volatile and an unchanged goal is not sent again, so a goal reader that matched after the goal
+  // went out (nav2 started late; discovery finishing after the first plan) would wait for the person to move.
+  // It gets the current goal.
+  dds_publication_matched_status_t matched{};
+  if (dds_get_publication_matched_status(wr_goal_, &matched) == DDS_RETCODE_OK) {
+    if (matched.total_count > goal_readers_seen_ && last_goal_ && !out.goal)
+      dds_write(wr_goal_, &*last_goal_);
+    goal_readers_seen_ = matched.total_count;
+  }
   if (out.goal) {
     PoseStamped g{};
     // Stamped with the time the goal was planned for (nav2's GoalUpdater takes only goals newer than the
@@ -424,6 +437,9 @@ void Ros2Node::tick(double now) {
     if (wr_start_goal_ && start_goal_due_) dds_write(wr_start_goal_, &g);
     start_goal_due_ = false;
     dds_write(wr_goal_, &g);
+    last_goal_frame_ = out.goal->frame;
+    last_goal_ = g;
+    last_goal_->header.frame_id = mut(last_goal_frame_);
   }
   if (answered && core_.lastAnswer() && !out.hold && wr_tree_) {
     const auto specs = treeMarkers(*core_.lastAnswer(), setup_.core.options.robot_radius.value_or(0.3));

@@ -97,6 +97,16 @@ TEST(BridgeRos2, TfAndACameraFramePersonGiveTheServicesGoalOnTheLatchedMap) {
       << "no latched state";
   EXPECT_EQ(late->seen().states.front(), "following") << "the newest state only, not the history";
 
+  // A goal reader that comes late (nav2 started after the bridge) gets the current goal although the person
+  // stands still, so that no new goal would be sent.
+  PeerTopics goal_only = late_topics;
+  goal_only.state = "";
+  goal_only.goal = "/goal_pose";
+  auto late_goal = makePeer(rig.domain(), goal_only);
+  ASSERT_TRUE(Rig::runUntil(
+      step, [&] { return !late_goal->seen().goals.empty(); }, 10s))
+      << "a late goal reader got no goal";
+
   const Seen seen = peer->seen();
   const GoalSeen& g = seen.goals.front();
   EXPECT_EQ(g.frame, "map");
