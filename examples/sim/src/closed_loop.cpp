@@ -1,4 +1,5 @@
 #include "followahead/sim/closed_loop.hpp"
+#include "text.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -18,12 +19,6 @@ namespace followahead::sim {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 std::vector<std::string> stringList(const YAML::Node& n, const std::string& where) {
   std::vector<std::string> out;

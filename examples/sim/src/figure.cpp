@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "followahead/occupancy_grid.hpp"
+#include "text.hpp"
 
 namespace followahead::sim {
 
@@ -52,12 +53,6 @@ struct Frame {
                      static_cast<int>(std::lround((max_y - y) * scale)));
   }
 };
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 TimedPose traceAt(const std::vector<TimedPose>& trace, double t) {
   auto it =

@@ -16,18 +16,13 @@
 #include "followahead/sim/closed_loop.hpp"
 #include "followahead/sim/figure.hpp"
 #include "followahead/sim/predictor_bench.hpp"
+#include "text.hpp"
 
 namespace followahead::sim {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 // "17.0 s of 18.7 s" for formationReachTime's answer, or "not within 18.7 s".
 std::string reachText(double reach, double duration) {
