@@ -151,6 +151,9 @@ int main(int argc, char** argv) {
                      "methods to run in place of the suite's (the baseline is kept)");
   closed->add_option("--only", closed_only, "run only these scenario files (names as in the suite)");
   closed->add_option("--seeds", closed_seeds, "seeds in place of the suite's");
+  int closed_first_seed = 0;
+  closed->add_option("--first-seed", closed_first_seed,
+                     "first seed (0: the suite's; another set to tune on than the one reported)");
   std::string closed_default;
   closed->add_option("--default", closed_default, "the method the checks and the per-walk table are for");
   closed->add_option("--jobs", closed_jobs, "runs at a time")->capture_default_str();
@@ -158,6 +161,9 @@ int main(int argc, char** argv) {
   std::string closed_png_dir;
   closed->add_option("--png", closed_png_dir,
                      "write a figure of every run into this folder (to read a failure)");
+  std::string closed_steps_dir;
+  closed->add_option("--steps", closed_steps_dir,
+                     "write the steps of every run into this folder as CSV (to read a failure)");
   bool closed_check = false;
   closed->add_flag("--check", closed_check, "exit with 1 when a gated check fails (for ctest)");
 
@@ -216,6 +222,7 @@ int main(int argc, char** argv) {
         if (std::find(m.begin(), m.end(), spec.default_method) == m.end()) spec.default_method = m.back();
       }
       if (closed_seeds > 0) spec.seeds = closed_seeds;
+      spec.first_seed = closed_first_seed;
       if (!closed_default.empty()) spec.default_method = closed_default;
       if (!closed_only.empty()) {
         for (ClosedLoopFamily& f : spec.families) {
@@ -235,6 +242,14 @@ int main(int argc, char** argv) {
       if (!closed_csv.empty()) {
         std::ofstream out(closed_csv);
         out << closedLoopCsv(result);
+      }
+      if (!closed_steps_dir.empty()) {
+        for (const auto& [file, by_method] : result.runs)
+          for (const auto& [name, runs] : by_method)
+            for (std::size_t seed = 0; seed < runs.size(); ++seed)
+              writeStepsCsv(runs[seed],
+                            fs::path(closed_steps_dir) / (fs::path(file).stem().string() + "__" + name +
+                                                          "__" + std::to_string(seed) + ".csv"));
       }
       if (!closed_png_dir.empty()) {
         const fs::path suite_dir = fs::path(closed_suite).parent_path();

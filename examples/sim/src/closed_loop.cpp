@@ -211,7 +211,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
           backend = b.get();
         }
         SimOptions so;
-        so.seed = static_cast<std::uint64_t>(task.seed);
+        so.seed = static_cast<std::uint64_t>(spec.first_seed + task.seed);
         so.costmap = e.costmap;
         RunResult r = simulate(e.scenario, *e.world, backend, method, so);
         std::lock_guard<std::mutex> lock(mu);

@@ -41,6 +41,7 @@ struct ClosedLoopSpec {
   std::string default_method;           ///< the method the checks apply to (the service's default)
   std::vector<std::string> track_pick;  ///< the rule that picked the tracks, as text for the report
   int seeds = 3;
+  int first_seed = 0;  ///< seeds first_seed .. first_seed + seeds - 1 (another set to tune on than to report)
   ClosedLoopChecks checks;
   /// Applied to every scenario of the suite when set (a development suite re-uses the paper's scenarios with
   /// the real robot's settings): the footprint, the planner's margin, the drive, the real tracker.
