@@ -45,6 +45,12 @@ void SearchConfig::validate() const {
   require(std::isfinite(discount) && discount > 0.0 && discount <= 1.0, "discount", "must be in (0, 1]");
   require(leaf == LeafValue::Net || leaf == LeafValue::Zero || leaf == LeafValue::Rollout, "leaf",
           "unknown leaf value");
+  require(std::isfinite(person_spread) && person_spread >= 0.0 && person_spread <= 5.0, "person_spread",
+          "must be in [0, 5] m");
+  require(std::isfinite(person_spread_rate) && person_spread_rate >= 0.0 && person_spread_rate <= 5.0,
+          "person_spread_rate", "must be in [0, 5] m/s");
+  require(std::isfinite(reward_floor) && reward_floor >= -4.0 && reward_floor <= -1.0, "reward_floor",
+          "must be in [-4, -1] (eq. 1 spans [-4, 2]; -1 is eq. 1's own floor)");
   require(std::isfinite(person_clearance) && person_clearance >= 0.0, "person_clearance",
           "must be finite and >= 0");
   require(std::isfinite(sight.sensor_height) && sight.sensor_height >= 0.0, "sight.sensor_height",

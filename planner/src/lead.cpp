@@ -12,7 +12,6 @@ namespace followahead::detail {
 namespace {
 
 constexpr double kNetGamma = 0.99;  // the discount the bundled Q-nets are trained with (fa-train's default)
-constexpr double kOccluded = -1.0;  // the reward of a step without sight of the person (the paper's value)
 constexpr int kRolloutWalks = 4;
 constexpr int kRolloutSteps = 6;
 constexpr double kSubstep = 0.05;  // s, the drive model's integration step
@@ -21,6 +20,8 @@ constexpr double kTurnFree = 0.5;  // m: goals closer than this keep the robot's
                                    // cost-to-go of a robot no path joins to the person
 
 constexpr std::size_t kMaxCandidates = 127;  // a node's action index is an int8_t
+constexpr double kCarrotDepth = 2.0;         // steps ahead: the goal a pacing candidate hands over
+constexpr double kNoPace = std::numeric_limits<double>::quiet_NaN();
 
 Pose2D toPose(const TimedPose& p) { return {p.x, p.y, p.theta}; }
 
@@ -54,14 +55,15 @@ class Lead {
     std::size_t best_index = 0, valid_count = 0;
     bool best_seen = false;
     for (std::size_t i = 0; i < n; ++i) {
-      if (!pathTo(s_.goals[i])) {
+      const bool pacing = !std::isnan(s_.pace[i].x());
+      if (pacing ? !keepPace(s_.pace[i]) : !pathTo(s_.goals[i])) {
         ++out_.stats.collisions;
         continue;
       }
       s_.valid[i] = 1;
       ++valid_count;
       ++out_.stats.expansions;
-      drive(s_.goals[i].theta);
+      if (!pacing) drive(s_.goals[i].theta);
       // Every way the person may go, weighted; the tree shows the likeliest (hypothesis 0).
       double value = 0.0;
       bool ever_seen = false;
@@ -73,7 +75,7 @@ class Lead {
           const Pose2D person = humanAt(static_cast<int>(k), h);
           const Pose2D& r = s_.robot_at[k];
           const bool seen = world_.lineOfSight(r, person, c_.sight);
-          const double reward = seen ? followAheadReward(r, person) : kOccluded;
+          const double reward = seen ? expectedReward(r, person, k) : c_.reward_floor;
           sum += discount * reward;
           if (k == K) sum += discount * tail(r, person, h);
           const std::size_t j = i * K + (k - 1);
@@ -156,13 +158,39 @@ class Lead {
     return toPose(p[std::min(static_cast<std::size_t>(k), p.size() - 1)]);
   }
 
+  // Eq. 1 as this search values it: clipped at reward_floor rather than at eq. 1's -1, so that a robot behind
+  // or beside the person still sees which way is nearer the front.
+  double planReward(const Pose2D& robot, const Pose2D& person) const {
+    const RewardTerms t = followAheadRewardTerms(robot, person);
+    return std::max(t.r_distance + t.r_angle, c_.reward_floor);
+  }
+
+  // That reward averaged over where the person may be at depth k: five sigma points of a round Gaussian whose
+  // spread grows with the lead time, as the prediction's error does. Eq. 1 is flat inside [1, 2] m and falls
+  // at the band's edges, so a plan for the predicted point alone sits at an edge as readily as in the middle,
+  // and the person's true pose then falls out of the band.
+  double expectedReward(const Pose2D& robot, const Pose2D& person, std::size_t k) const {
+    const double sigma = c_.person_spread + c_.person_spread_rate * static_cast<double>(k) * c_.time_step;
+    if (sigma <= 0.0) return planReward(robot, person);
+    const double o = std::sqrt(3.0) * sigma, cx = std::cos(person.theta), cy = std::sin(person.theta);
+    double sum = planReward(robot, person) / 3.0;
+    for (const auto& [a, l] : {std::pair{1.0, 0.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.0, -1.0}}) {
+      sum += planReward(robot,
+                        {person.x + o * (a * cx - l * cy), person.y + o * (a * cy + l * cx), person.theta}) /
+             6.0;
+    }
+    return sum;
+  }
+
   // The goals worth trying: where the robot is (wait), the formation in front of the person's predicted poses
   // (nearer and farther, left and right), the formation further along the person's predicted path, and a ring
   // round the person a second ahead (for sight lines when the formation is blocked).
   void makeCandidates() {
     s_.goals.clear();
+    s_.pace.clear();
     const Pose2D now = humanAt(0);
     s_.goals.push_back({robot_.x, robot_.y, now.theta});
+    s_.pace.emplace_back(kNoPace, kNoPace);
     const double lead = c_.lead_distance;
     for (std::size_t h = 0; h < person_.size(); ++h) {
       // The likeliest way gets the full set; the others the formation itself, every other depth.
@@ -194,6 +222,71 @@ class Lead {
       const double a = q.theta + i * std::numbers::pi / 6.0;
       add({q.x + lead * std::cos(a), q.y + lead * std::sin(a), q.theta});
     }
+    // Keeping pace with the formation of the likeliest way (the goal handed over is its point a carrot's
+    // time ahead, re-planned every step as the bridge does), where a goal driven to once would overshoot
+    // and wait.
+    if (!c_.keep_pace) return;
+    for (double d : {lead, lead - 0.3, lead + 0.3}) {
+      for (double l : {0.0, -0.3, 0.3}) {
+        if (s_.goals.size() >= kMaxCandidates) return;
+        s_.goals.push_back(formation(kCarrotDepth, d, l));
+        s_.pace.emplace_back(d, l);
+      }
+    }
+  }
+
+  Pose2D formation(double depth, double ahead, double left) const {
+    const std::vector<TimedPose>& p = person_[0].poses;
+    const double k = std::clamp(depth, 0.0, static_cast<double>(p.size() - 1));
+    const std::size_t a = static_cast<std::size_t>(k), b = std::min(a + 1, p.size() - 1);
+    const double f = k - static_cast<double>(a);
+    const double x = p[a].x + f * (p[b].x - p[a].x), y = p[a].y + f * (p[b].y - p[a].y);
+    const double th = p[a].theta + f * wrapAngle(p[b].theta - p[a].theta);
+    const double c = std::cos(th), s = std::sin(th);
+    return {x + ahead * c - left * s, y + ahead * s + left * c, th};
+  }
+
+  // The robot's poses per depth into s_.robot_at while it keeps pace with the formation point (ahead, left):
+  // every substep it heads for where that point is now, turning on the spot while it is more than 45 deg off,
+  // at up to max_speed with `acceleration`, braking so as to stop on it. False when a step's straight line
+  // breaks the margin or the point is not standable (then the goals driven to once cover it).
+  bool keepPace(const Eigen::Vector2d& offset) {
+    std::vector<Pose2D>& at = s_.robot_at;
+    at.assign(static_cast<std::size_t>(depth_) + 1, robot_);
+    Pose2D r = robot_;
+    double v = 0.0, t = 0.0;
+    for (int k = 1; k <= depth_; ++k) {
+      const Pose2D target = formation(k, offset.x(), offset.y());
+      if (bounded_ && world_.exactClearance(target.x, target.y, radius_) < radius_) return false;
+      const Eigen::Vector2d from(r.x, r.y);
+      const double until = k * c_.time_step;
+      while (t < until - 1e-9) {
+        const double h = std::min(kSubstep, until - t);
+        t += h;
+        const Pose2D p = formation(t / c_.time_step, offset.x(), offset.y());
+        const double dx = p.x - r.x, dy = p.y - r.y, dist = std::hypot(dx, dy);
+        if (dist < 0.05) {
+          v = 0.0;
+          r.theta = wrapAngle(r.theta + std::clamp(wrapAngle(p.theta - r.theta), -c_.max_turn_rate * h,
+                                                   c_.max_turn_rate * h));
+          continue;
+        }
+        const double e = wrapAngle(std::atan2(dy, dx) - r.theta);
+        if (std::abs(e) > std::numbers::pi / 4) {
+          v = 0.0;
+          r.theta = wrapAngle(r.theta + std::copysign(std::min(std::abs(e), c_.max_turn_rate * h), e));
+          continue;
+        }
+        r.theta = wrapAngle(r.theta + std::clamp(e, -c_.max_turn_rate * h, c_.max_turn_rate * h));
+        v = std::min({c_.max_speed, v + c_.acceleration * h, std::sqrt(2.0 * c_.acceleration * dist)});
+        const double step = std::min(dist, v * h);
+        r.x += step * dx / dist;
+        r.y += step * dy / dist;
+      }
+      if (!world_.segmentClear(from, {r.x, r.y}, radius_)) return false;
+      at[static_cast<std::size_t>(k)] = r;
+    }
+    return true;
   }
 
   // Keeps a goal the robot can stand on with its margin (exact distance, only where the lower bound is
@@ -208,6 +301,7 @@ class Lead {
       if (lower < radius_ && world_.exactClearance(goal.x, goal.y, radius_) < radius_) return;
     }
     s_.goals.push_back(goal);
+    s_.pace.emplace_back(kNoPace, kNoPace);
   }
 
   // The path the navigation stack would drive to `goal` into s_.path: the straight line where it keeps the
@@ -313,7 +407,8 @@ class Lead {
 
   // Beyond the horizon: the robot still has to close the distance to the person round the obstacles (the
   // cost-to-go: the shortest path to the person at the horizon, less the lead and half a metre, at max_speed,
-  // every step of it worth kOccluded), then the leaf value. In the units of the horizon's discounted rewards.
+  // every step of it worth reward_floor), then the leaf value. In the units of the horizon's discounted
+  // rewards.
   double tail(const Pose2D& robot, const Pose2D& person, std::size_t h) {
     double distance = std::hypot(person.x - robot.x, person.y - robot.y);
     if (bounded_ && !world_.segmentClear({robot.x, robot.y}, {person.x, person.y}, c_.robot_radius)) {
@@ -325,7 +420,8 @@ class Lead {
     }
     const double steps = std::max(0.0, distance - c_.lead_distance - 0.5) / (c_.max_speed * c_.time_step);
     const double g = c_.discount, gn = std::pow(g, steps);
-    const double closing = g < 1.0 ? kOccluded * g * (1.0 - gn) / (1.0 - g) : kOccluded * steps;
+    const double floor = c_.reward_floor;
+    const double closing = g < 1.0 ? floor * g * (1.0 - gn) / (1.0 - g) : floor * steps;
     return closing + gn * leaf(robot, person);
   }
 

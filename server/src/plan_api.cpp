@@ -105,6 +105,10 @@ std::optional<Problem> planQueryFrom(const api::PlanRequest& r, int max_expansio
   if (o.acceleration) c.acceleration = *o.acceleration;
   if (o.lead_distance) c.lead_distance = *o.lead_distance;
   if (o.map_aware_prediction) c.map_aware_prediction = *o.map_aware_prediction;
+  if (o.person_spread) c.person_spread = *o.person_spread;
+  if (o.person_spread_rate) c.person_spread_rate = *o.person_spread_rate;
+  if (o.reward_floor) c.reward_floor = *o.reward_floor;
+  if (o.keep_pace) c.keep_pace = *o.keep_pace;
   if (o.leaf && !parseLeafValue(*o.leaf, c.leaf))
     return unprocessable("/options/leaf", "leaf is one of net, zero, rollout");
   if (o.tree) {

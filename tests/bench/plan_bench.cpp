@@ -170,7 +170,9 @@ const LeadStates& leadStates(const std::string& map) {
   return cache.emplace(map, std::move(st)).first->second;
 }
 
-void BM_PlanLead(benchmark::State& state, const std::string& map) {
+// `previous`: the default of stop 18 (`lead_eq1` in the report: goals driven to once, eq. 1 at the predicted
+// point), beside today's, in the same run.
+void BM_PlanLead(benchmark::State& state, const std::string& map, bool previous = false) {
   static const auto net =
       std::make_shared<const QNet>(io::readWeightsFile(FA_SOURCE_DIR "/models/qnet-lead.json"));
   const LeadStates& st = leadStates(map);
@@ -181,6 +183,11 @@ void BM_PlanLead(benchmark::State& state, const std::string& map) {
   SearchConfig config = SearchConfig::lead();
   config.robot_radius = 0.25;
   config.safety_margin = 0.15;
+  if (previous) {
+    config.keep_pace = false;
+    config.person_spread = config.person_spread_rate = 0.0;
+    config.reward_floor = -1.0;
+  }
   StopCondition stop;
   Planner planner(nullptr, net);
   PlanResult result;
@@ -203,6 +210,14 @@ BENCHMARK_CAPTURE(BM_PlanLead, aws_small_house, std::string("house"))->Unit(benc
 BENCHMARK_CAPTURE(BM_PlanLead, aws_bookstore, std::string("bookstore"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse, std::string("warehouse"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world, std::string("tb3"))->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, willow_garage_eq1, std::string("willow"), true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, aws_small_house_eq1, std::string("house"), true)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, aws_bookstore_eq1, std::string("bookstore"), true)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse_eq1, std::string("warehouse"), true)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world_eq1, std::string("tb3"), true)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_PlanMctsDrl_64x64)->Apply(budgets);
 BENCHMARK(BM_PlanMctsDrl_16)->Apply(budgets);

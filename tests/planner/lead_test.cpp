@@ -147,6 +147,87 @@ TEST(Lead, InFreeSpaceTheGoalIsInFrontOfTheWalker) {
   EXPECT_EQ(r.tree[static_cast<std::size_t>(r.goal_node)].depth, config.max_depth);
 }
 
+// Eq. 1 is clipped at -1: from alpha of about 90 deg on, every pose is worth the same, so the search could
+// not tell a robot level with the person from one further behind. Its own floor (-2 by default) keeps that.
+TEST(Lead, BesideThePersonTheSearchStillSeesWhichWayIsNearerTheFront) {
+  Planner planner(steeringNet());
+  const PlanRequest req = walkRequest({-0.3, 1.3, 0.0}, 0.0, 0.0, 0.0, 0.5);
+  SearchConfig eq1 = leadConfig();
+  eq1.reward_floor = -1.0;
+  const PlanResult clipped = planner.plan(req, FreeSpace{}, eq1, budget(300));
+  ASSERT_EQ(clipped.status, PlanStatus::Ok) << clipped.reason;
+  double lowest = 0.0;
+  for (std::size_t i = 1; i < clipped.tree.size(); ++i) lowest = std::min(lowest, clipped.tree[i].own_value);
+  EXPECT_GE(lowest, -1.0 - 1e-9) << "eq. 1's own floor";
+
+  const SearchConfig config = leadConfig();
+  EXPECT_DOUBLE_EQ(config.reward_floor, -2.0);
+  const PlanResult r = planner.plan(req, FreeSpace{}, config, budget(300));
+  ASSERT_EQ(r.status, PlanStatus::Ok) << r.reason;
+  // The first step's poses: the further behind (the larger alpha), the lower, below -1.
+  double worst_alpha = 0.0, worst_value = 0.0, best_alpha = 180.0, best_value = 0.0;
+  for (std::size_t i = 1; i < r.tree.size(); ++i) {
+    const Node& n = r.tree[i];
+    if (n.depth != 1 || n.status != NodeStatus::Ok) continue;
+    const double a = aheadAngleDeg(n.robot, n.human);
+    if (a > worst_alpha) worst_alpha = a, worst_value = n.own_value;
+    if (a < best_alpha) best_alpha = a, best_value = n.own_value;
+  }
+  EXPECT_GT(worst_alpha, best_alpha + 10.0);
+  EXPECT_LT(worst_value, -1.4);
+  EXPECT_GT(best_value, worst_value + 0.2) << "alpha " << best_alpha << " vs " << worst_alpha;
+}
+
+// Eq. 1 is flat inside [1, 2] m and falls at the band's edges: for the predicted point alone a robot about to
+// reach the far edge is worth as much as one in the middle. Averaged over where the person may be
+// (person_spread), the edge is worth less.
+TEST(Lead, TheSpreadValuesTheBandsEdgeBelowItsMiddle) {
+  Planner planner(steeringNet());
+  auto waitValue = [&](double robot_x, const SearchConfig& c) {
+    // Candidate 0 is waiting where the robot is: the root's first child, the robot 0.25 m nearer the person.
+    const PlanResult r =
+        planner.plan(walkRequest({robot_x, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.5), FreeSpace{}, c, budget(300));
+    EXPECT_EQ(r.status, PlanStatus::Ok) << r.reason;
+    const Node& wait = r.tree[static_cast<std::size_t>(r.tree[0].first_child)];
+    EXPECT_EQ(wait.action, 0);
+    EXPECT_NEAR(wait.robot.x, robot_x, 1e-9);
+    return wait.own_value;
+  };
+  SearchConfig point = leadConfig();
+  point.person_spread = point.person_spread_rate = 0.0;
+  EXPECT_NEAR(waitValue(2.2, point), 1.0, 1e-6);  // 1.95 m at depth 1: inside the band, straight ahead
+  EXPECT_NEAR(waitValue(1.7, point), 1.0, 1e-6);  // 1.45 m
+  const SearchConfig spread = leadConfig();
+  EXPECT_LT(waitValue(2.2, spread), waitValue(1.7, spread) - 0.01);
+  EXPECT_LT(waitValue(1.7, spread), 1.0);
+}
+
+// A robot faster than the person overshoots a goal driven to once and then waits for the person to come
+// close; keeping pace with the formation (keep_pace) holds it in the band over the whole horizon.
+TEST(Lead, AFasterRobotKeepsPaceWithTheFormationInsteadOfRunningAheadAndWaiting) {
+  Planner planner(steeringNet());
+  const PlanRequest req = walkRequest({1.98, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.5);
+  auto offsets = [&](const SearchConfig& c, double& worst) {
+    const PlanResult r = planner.plan(req, FreeSpace{}, c, budget(300));
+    EXPECT_EQ(r.status, PlanStatus::Ok) << r.reason;
+    double sum = 0.0;
+    worst = 0.0;
+    for (std::size_t k = 1; k < r.path.size(); ++k) {
+      const TimedPose& p = r.human_prediction[std::min(k, r.human_prediction.size() - 1)];
+      const double off = std::abs(std::hypot(r.path[k].x - p.x, r.path[k].y - p.y) - 1.5);
+      sum += off;
+      worst = std::max(worst, off);
+    }
+    return sum / static_cast<double>(r.path.size() - 1);
+  };
+  SearchConfig once = leadConfig();
+  once.keep_pace = false;
+  double worst_once = 0.0, worst_pace = 0.0;
+  const double mean_once = offsets(once, worst_once), mean_pace = offsets(leadConfig(), worst_pace);
+  EXPECT_LT(worst_pace, 0.5) << "inside [1, 2] m at every depth";
+  EXPECT_LT(mean_pace, mean_once - 0.1);
+}
+
 // Tree layout: siblings contiguous, each node its parent's child, the goal's chain the answer's path.
 void checkLeadTree(const PlanResult& r) {
   const SearchTree& t = r.tree;

@@ -67,6 +67,10 @@ api::PlanRequest leadRequest() {
   o.lead_distance = 1.2;
   o.leaf = "rollout";
   o.map_aware_prediction = false;
+  o.person_spread = 0.2;
+  o.person_spread_rate = 0.1;
+  o.reward_floor = -3.0;
+  o.keep_pace = false;
   return r;
 }
 
@@ -117,6 +121,10 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   EXPECT_DOUBLE_EQ(q.config.lead_distance, 1.2);
   EXPECT_EQ(q.config.leaf, LeafValue::Rollout);
   EXPECT_FALSE(q.config.map_aware_prediction);
+  EXPECT_DOUBLE_EQ(q.config.person_spread, 0.2);
+  EXPECT_DOUBLE_EQ(q.config.person_spread_rate, 0.1);
+  EXPECT_DOUBLE_EQ(q.config.reward_floor, -3.0);
+  EXPECT_FALSE(q.config.keep_pace);
   EXPECT_EQ(q.request.now, std::optional<double>(11.25));
   auto back = api::planRequestFromJson(json::parse(text));
   ASSERT_TRUE(back);
@@ -145,6 +153,12 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   ASSERT_TRUE(problem);
   EXPECT_EQ(problem->kind, server::ProblemKind::SchemaViolation);
   EXPECT_EQ(problem->errors.at(0).pointer, "/options/leaf");
+  // Above eq. 1's own floor of -1 the search would value a step out of sight above a visible one.
+  json high_floor = api::toJson(leadRequest());
+  high_floor["options"]["reward_floor"] = -0.5;
+  problem = server::decodePlanRequest(high_floor.dump(), schemas(), 20000, q);
+  ASSERT_TRUE(problem);
+  EXPECT_EQ(problem->errors.at(0).pointer, "/options/reward_floor");
 }
 
 TEST(Codec, TheApisRulesAreOnePlaceForBothSides) {

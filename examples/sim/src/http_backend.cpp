@@ -99,6 +99,10 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
     o.lead_distance = config.lead_distance;
     o.leaf = toString(config.leaf);
     o.map_aware_prediction = config.map_aware_prediction;
+    o.person_spread = config.person_spread;
+    o.person_spread_rate = config.person_spread_rate;
+    o.reward_floor = config.reward_floor;
+    o.keep_pace = config.keep_pace;
   }
 
   auto result = impl_->client->plan(r);

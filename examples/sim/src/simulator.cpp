@@ -59,6 +59,23 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec nomap = lead("lead_no_map_prediction", PredictorKind::Cv);
   nomap.map_aware = false;
   t.push_back(nomap);
+  // What the search tries and values: `lead_eq1` is the default before stop 19 (goals driven to once, eq. 1
+  // itself at the predicted pose); `lead_no_pace` has no pacing candidates, `lead_point` no spread of the
+  // person, `lead_clipped` eq. 1's own floor of -1.
+  MethodSpec eq1 = lead("lead_eq1", PredictorKind::Cv);
+  eq1.spread = false;
+  eq1.reward_floor = -1.0;
+  eq1.keep_pace = false;
+  t.push_back(eq1);
+  MethodSpec no_pace = lead("lead_no_pace", PredictorKind::Cv);
+  no_pace.keep_pace = false;
+  t.push_back(no_pace);
+  MethodSpec point = lead("lead_point", PredictorKind::Cv);
+  point.spread = false;
+  t.push_back(point);
+  MethodSpec clipped = lead("lead_clipped", PredictorKind::Cv);
+  clipped.reward_floor = -1.0;
+  t.push_back(clipped);
   MethodSpec hold = lead("lead_hold", PredictorKind::Cv);
   hold.seek = false;
   t.push_back(hold);
@@ -291,6 +308,9 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   config.predictor = method.predictor;
   config.leaf = method.leaf;
   config.map_aware_prediction = method.map_aware;
+  if (!method.spread) config.person_spread = config.person_spread_rate = 0.0;
+  config.reward_floor = method.reward_floor;
+  config.keep_pace = method.keep_pace;
   config.max_speed = drive == DriveMode::NavStack ? opt.nav.max_speed : opt.limits.v_max;
   config.robot_radius = sc.robot.radius;  // the contact check below uses the radius alone
   config.safety_margin = sc.robot.plan_margin;

@@ -55,6 +55,15 @@ struct SearchConfig {
   bool map_aware_prediction =
       true;  ///< the person walks along free space (turns with corridors, round obstacles)
   double person_clearance = 0.3;  ///< m the map-aware prediction keeps the person from obstacles
+  /// m: the spread (std) of the person's position now that each predicted step's reward is averaged over ...
+  double person_spread = 0.1;
+  double person_spread_rate = 0.05;  ///< m/s: ... growing with the lead time (0 and 0: the predicted point)
+  /// The floor of the search's eq. 1 and the value of a step out of sight (eq. 1 itself: -1). Below -1, a
+  /// robot behind the person is valued by how far behind it is, and losing sight costs more than that.
+  double reward_floor = -2.0;
+  /// Also try keeping pace with the formation (handing over its point a second ahead, re-planned every step)
+  /// besides goals driven to once, which a robot faster than the person overshoots and then waits at.
+  bool keep_pace = true;
 
   void validate() const;
 

@@ -48,7 +48,11 @@ std::string infoJson(const ServiceState& s) {
                   d.acceleration,
                   d.lead_distance,
                   toString(d.leaf),
-                  d.map_aware_prediction};
+                  d.map_aware_prediction,
+                  d.person_spread,
+                  d.person_spread_rate,
+                  d.reward_floor,
+                  d.keep_pace};
   info.limits.max_expansions = s.config.max_expansions;
   info.limits.max_body_kb = static_cast<long long>(s.config.max_body_kb);
   info.limits.max_map_pixels = s.config.max_map_pixels;

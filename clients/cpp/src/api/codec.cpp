@@ -256,6 +256,10 @@ ojson toJson(const PlanRequest& r) {
   if (p.lead_distance) o["lead_distance"] = *p.lead_distance;
   if (p.leaf) o["leaf"] = *p.leaf;
   if (p.map_aware_prediction) o["map_aware_prediction"] = *p.map_aware_prediction;
+  if (p.person_spread) o["person_spread"] = *p.person_spread;
+  if (p.person_spread_rate) o["person_spread_rate"] = *p.person_spread_rate;
+  if (p.reward_floor) o["reward_floor"] = *p.reward_floor;
+  if (p.keep_pace) o["keep_pace"] = *p.keep_pace;
   if (!o.empty()) j["options"] = std::move(o);
   return j;
 }
@@ -307,6 +311,10 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
     opt.lead_distance = in.optNumber(*o, "lead_distance", p);
     opt.leaf = in.optString(*o, "leaf", p);
     opt.map_aware_prediction = in.optBool(*o, "map_aware_prediction", p);
+    opt.person_spread = in.optNumber(*o, "person_spread", p);
+    opt.person_spread_rate = in.optNumber(*o, "person_spread_rate", p);
+    opt.reward_floor = in.optNumber(*o, "reward_floor", p);
+    opt.keep_pace = in.optBool(*o, "keep_pace", p);
   }
   return in.result(std::move(r));
 }
@@ -368,7 +376,10 @@ std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
                                     {o.safety_margin, "safety_margin"},
                                     {o.max_speed, "max_speed"},
                                     {o.acceleration, "acceleration"},
-                                    {o.lead_distance, "lead_distance"}}) {
+                                    {o.lead_distance, "lead_distance"},
+                                    {o.person_spread, "person_spread"},
+                                    {o.person_spread_rate, "person_spread_rate"},
+                                    {o.reward_floor, "reward_floor"}}) {
     if (value && !std::isfinite(*value))
       errors.push_back({std::string("/options/") + name, "number is not finite"});
   }
@@ -933,7 +944,11 @@ ojson toJson(const Info& info) {
                {"acceleration", d.acceleration},
                {"lead_distance", d.lead_distance},
                {"leaf", d.leaf},
-               {"map_aware_prediction", d.map_aware_prediction}}},
+               {"map_aware_prediction", d.map_aware_prediction},
+               {"person_spread", d.person_spread},
+               {"person_spread_rate", d.person_spread_rate},
+               {"reward_floor", d.reward_floor},
+               {"keep_pace", d.keep_pace}}},
              {"limits",
               {{"max_expansions", l.max_expansions},
                {"max_body_kb", l.max_body_kb},

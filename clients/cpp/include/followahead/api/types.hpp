@@ -53,6 +53,10 @@ struct PlanOptions {
   std::optional<double> lead_distance;       ///< m in front of the person
   std::optional<std::string> leaf;           ///< "net" | "zero" | "rollout"
   std::optional<bool> map_aware_prediction;  ///< the person walks along free space
+  std::optional<double> person_spread;       ///< m, the person's position spread the reward is averaged over
+  std::optional<double> person_spread_rate;  ///< m/s, its growth with the lead time
+  std::optional<double> reward_floor;        ///< the search's floor of eq. 1 and a step out of sight's value
+  std::optional<bool> keep_pace;             ///< also try keeping pace with the formation
   std::optional<std::uint64_t> seed;
 };
 
@@ -197,6 +201,10 @@ struct Info {
     double lead_distance = 0.0;
     std::string leaf;
     bool map_aware_prediction = false;
+    double person_spread = 0.0;
+    double person_spread_rate = 0.0;
+    double reward_floor = 0.0;
+    bool keep_pace = false;
   } planner;
   struct Limits {
     int max_expansions = 0;

@@ -37,6 +37,9 @@ struct MethodSpec {
   bool ahead = false;
   LeafValue leaf = LeafValue::Net;  ///< Lead's value beyond its horizon
   bool map_aware = true;            ///< Lead's prediction follows free space
+  bool spread = true;               ///< Lead averages each step's reward over the person's spread
+  double reward_floor = -2.0;       ///< Lead's floor of eq. 1 (-1: eq. 1's own)
+  bool keep_pace = true;            ///< Lead also tries keeping pace with the formation
   /// The bridge keeps planning for BridgeSpec::seek_for seconds after it would hold for a person out of
   /// sight: from the last history, the request's `now` the robot's time, so the service predicts the person
   /// forward and the robot goes where they are likely to be instead of stopping where it lost them.
