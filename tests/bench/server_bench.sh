@@ -2,7 +2,8 @@
 # End-to-end benchmark of fa-server over loopback with keep-alive (wrk):
 #   1. latency p50/p99 of POST /v1/plan at 364 expansions with tree=full, one connection (no queueing);
 #   2. plans/s at 100 expansions with tree=none, 8 connections on 2 wrk threads;
-#   3. the default method (lead) with tree=path, on 1 and on 8 connections.
+#   3. the default method (lead) with tree=path, on 1 and on 8 connections, and lead as it was before stop 19
+#      (lead_eq1) on 1.
 # 1 and 2 pin the paper's method (mcts_drl) so their figures compare with the earlier runs.
 # It also reads the server's plan-time histogram from /metrics and the server process's CPU time before and
 # after each run: the server's own overhead (HTTP + parse + validation + serialisation, kernel socket work
@@ -45,6 +46,9 @@ req["options"] = {"method": "mcts_drl", "expansions": 100, "tree": "none"}
 json.dump(req, open(sys.argv[2] + "/none.json", "w"))
 req["options"] = {"tree": "path"}
 json.dump(req, open(sys.argv[2] + "/lead.json", "w"))
+# The default before stop 19 (the report's lead_eq1), to compare in the same run.
+req["options"] = {"tree": "path", "keep_pace": False, "person_spread": 0, "person_spread_rate": 0, "reward_floor": -1}
+json.dump(req, open(sys.argv[2] + "/lead_eq1.json", "w"))
 PY
 
 plan_stats() {  # "<count> <sum seconds>" of followahead_plan_duration_seconds
@@ -95,6 +99,7 @@ run full "$tmp/full.json" -t1 -c1
 run none "$tmp/none.json" -t2 -c8
 run lead "$tmp/lead.json" -t1 -c1
 run lead8 "$tmp/lead.json" -t2 -c8
+run lead_eq1 "$tmp/lead_eq1.json" -t1 -c1
 echo "== Server-Timing (python http.client, one keep-alive connection)"
 timing full "$tmp/full.json"
 timing none "$tmp/none.json"
