@@ -56,7 +56,7 @@ class Lead {
     bool best_seen = false;
     for (std::size_t i = 0; i < n; ++i) {
       const bool pacing = !std::isnan(s_.pace[i].x());
-      if (pacing ? !keepPace(s_.pace[i]) : !pathTo(s_.goals[i])) {
+      if (pacing ? !keepPace(s_.pace[i], s_.goals[i]) : !pathTo(s_.goals[i])) {
         ++out_.stats.collisions;
         continue;
       }
@@ -249,8 +249,10 @@ class Lead {
   // The robot's poses per depth into s_.robot_at while it keeps pace with the formation point (ahead, left):
   // every substep it heads for where that point is now, turning on the spot while it is more than 45 deg off,
   // at up to max_speed with `acceleration`, braking so as to stop on it. False when a step's straight line
-  // breaks the margin or the point is not standable (then the goals driven to once cover it).
-  bool keepPace(const Eigen::Vector2d& offset) {
+  // breaks the margin or the point, or the goal handed over, is not standable (then the goals driven to once
+  // cover it). The goal is checked on its own as well: with max_depth 1 the horizon ends before it.
+  bool keepPace(const Eigen::Vector2d& offset, const Pose2D& goal) {
+    if (bounded_ && world_.exactClearance(goal.x, goal.y, radius_) < radius_) return false;
     std::vector<Pose2D>& at = s_.robot_at;
     at.assign(static_cast<std::size_t>(depth_) + 1, robot_);
     Pose2D r = robot_;

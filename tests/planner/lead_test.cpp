@@ -274,6 +274,9 @@ TEST(Lead, NeverAnAnswerWithoutAGoalForARobotOutOfContactOnARealMap) {
     if (map.exactClearance(px, py, 1.0) < 0.3) continue;
     ++planned;
     tight += c < config.robot_radius + config.safety_margin;
+    // Every third plan with a one-step horizon: the goals handed over reach beyond it (pacing hands over the
+    // formation a second ahead).
+    config.max_depth = planned % 3 == 0 ? 1 : 6;
     planner.plan(walkRequest(robot, px, py, ua(rng), 0.5), map, config, budget(300), r);
     ASSERT_EQ(r.status, PlanStatus::Ok) << robot.x << ", " << robot.y << ": " << r.reason;
     checkLeadTree(r);
