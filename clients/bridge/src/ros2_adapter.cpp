@@ -265,6 +265,7 @@ class Ros2Node {
   std::optional<PoseStamped> last_goal_;  // the goal out last, while following (for late goal readers) ...
   std::string last_goal_frame_;           // ... and the frame name its header points to
   uint32_t goal_readers_seen_ = 0;        // goal readers ever matched, as of the last tick
+  uint32_t start_readers_seen_ = 0;       // start-goal readers ever matched, as of the last tick
 };
 
 void Ros2Node::onTf(const TFMessage& m, bool is_static) {
@@ -425,6 +426,18 @@ void Ros2Node::tick(double now) {
     if (matched.total_count > goal_readers_seen_ && last_goal_ && !out.goal)
       dds_write(wr_goal_, &*last_goal_);
     goal_readers_seen_ = matched.total_count;
+  }
+  // Discovery is two one-way handshakes: the robot's reader can know the start-goal writer before the writer
+  // knows the reader, so the run's start goal can go out to nobody (and nav2 started late never starts). A
+  // start-goal reader new since the last tick starts the run on the current goal.
+  if (wr_start_goal_ && dds_get_publication_matched_status(wr_start_goal_, &matched) == DDS_RETCODE_OK) {
+    if (matched.total_count > start_readers_seen_) {
+      if (out.goal)
+        start_goal_due_ = true;
+      else if (last_goal_)
+        dds_write(wr_start_goal_, &*last_goal_);
+    }
+    start_readers_seen_ = matched.total_count;
   }
   if (out.goal) {
     PoseStamped g{};

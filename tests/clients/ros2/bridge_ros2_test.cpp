@@ -3,6 +3,7 @@
 // with nav2 publishes (tf2_ros's /tf and /tf_static, map_server's latched /map, a tracker's poses) with their
 // QoS, and checks what nav2 and rviz2 would get: the goal's frame, stamp and numbers (against the service
 // asked directly), the markers, the state. Each test process runs in its own loopback-only network namespace.
+#include <algorithm>
 #include <fstream>
 
 #include "../expected_goal.hpp"
@@ -325,9 +326,15 @@ TEST(BridgeRos2, ANamespacedRobotOnItsDomainWithTheShippedParameterFileAndNav2sF
       << lastState(*peer) << "\n"
       << rig.bridgeLog();
   const Seen seen = peer->seen();
-  ASSERT_EQ(seen.start_goals.size(), 1u) << "only the first goal of the run starts nav2's NavigateToPose";
-  EXPECT_EQ(seen.start_goals[0].stamp.seconds(), seen.goals[0].stamp.seconds());
-  EXPECT_EQ(seen.start_goals[0].pose.x, seen.goals[0].pose.x);
+  ASSERT_EQ(seen.start_goals.size(), 1u) << "only one goal of the run starts nav2's NavigateToPose";
+  // The first goal out, or (when the bridge's start-goal writer learnt of this reader only after it, as DDS
+  // discovery allows) the goal out when it did.
+  auto isGoalSeen = [&](const GoalSeen& s) {
+    return std::any_of(seen.goals.begin(), seen.goals.end(), [&](const GoalSeen& g) {
+      return g.stamp.seconds() == s.stamp.seconds() && g.pose.x == s.pose.x && g.pose.y == s.pose.y;
+    });
+  };
+  EXPECT_TRUE(isGoalSeen(seen.start_goals[0])) << "a start goal that no update carried";
   for (std::size_t i = 1; i < seen.goals.size(); ++i) {
     // nav2's GoalUpdater takes an update only when it is newer than the goal it runs.
     EXPECT_LT(seen.goals[i - 1].stamp, seen.goals[i].stamp);
@@ -342,6 +349,30 @@ TEST(BridgeRos2, ANamespacedRobotOnItsDomainWithTheShippedParameterFileAndNav2sF
       << "the shipped file names only real ones: " << log;
   EXPECT_EQ(stranger->matched(t.goal), 0);
   EXPECT_TRUE(stranger->seen().goals.empty() && stranger->seen().states.empty());
+
+  // nav2 started after the run's start goal went out: its goal_pose reader alone gets a start, the current
+  // goal, and the run goes on.
+  PeerTopics start_only;
+  start_only.tf = start_only.tf_static = start_only.person = start_only.people = start_only.map = "";
+  start_only.goal = start_only.tree = start_only.people_markers = start_only.state = "";
+  start_only.select_target = start_only.select_point = "";
+  start_only.start_goal = t.start_goal;
+  auto late_nav2 = makePeer(rig.domain(), start_only);
+  ASSERT_TRUE(Rig::runUntil(
+      step, [&] { return !late_nav2->seen().start_goals.empty(); }, 10s))
+      << "a late nav2 never got a start goal\n"
+      << rig.bridgeLog();
+  const GoalSeen late_start = late_nav2->seen().start_goals.front();
+  auto updateCarries = [&](const GoalSeen& s) {
+    const Seen now = peer->seen();
+    return std::any_of(now.goals.begin(), now.goals.end(), [&](const GoalSeen& g) {
+      return g.stamp.seconds() == s.stamp.seconds() && g.pose.x == s.pose.x && g.pose.y == s.pose.y;
+    });
+  };
+  EXPECT_TRUE(Rig::runUntil(
+      step, [&] { return updateCarries(late_start); }, 5s))
+      << "the late start is not a goal the run sent";
+  EXPECT_LE(peer->seen().start_goals.size(), 2u) << "the run restarted more than once for one new reader";
 }
 
 TEST(BridgeRos2, SimulationTimeAndMapFrameOdometry) {
