@@ -225,12 +225,22 @@ int main(int argc, char** argv) {
       spec.first_seed = closed_first_seed;
       if (!closed_default.empty()) spec.default_method = closed_default;
       if (!closed_only.empty()) {
-        for (ClosedLoopFamily& f : spec.families) {
-          std::vector<std::string> keep;
-          for (const std::string& s : f.scenarios)
-            if (std::find(closed_only.begin(), closed_only.end(), s) != closed_only.end()) keep.push_back(s);
-          f.scenarios = keep;
+        // A walk is named by its file, with or without ".yaml"; a name that picks nothing is a typo, not an
+        // empty run that reports every check as passed.
+        auto picks = [](const std::string& name, const std::string& file) {
+          return name == file || name + ".yaml" == file;
+        };
+        for (const std::string& name : closed_only) {
+          bool found = false;
+          for (const ClosedLoopFamily& f : spec.families)
+            for (const std::string& file : f.scenarios) found = found || picks(name, file);
+          if (!found) throw std::runtime_error("--only " + name + ": no such walk in " + closed_suite);
         }
+        for (ClosedLoopFamily& f : spec.families)
+          std::erase_if(f.scenarios, [&](const std::string& file) {
+            return std::none_of(closed_only.begin(), closed_only.end(),
+                                [&](const std::string& name) { return picks(name, file); });
+          });
         std::erase_if(spec.families, [](const ClosedLoopFamily& f) { return f.scenarios.empty(); });
       }
       auto qnet = loadQNet(weights, false);

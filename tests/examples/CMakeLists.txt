@@ -12,4 +12,8 @@ if(TARGET fa-sim)
   add_test(NAME SimReport.ThePapersClaimsHold
            COMMAND fa-sim report --check --out "${CMAKE_CURRENT_BINARY_DIR}/report")
   set_tests_properties(SimReport.ThePapersClaimsHold PROPERTIES TIMEOUT 600)
+  # A mistyped --only used to run nothing and print every check as passed.
+  add_test(NAME SimCli.AnOnlyThatPicksNoWalkIsAnError COMMAND fa-sim closed-loop --only no_such_walk --seeds 1)
+  set_tests_properties(SimCli.AnOnlyThatPicksNoWalkIsAnError
+                       PROPERTIES PASS_REGULAR_EXPRESSION "--only no_such_walk: no such walk in" TIMEOUT 60)
 endif()
