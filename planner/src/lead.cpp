@@ -15,9 +15,8 @@ constexpr double kNetGamma = 0.99;  // the discount the bundled Q-nets are train
 constexpr int kRolloutWalks = 4;
 constexpr int kRolloutSteps = 6;
 constexpr double kSubstep = 0.05;  // s, the drive model's integration step
-constexpr double kFar = 30.0;
-constexpr double kTurnFree = 0.5;  // m: goals closer than this keep the robot's heading        // m: the
-                                   // cost-to-go of a robot no path joins to the person
+constexpr double kFar = 30.0;      // m: the cost-to-go of a robot no path joins to the person
+constexpr double kTurnFree = 0.5;  // m: goals closer than this keep the robot's heading
 
 constexpr std::size_t kMaxCandidates = 127;  // a node's action index is an int8_t
 constexpr double kCarrotDepth = 2.0;         // steps ahead: the goal a pacing candidate hands over
