@@ -154,6 +154,11 @@ int main(int argc, char** argv) {
   int closed_first_seed = 0;
   closed->add_option("--first-seed", closed_first_seed,
                      "first seed (0: the suite's; another set to tune on than the one reported)");
+  double closed_max_speed = 0.0;
+  closed
+      ->add_option("--max-speed", closed_max_speed,
+                   "the robot base's top speed in m/s in place of 0.65 (what a faster base would do)")
+      ->check(CLI::Range(0.1, 3.0));
   std::string closed_default;
   closed->add_option("--default", closed_default, "the method the checks and the per-walk table are for");
   closed->add_option("--jobs", closed_jobs, "runs at a time")->capture_default_str();
@@ -223,6 +228,7 @@ int main(int argc, char** argv) {
       }
       if (closed_seeds > 0) spec.seeds = closed_seeds;
       spec.first_seed = closed_first_seed;
+      if (closed_max_speed > 0.0) spec.max_speed = closed_max_speed;
       if (!closed_default.empty()) spec.default_method = closed_default;
       if (!closed_only.empty()) {
         // A walk is named by its file, with or without ".yaml"; a name that picks nothing is a typo, not an

@@ -238,3 +238,30 @@ TEST(SimSuite, EveryWalkLoadsAndKeepsOffItsMap) {
   EXPECT_FALSE(spec.checks.gate.empty());
   EXPECT_EQ(spec.methods.front(), spec.baseline);
 }
+
+TEST(SimSuite, AFasterBaseIsAWhatIfTheSuiteNeverSets) {
+  ClosedLoopSpec spec = readClosedLoopSpec(kReal / "suite.yaml");
+  EXPECT_FALSE(spec.max_speed) << "a suite file sets the base's speed";
+  // One straight track, the baseline alone (no planner): the nav stack's top speed is the base's.
+  for (ClosedLoopFamily& f : spec.families)
+    f.scenarios.erase(f.scenarios.begin() + (f.id == "tracks"), f.scenarios.end());
+  std::erase_if(spec.families, [](const ClosedLoopFamily& f) { return f.scenarios.empty(); });
+  ASSERT_EQ(spec.families.size(), 1u);
+  spec.methods = {spec.baseline};
+  spec.seeds = 1;
+  const BackendFactory none = [](const Scenario&, std::shared_ptr<const World>) {
+    return std::unique_ptr<PlanBackend>();
+  };
+  auto topSpeed = [&](const ClosedLoopSpec& s) {
+    const ClosedLoopResult r = runClosedLoop(s, none, 1);
+    const RunResult& run = r.runs.begin()->second.at(s.baseline).front();
+    return *std::max_element(run.speed_trace.begin(), run.speed_trace.end());
+  };
+  EXPECT_LE(topSpeed(spec), NavStackConfig{}.max_speed + 1e-9);
+  spec.max_speed = 1.0;
+  const double fast = topSpeed(spec);
+  EXPECT_GT(fast, NavStackConfig{}.max_speed + 0.05) << "the base never drove faster";
+  EXPECT_LE(fast, 1.0 + 1e-9);
+  spec.max_speed = -1.0;
+  EXPECT_THROW(runClosedLoop(spec, none, 1), std::invalid_argument);
+}

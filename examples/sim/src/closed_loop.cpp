@@ -160,7 +160,12 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
   };
   std::vector<Entry> entries;
   const fs::path dir = spec.file.parent_path();
-  const SimOptions defaults;
+  SimOptions defaults;
+  if (spec.max_speed) {
+    if (!(std::isfinite(*spec.max_speed) && *spec.max_speed > 0.0))
+      throw std::invalid_argument("closed loop: max_speed must be a positive number of m/s");
+    defaults.nav.max_speed = *spec.max_speed;
+  }
   for (const ClosedLoopFamily& fam : spec.families) {
     for (const std::string& file : fam.scenarios) {
       Entry e;
@@ -211,6 +216,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
           backend = b.get();
         }
         SimOptions so;
+        so.nav = defaults.nav;
         so.seed = static_cast<std::uint64_t>(spec.first_seed + task.seed);
         so.costmap = e.costmap;
         RunResult r = simulate(e.scenario, *e.world, backend, method, so);
@@ -313,6 +319,9 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
               " >= " + fmt("%.2f", c.maps_reward_factor) + " x the best of the baseline, mcts and drl (" +
               best_name + " " + fmt("%.3f", best) + ")");
   }
+  if (spec.max_speed)
+    md << "**The robot base's top speed is " << fmt("%.2f", *spec.max_speed)
+       << " m/s here, not the suite's 0.65 m/s (`--max-speed`): a what-if, not the suite's figures.**\n\n";
   md << checks.str() << "\n";
   auto table = [&](const std::string& family, const std::string& title) {
     md << "**" << title << "**\n\n" << kHeader;

@@ -48,6 +48,10 @@ struct ClosedLoopSpec {
   std::optional<double> robot_radius, plan_margin;
   std::optional<DriveMode> drive;
   bool real_tracker = false;  ///< replace each scenario's observation by the default (real) tracker
+  /// m/s: the robot base's top speed in place of the navigation stack's 0.65 (the planner is told it too):
+  /// how much a faster base would follow better. Never set by a suite file, so the report's figures stay at
+  /// 0.65.
+  std::optional<double> max_speed;
 };
 
 /// Reads the suite file; throws std::runtime_error naming the file and the field.
