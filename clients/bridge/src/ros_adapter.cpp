@@ -1,6 +1,7 @@
 // The ROS 1 node: tf2 for the robot and person poses, the tracker's PoseStamped / PoseArray, the robot's
-// /map, goals to move_base, the state and the search tree for rviz. The rules are BridgeCore's (ROS-free);
-// this file only turns messages into its inputs and its outputs into messages.
+// /map, goals to move_base, the state and the search tree for rviz. The rules are BridgeCore's and
+// TfInputs' (ROS-free, shared with the ROS 2 mode); this file only turns messages into their inputs, tf2's
+// answers into TfLookup, and the outputs into messages.
 #include "followahead/bridge/ros_adapter.hpp"
 
 #include <chrono>
@@ -26,7 +27,7 @@
 
 #include "followahead/bridge/bridge_core.hpp"
 #include "followahead/bridge/markers.hpp"
-#include "followahead/bridge/wait_queue.hpp"
+#include "followahead/bridge/tf_inputs.hpp"
 #include "followahead/client/client.hpp"
 
 namespace followahead::bridge {
@@ -157,12 +158,49 @@ void readParameters(const ros::NodeHandle& pnh, BridgeSettings& s,
 
 // --- the node ---------------------------------------------------------------------------------------------
 
-/// One person message waiting for its transform: a PoseStamped (one pose) or a PoseArray.
-struct PersonMessage {
-  std_msgs::Header header;
-  std::vector<geometry_msgs::Pose> poses;
-  bool array = false;
-};
+// tf2_ros's answer in TfBuffer's terms. tf2 throws one ExtrapolationException for both ways; a time before
+// the newest the chain has is past its history (refused), a later one is not there yet (waited for).
+TfLookup lookUpInRos(const tf2_ros::Buffer& tf, const std::string& target, const std::string& source,
+                     std::optional<std::int64_t> time_ns) {
+  TfLookup out;
+  ros::Time at(0);
+  if (time_ns) at.fromNSec(static_cast<std::uint64_t>(std::max<std::int64_t>(*time_ns, 0)));
+  try {
+    const geometry_msgs::TransformStamped t = tf.lookupTransform(target, source, at);
+    const auto& v = t.transform.translation;
+    const auto& q = t.transform.rotation;
+    out.transform.translation = {v.x, v.y, v.z};
+    out.transform.rotation = Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized();
+    out.stamp_ns = static_cast<std::int64_t>(t.header.stamp.toNSec());
+  } catch (const tf2::ExtrapolationException& e) {
+    ros::Time newest;
+    try {
+      newest = tf.lookupTransform(target, source, ros::Time(0)).header.stamp;
+    } catch (const tf2::TransformException&) {
+    }
+    out.error = !newest.isZero() && at < newest ? TfError::ExtrapolationPast : TfError::ExtrapolationFuture;
+    out.message = e.what();
+  } catch (const tf2::ConnectivityException& e) {
+    out.error = TfError::NotConnected;
+    out.message = e.what();
+  } catch (const tf2::TransformException& e) {
+    out.error = TfError::UnknownFrame;
+    out.message = e.what();
+  }
+  return out;
+}
+
+PersonMessage personMessage(const std_msgs::Header& header, const std::vector<geometry_msgs::Pose>& poses,
+                            bool array) {
+  PersonMessage m;
+  m.stamp_ns = static_cast<std::int64_t>(header.stamp.toNSec());
+  m.frame = header.frame_id;
+  m.array = array;
+  for (const geometry_msgs::Pose& p : poses)
+    m.poses.push_back({p.position.x, p.position.y, p.position.z, p.orientation.x, p.orientation.y,
+                       p.orientation.z, p.orientation.w});
+  return m;
+}
 
 class RosNode {
  public:
@@ -175,7 +213,12 @@ class RosNode {
         map_frame_(setup_.core.map_frame),
         tf_(ros::Duration(30.0)),
         listener_(tf_, nh_),
-        waiting_(64) {}
+        inputs_(
+            core_,
+            [this](const std::string& target, const std::string& source,
+                   std::optional<std::int64_t> time_ns) { return lookUpInRos(tf_, target, source, time_ns); },
+            s_.ros.base_frame, s_.ros.transform_wait,
+            [](const std::string& line) { ROS_WARN_THROTTLE(2.0, "fa_bridge: %s", line.c_str()); }) {}
 
   int run(const std::atomic<bool>& stop);
 
@@ -185,16 +228,7 @@ class RosNode {
   void onMap(const nav_msgs::OccupancyGridConstPtr& m);
   void onSelectTarget(const std_msgs::StringConstPtr& m);
   void onSelectPoint(const geometry_msgs::PointStampedConstPtr& m);
-  void retryWaiting(double now);
-  // Tries to feed a person message to the core: Done (fed or refused) or Wait (its transform is not there
-  // yet).
-  WaitQueue<PersonMessage>::Try feedPerson(const PersonMessage& msg, double now, std::string& reason,
-                                           std::string& detail);
-  void lookUpRobotPose(double now);
   void tick(double now);
-  std::string transformName(const std::string& from) const {
-    return "transform " + from + " -> " + map_frame_;
-  }
   // Topic names starting with "~" are the node's private ones (NodeHandle methods refuse "~" names).
   ros::NodeHandle& handleFor(const std::string& topic) { return topic.rfind('~', 0) == 0 ? pnh_ : nh_; }
   static std::string bare(const std::string& topic) {
@@ -224,8 +258,8 @@ class RosNode {
   ros::NodeHandle pnh_{"~"};
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_;
-  std::mutex mutex_;  // guards core_ and waiting_; never held during an HTTP call
-  WaitQueue<PersonMessage> waiting_;
+  std::mutex mutex_;  // guards core_ and inputs_; never held during an HTTP call
+  TfInputs inputs_;
   ros::Publisher pub_goal_, pub_cancel_, pub_tree_, pub_people_, pub_state_;
   std::vector<ros::Subscriber> subs_;
   std::uint64_t answers_seen_ = 0;
@@ -247,102 +281,10 @@ void RosNode::onOdom(const nav_msgs::OdometryConstPtr& m) {
     ROS_WARN_THROTTLE(2.0, "fa_bridge: odometry refused: %s", r.why.c_str());
 }
 
-WaitQueue<PersonMessage>::Try RosNode::feedPerson(const PersonMessage& msg, double now, std::string& reason,
-                                                  std::string& detail) {
-  using Try = WaitQueue<PersonMessage>::Try;
-  const std::string& frame = msg.header.frame_id;
-  auto refuse = [&](const std::string& why_reason, const std::string& why) {
-    core_.refusePerson(why_reason, why, now);
-    ROS_WARN_THROTTLE(2.0, "fa_bridge: person pose refused: %s", why.c_str());
-    return Try::Done;
-  };
-  if (msg.header.stamp.isZero())
-    return refuse("person pose without a stamp", "a zero stamp (stamps must be explicit)");
-  if (frame.empty()) return refuse("person pose without a frame_id", "an empty frame_id");
-  geometry_msgs::TransformStamped tf;
-  if (frame == map_frame_) {
-    tf.transform.rotation.w = 1.0;
-  } else {
-    try {
-      tf = tf_.lookupTransform(map_frame_, frame, msg.header.stamp);
-    } catch (const tf2::ExtrapolationException& e) {
-      // Either tf has not caught up with the pose's stamp yet (wait a little), or the pose is older than tf's
-      // history.
-      ros::Time newest;
-      try {
-        newest = tf_.lookupTransform(map_frame_, frame, ros::Time(0)).header.stamp;
-      } catch (const tf2::TransformException&) {
-      }
-      if (!newest.isZero() && msg.header.stamp < newest) {
-        return refuse("person pose stale", std::string("older than tf's history: ") + e.what());
-      }
-      reason = transformName(frame) + " stale";
-      detail = e.what();
-      return Try::Wait;
-    } catch (const tf2::TransformException& e) {
-      return refuse("no " + transformName(frame), e.what());
-    }
-  }
-  const double stamp = msg.header.stamp.toSec();
-  auto toMap = [&](const geometry_msgs::Pose& p, double& x, double& y, std::optional<double>& theta) {
-    const auto& q = p.orientation;
-    // An all-zero quaternion is how many trackers say "no heading".
-    const bool heading = q.x != 0.0 || q.y != 0.0 || q.z != 0.0 || q.w != 0.0;
-    geometry_msgs::Pose out;
-    geometry_msgs::Pose in = p;
-    if (!heading) in.orientation.w = 1.0;
-    tf2::doTransform(in, out, tf);
-    x = out.position.x;
-    y = out.position.y;
-    if (heading) theta = yawOf(out.orientation);
-  };
-  if (!msg.array) {
-    PersonInput in;
-    in.stamp = stamp;
-    toMap(msg.poses.front(), in.x, in.y, in.theta);
-    const auto r = core_.addPerson(in, now);
-    if (r.status == InputStatus::Refused)
-      ROS_WARN_THROTTLE(2.0, "fa_bridge: person pose refused: %s", r.why.c_str());
-    return Try::Done;
-  }
-  PeopleInput in;
-  in.stamp = stamp;
-  for (const auto& p : msg.poses) {
-    PersonDetection d;
-    toMap(p, d.x, d.y, d.theta);
-    in.people.push_back(d);
-  }
-  const auto r = core_.addPeople(in, now);
-  if (r.result.status == InputStatus::Refused) {
-    ROS_WARN_THROTTLE(2.0, "fa_bridge: people refused: %s", r.result.why.c_str());
-  } else {
-    ROS_DEBUG("fa_bridge: people: %s", r.result.why.c_str());
-  }
-  return Try::Done;
-}
-
 void RosNode::onPerson(PersonMessage msg) {
   const double now = ros::Time::now().toSec();
   std::lock_guard lock(mutex_);
-  std::string reason, detail;
-  if (feedPerson(msg, now, reason, detail) == WaitQueue<PersonMessage>::Try::Wait) {
-    waiting_.push(
-        std::move(msg), now + s_.ros.transform_wait, reason, detail,
-        [&](PersonMessage&, const std::string& r, const std::string& d) { core_.refusePerson(r, d, now); });
-  }
-}
-
-void RosNode::retryWaiting(double now) {
-  if (waiting_.size() == 0) return;
-  waiting_.retry(
-      now,
-      [&](PersonMessage& m, std::string& reason, std::string& detail) {
-        return feedPerson(m, now, reason, detail);
-      },
-      [&](PersonMessage&, const std::string& reason, const std::string& detail) {
-        core_.refusePerson(reason, detail, now);
-        ROS_WARN_THROTTLE(2.0, "fa_bridge: person pose refused: %s (%s)", reason.c_str(), detail.c_str());
-      });
+  inputs_.addPerson(std::move(msg), now);
 }
 
 void RosNode::onMap(const nav_msgs::OccupancyGridConstPtr& m) {
@@ -399,30 +341,10 @@ void RosNode::onSelectPoint(const geometry_msgs::PointStampedConstPtr& m) {
   }
 }
 
-void RosNode::lookUpRobotPose(double now) {
-  const std::string& base = s_.ros.base_frame;
-  try {
-    // The newest time at which the whole chain (map -> odom -> base_link) is known.
-    const auto t = tf_.lookupTransform(map_frame_, base, ros::Time(0));
-    // A chain of static transforms only has stamp 0: it holds at any time.
-    const double stamp = t.header.stamp.isZero() ? now : t.header.stamp.toSec();
-    const auto& r = t.transform.rotation;
-    geometry_msgs::Quaternion q;
-    q.x = r.x, q.y = r.y, q.z = r.z, q.w = r.w;
-    const auto res = core_.addOdom(
-        {stamp, {t.transform.translation.x, t.transform.translation.y, yawOf(q)}, map_frame_}, now);
-    if (res.status == InputStatus::Refused)
-      ROS_WARN_THROTTLE(2.0, "fa_bridge: robot pose refused: %s", res.why.c_str());
-  } catch (const tf2::TransformException& e) {
-    core_.refuseRobotPose("no transform " + map_frame_ + " -> " + base, e.what(), now);
-    ROS_WARN_THROTTLE(2.0, "fa_bridge: no robot pose: %s", e.what());
-  }
-}
-
 void RosNode::tick(double now) {
   std::unique_lock lock(mutex_);
-  retryWaiting(now);
-  if (s_.ros.robot_pose == "tf") lookUpRobotPose(now);
+  inputs_.retryWaiting(now);
+  if (s_.ros.robot_pose == "tf") inputs_.lookUpRobotPose(now);
   const std::uint64_t before = answers_seen_;
   PlanFunction plan = [&](const client::PlanRequest& r) {
     lock.unlock();
@@ -493,10 +415,10 @@ int RosNode::run(const std::atomic<bool>& stop) {
   }
   subscribe<geometry_msgs::PoseStamped>(r.person_topic, 20,
                                         [this](const geometry_msgs::PoseStampedConstPtr& m) {
-                                          onPerson(PersonMessage{m->header, {m->pose}, false});
+                                          onPerson(personMessage(m->header, {m->pose}, false));
                                         });
   subscribe<geometry_msgs::PoseArray>(r.people_topic, 20, [this](const geometry_msgs::PoseArrayConstPtr& m) {
-    onPerson(PersonMessage{m->header, m->poses, true});
+    onPerson(personMessage(m->header, m->poses, true));
   });
   if (setup_.core.upload_map) {
     subscribe<nav_msgs::OccupancyGrid>(r.map_topic, 2,
@@ -545,14 +467,14 @@ int RosNode::run(const std::atomic<bool>& stop) {
       ROS_WARN("fa_bridge: ROS time jumped back from %.3f to %.3f: starting over", last_now, now);
       std::lock_guard lock(mutex_);
       core_.resetTime();
-      waiting_.clear();
+      inputs_.clear();
       next = -1.0;
     }
     last_now = now;
     if (next >= 0.0 && now < next) {
       {
         std::lock_guard lock(mutex_);
-        retryWaiting(now);
+        inputs_.retryWaiting(now);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
       continue;

@@ -7,8 +7,17 @@ namespace followahead::bridge {
 
 TfInputs::TfInputs(BridgeCore& core, const TfBuffer& tf, std::string base_frame, double transform_wait,
                    std::function<void(const std::string&)> log)
+    : TfInputs(
+          core,
+          [&tf](const std::string& target, const std::string& source, std::optional<std::int64_t> time_ns) {
+            return tf.lookup(target, source, time_ns);
+          },
+          std::move(base_frame), transform_wait, std::move(log)) {}
+
+TfInputs::TfInputs(BridgeCore& core, TransformLookup lookup, std::string base_frame, double transform_wait,
+                   std::function<void(const std::string&)> log)
     : core_(core),
-      tf_(tf),
+      lookup_(std::move(lookup)),
       map_frame_(core.config().map_frame),
       base_frame_(std::move(base_frame)),
       transform_wait_(transform_wait),
@@ -20,7 +29,7 @@ std::string TfInputs::transformName(const std::string& from) const {
 }
 
 void TfInputs::lookUpRobotPose(double now) {
-  const TfLookup t = tf_.lookup(map_frame_, base_frame_);
+  const TfLookup t = lookup_(map_frame_, base_frame_, std::nullopt);
   if (!t) {
     core_.refuseRobotPose("no transform " + map_frame_ + " -> " + base_frame_, t.message, now);
     log_("no robot pose: " + t.message);
@@ -48,7 +57,7 @@ WaitQueue<PersonMessage>::Try TfInputs::feed(const PersonMessage& msg, double no
   if (msg.poses.empty() && !msg.array) return Try::Done;
   RigidTransform to_map;
   if (msg.frame != map_frame_) {
-    const TfLookup t = tf_.lookup(map_frame_, msg.frame, msg.stamp_ns);
+    const TfLookup t = lookup_(map_frame_, msg.frame, msg.stamp_ns);
     switch (t.error) {
       case TfError::None:
         to_map = t.transform;
@@ -126,7 +135,7 @@ void TfInputs::retryWaiting(double now) {
 InputResult TfInputs::selectTargetNear(const std::string& frame, double x, double y, double z, double now) {
   Eigen::Vector3d p(x, y, z);
   if (!frame.empty() && frame != map_frame_) {
-    const TfLookup t = tf_.lookup(map_frame_, frame);
+    const TfLookup t = lookup_(map_frame_, frame, std::nullopt);
     if (!t) return {InputStatus::Refused, "no " + transformName(frame) + ": " + t.message, ""};
     p = t.transform.apply(p);
   }

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,9 +10,10 @@
 #include "followahead/bridge/tf_buffer.hpp"
 #include "followahead/bridge/wait_queue.hpp"
 
-// The ROS 2 mode's inputs that need tf, without DDS: the robot pose looked up as map -> base_link, person
-// poses transformed from their header frame at their stamp (waiting a little for tf to catch up), target
-// points. The adapter turns messages into these plain structs; this class feeds BridgeCore. Not thread-safe.
+// The inputs that need tf, without ROS or DDS: the robot pose looked up as map -> base_link, person poses
+// transformed from their header frame at their stamp (waiting a little for tf to catch up), target points.
+// Both ROS modes use it: the ROS 2 mode over the bridge's own TfBuffer, the ROS 1 node over tf2_ros's
+// buffer. The adapter turns messages into these plain structs; this class feeds BridgeCore. Not thread-safe.
 namespace followahead::bridge {
 
 /// A geometry_msgs/Pose as received: the quaternion unchecked (all zero = "no heading", as many trackers
@@ -30,10 +32,18 @@ struct PersonMessage {
   bool array = false;
 };
 
+/// Looks up the transform that maps points in `source` to `target`, at `time_ns` or, when unset, at the
+/// newest time the whole chain is known; TfBuffer::lookup's contract (extrapolation errors say which way).
+using TransformLookup = std::function<TfLookup(const std::string& target, const std::string& source,
+                                               std::optional<std::int64_t> time_ns)>;
+
 class TfInputs {
  public:
   /// `log` gets one line per refusal (the adapter throttles it). `transform_wait` (s): how long a person pose
   /// may wait for the transform at its stamp.
+  TfInputs(BridgeCore& core, TransformLookup lookup, std::string base_frame, double transform_wait,
+           std::function<void(const std::string&)> log);
+  /// Over the bridge's own buffer, which must outlive this.
   TfInputs(BridgeCore& core, const TfBuffer& tf, std::string base_frame, double transform_wait,
            std::function<void(const std::string&)> log);
 
@@ -57,7 +67,7 @@ class TfInputs {
                                      std::string& detail);
 
   BridgeCore& core_;
-  const TfBuffer& tf_;
+  TransformLookup lookup_;
   std::string map_frame_;
   std::string base_frame_;
   double transform_wait_;
