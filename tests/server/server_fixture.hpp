@@ -111,6 +111,10 @@ class ServerTest : public ::testing::Test {
   ServerProcess& start(std::vector<std::string> extra = {}) {
     server_ = std::make_unique<ServerProcess>(dir_, options(std::move(extra)));
     EXPECT_GT(server_->port(), 0) << server_->log();
+    // A server that exited or never answered /readyz fails here with its log, not later with a bare "no
+    // answer" (CI saw GET /livez fail right after a start once, under ASan).
+    EXPECT_TRUE(server_->ready()) << "fa-server not ready on port " << server_->port() << "\n"
+                                  << server_->log();
     return *server_;
   }
   fa_test::FaServerOptions options(std::vector<std::string> extra = {}) const {

@@ -12,7 +12,7 @@ TEST_F(ServerTest, OperationsRoutesAndRequestIds) {
   auto c = s.client();
   for (const char* path : {"/livez", "/healthz", "/readyz"}) {
     auto r = c.Get(path);
-    ASSERT_TRUE(r);
+    ASSERT_TRUE(r) << path << ": " << httplib::to_string(r.error()) << "\n" << s.log();
     EXPECT_EQ(r->status, 200) << path;
     EXPECT_FALSE(r->get_header_value("X-Request-ID").empty());
   }
