@@ -160,6 +160,11 @@ int main(int argc, char** argv) {
                    "the robot base's top speed in m/s in place of 0.65 (what a faster base would do)")
       ->check(CLI::Range(0.1, 3.0));
   std::string closed_default;
+  int closed_bound_cells = 0;
+  closed
+      ->add_option("--bound-cells", closed_bound_cells,
+                   "grid cells per step of the bound of what no planner could beat (default 5; 0: no bound)")
+      ->check(CLI::Range(0, 12));
   closed->add_option("--default", closed_default, "the method the checks and the per-walk table are for");
   closed->add_option("--jobs", closed_jobs, "runs at a time")->capture_default_str();
   closed->add_option("--csv", closed_csv, "write one row per run");
@@ -229,6 +234,7 @@ int main(int argc, char** argv) {
       if (closed_seeds > 0) spec.seeds = closed_seeds;
       spec.first_seed = closed_first_seed;
       if (closed_max_speed > 0.0) spec.max_speed = closed_max_speed;
+      if (closed->count("--bound-cells")) spec.bound_cells_per_step = closed_bound_cells;
       if (!closed_default.empty()) spec.default_method = closed_default;
       if (!closed_only.empty()) {
         // A walk is named by its file, with or without ".yaml"; a name that picks nothing is a typo, not an

@@ -10,6 +10,7 @@
 
 #include "followahead/io/map_io.hpp"
 #include "followahead/occupancy_grid.hpp"
+#include "followahead/sim/bound.hpp"
 #include "followahead/sim/closed_loop.hpp"
 #include "followahead/sim/nav_stack.hpp"
 #include "followahead/sim/scenario.hpp"
@@ -41,6 +42,16 @@ OccupancyGrid grid(double w, double h, double x0, double y0,
           cells[static_cast<std::size_t>(cy * info.width + cx)] = CellState::Occupied;
     }
   return OccupancyGrid(info, cells);
+}
+
+// A walk of `samples` (t, x, y, heading) scored every 0.5 s, the robot (radius 0.25) starting at `start`.
+Scenario walk(std::vector<TimedPose> samples, Pose2D start) {
+  Scenario sc;
+  sc.person = PersonTrajectory(std::move(samples));
+  sc.duration = sc.person.duration();
+  sc.robot.start = start;
+  sc.robot.radius = 0.25;
+  return sc;
 }
 
 }  // namespace
@@ -264,4 +275,58 @@ TEST(SimSuite, AFasterBaseIsAWhatIfTheSuiteNeverSets) {
   EXPECT_LE(fast, 1.0 + 1e-9);
   spec.max_speed = -1.0;
   EXPECT_THROW(runClosedLoop(spec, none, 1), std::invalid_argument);
+}
+
+TEST(SimBound, ARobotAlreadyInFormationWithAStandingPersonKeepsItEveryStep) {
+  const Scenario sc = walk({{0.0, 0.0, 0.0, 0.0}, {10.0, 0.0, 0.0, 0.0}}, {1.5, 0.0, 0.0});
+  const FollowBound b = followBound(sc, FreeSpace{});
+  ASSERT_EQ(b.steps, 20);
+  ASSERT_EQ(b.value.size(), b.alpha_weights.size());
+  EXPECT_DOUBLE_EQ(b.value.front(), 20.0);
+  FollowBoundTotals t;
+  t.add(b);
+  EXPECT_DOUBLE_EQ(t.maxShareInBand(), 1.0);
+  EXPECT_LT(t.minAlphaAtShare(0.85), 1.0) << "straight ahead, within the grid's rounding";
+}
+
+TEST(SimBound, ABaseSlowerThanTheWalkerFallsOutOfTheBandAFasterOneNever) {
+  // 10 s out along +x at 0.5 m/s and 10 s back.
+  const Scenario sc = walk({{0.0, 0.0, 0.0, 0.0}, {10.0, 5.0, 0.0, 0.0}, {20.0, 0.0, 0.0, std::numbers::pi}},
+                           {1.5, 0.0, 0.0});
+  auto band = [&](double v) {
+    FollowBoundConfig c;
+    c.max_speed = v;
+    return followBound(sc, FreeSpace{}, c).value.front();
+  };
+  EXPECT_DOUBLE_EQ(band(0.65), 40.0);
+  EXPECT_DOUBLE_EQ(band(1.3), 40.0);
+  EXPECT_LT(band(0.3), 40.0) << "a 0.3 m/s robot kept up with a 0.5 m/s walker";
+  EXPECT_GT(band(0.3), 0.0);
+}
+
+TEST(SimBound, WallsRoundTheRobotKeepItFromAPersonOutside) {
+  // The robot shut in a 2 m square room, the person standing 5 m away from it.
+  const Scenario sc = walk({{0.0, 7.0, 7.0, 0.0}, {20.0, 7.0, 7.0, 0.0}}, {2.0, 2.0, 0.0});
+  const OccupancyGrid open = grid(10, 10, 0, 0, {});
+  const OccupancyGrid room =
+      grid(10, 10, 0, 0,
+           {{{1.0, 1.0, 3.0, 1.1}}, {{1.0, 2.9, 3.0, 3.0}}, {{1.0, 1.0, 1.1, 3.0}}, {{2.9, 1.0, 3.0, 3.0}}});
+  EXPECT_GT(followBound(sc, open).value.front(), 10.0) << "5 m at 0.65 m/s takes 8 of the walk's 20 s";
+  EXPECT_DOUBLE_EQ(followBound(sc, room).value.front(), 0.0) << "the bound went through a wall";
+}
+
+TEST(SimBound, PooledBoundsTradeTimeInTheBandAgainstAlpha) {
+  FollowBoundTotals t;
+  t.add(FollowBound{10, {0.0, 1.0}, {8.0, 6.0}});
+  EXPECT_DOUBLE_EQ(t.maxShareInBand(), 0.8);
+  // At least 70 % at 1-2 m: 0.7 - alpha / 180 <= 0.6, so alpha >= 18 deg.
+  EXPECT_NEAR(t.minAlphaAtShare(0.7), 18.0, 1e-9);
+  EXPECT_TRUE(std::isinf(t.minAlphaAtShare(0.9))) << "no path is at 1-2 m 90 % of the time";
+  EXPECT_NEAR(t.maxShareAtAlpha(18.0), 0.7, 1e-9);
+  EXPECT_NEAR(t.maxShareAtAlpha(90.0), 0.8, 1e-9);
+  EXPECT_THROW(t.add(FollowBound{10, {0.0, 2.0}, {8.0, 6.0}}), std::invalid_argument);
+  Scenario sc = walk({{0.0, 0.0, 0.0, 0.0}, {10.0, 0.0, 0.0, 0.0}}, {1.5, 0.0, 0.0});
+  FollowBoundConfig bad;
+  bad.cells_per_step = 0;
+  EXPECT_THROW(followBound(sc, FreeSpace{}, bad), std::invalid_argument);
 }

@@ -29,7 +29,10 @@ checks:
   compare_on_maps: [ahead, mcts, drl, drl_masked]
   maps_family: maps
   tracks_family: tracks
-  gate: [contacts, no_goal, tracks_reward, maps_reward]
+  # `bound` (added with the bound, before its first run): no run of any method is at 1-2 m for more steps than
+  # its walk's offline optimum allows (2 steps of slack for the optimum's grid); a run above it means a wrong
+  # bound, not a good planner.
+  gate: [contacts, no_goal, tracks_reward, maps_reward, bound]
 # The tracks: from each of the seven ETH/UCY scenes of examples/data/trajectories, the two longest tracks that last
 # at least 20 s, walk 0.30-0.65 m/s on average and never faster than 1.5 m/s between two samples (the robot's top
 # speed is 0.65 m/s), each cut to its first 60 s. SimSuite.TheTracksAreTheRulesPick checks this list against the rule.

@@ -81,8 +81,8 @@ ClosedLoopSpec readClosedLoopSpec(const fs::path& file) {
     spec.checks.tracks_family = c["tracks_family"].as<std::string>(spec.checks.tracks_family);
     spec.checks.gate = stringList(c["gate"], f + ": checks.gate");
     for (const std::string& g : spec.checks.gate) {
-      static const char* kNames[] = {"contacts", "band",    "alpha",         "occlusion",
-                                     "lost",     "no_goal", "tracks_reward", "maps_reward"};
+      static const char* kNames[] = {"contacts", "band",          "alpha",       "occlusion", "lost",
+                                     "no_goal",  "tracks_reward", "maps_reward", "bound"};
       if (std::find(std::begin(kNames), std::end(kNames), g) == std::end(kNames))
         throw std::runtime_error(f + ": checks.gate: unknown check '" + g + "'");
     }
@@ -133,6 +133,12 @@ double ClosedLoopTotals::planMsQuantile(double q) const {
 }
 
 namespace {
+
+/// Steps a run may exceed its walk's bound by before the bound counts as wrong: the grid's optimum is a
+/// close lower estimate of the continuous one, not a proof.
+constexpr int kBoundSlackSteps = 2;
+
+double boundSpeed(const ClosedLoopSpec& spec) { return spec.max_speed.value_or(NavStackConfig{}.max_speed); }
 
 double formationBlocked(const Scenario& sc, const World& world) {
   int blocked = 0, n = 0;
@@ -189,9 +195,11 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
     int seed;
   };
   std::vector<Task> tasks;
-  for (std::size_t i = 0; i < entries.size(); ++i)
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    if (spec.bound_cells_per_step > 0) tasks.push_back({i, "", 0});  // the walk's bound
     for (const std::string& m : spec.methods)
       for (int s = 0; s < spec.seeds; ++s) tasks.push_back({i, m, s});
+  }
   for (const Entry& e : entries)
     for (const std::string& m : spec.methods)
       out.runs[e.file][m].resize(static_cast<std::size_t>(spec.seeds));
@@ -207,6 +215,15 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
       const Task& task = tasks[t];
       const Entry& e = entries[task.entry];
       try {
+        if (task.method.empty()) {
+          FollowBoundConfig bc;
+          bc.max_speed = defaults.nav.max_speed;
+          bc.cells_per_step = spec.bound_cells_per_step;
+          FollowBound b = followBound(e.scenario, *e.world, bc);
+          std::lock_guard<std::mutex> lock(mu);
+          out.bound[e.file] = std::move(b);
+          continue;
+        }
         MethodSpec method;
         findMethod(task.method, method);
         PlanBackend* backend = nullptr;
@@ -236,6 +253,13 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
   if (error) std::rethrow_exception(error);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+FollowBoundTotals boundTotals(const ClosedLoopResult& result, const std::string& family) {
+  FollowBoundTotals t;
+  for (const auto& [file, bound] : result.bound)
+    if (family.empty() || result.family_of.at(file) == family) t.add(bound);
+  return t;
 }
 
 ClosedLoopTotals totals(const ClosedLoopResult& result, const std::string& family,
@@ -319,6 +343,28 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
               " >= " + fmt("%.2f", c.maps_reward_factor) + " x the best of the baseline, mcts and drl (" +
               best_name + " " + fmt("%.3f", best) + ")");
   }
+  if (!result.bound.empty()) {
+    // A real robot is a unicycle under the bound's limits, so a run above its walk's bound is a wrong bound.
+    int above = 0, runs = 0;
+    std::string worst;
+    for (const auto& [file, by_method] : result.runs) {
+      const auto b = result.bound.find(file);
+      if (b == result.bound.end() || b->second.value.empty()) continue;
+      for (const auto& [m, rs] : by_method)
+        for (const RunResult& r : rs) {
+          ++runs;
+          const double in_band = r.metrics.share_in_band * r.metrics.steps;
+          if (in_band > b->second.value.front() + kBoundSlackSteps + 1e-9) {
+            ++above;
+            if (worst.empty()) worst = "; first: `" + m + "` on " + fs::path(file).stem().string();
+          }
+        }
+    }
+    check("bound", above == 0,
+          "no run is at 1-2 m for more steps than its walk's bound allows (+" +
+              std::to_string(kBoundSlackSteps) + "): " + std::to_string(above) + " of " +
+              std::to_string(runs) + " runs" + worst);
+  }
   if (spec.max_speed)
     md << "**The robot base's top speed is " << fmt("%.2f", *spec.max_speed)
        << " m/s here, not the suite's 0.65 m/s (`--max-speed`): a what-if, not the suite's figures.**\n\n";
@@ -335,17 +381,55 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
   };
   for (const ClosedLoopFamily& fam : spec.families) table(fam.id, fam.title);
   table("", "The whole suite");
+  if (!result.bound.empty()) {
+    md << "**What no planner could beat** (each walk's offline optimum: a robot that knows the person's "
+          "whole "
+          "walk and moves anywhere at "
+       << fmt("%.2f", boundSpeed(spec)) << " m/s with no heading and no acceleration limit, its footprint "
+       << "off the obstacles, on a grid of "
+       << fmt("%.3f", boundSpeed(spec) * 0.5 / spec.bound_cells_per_step)
+       << " m; `fa-sim closed-loop --bound-cells` for a finer grid. The least mean \\|alpha\\| and the most "
+          "time at 1-2 m under a limit on the other are Lagrangian bounds over "
+       << "several optima)\n\n"
+       << "| walks | time at 1-2 m: the most | mean \\|alpha\\| (deg) at "
+       << fmt("%.0f %%", 100 * c.min_share_in_band)
+       << " at 1-2 m: the least | time at 1-2 m at mean \\|alpha\\| <= " << fmt("%.0f", c.max_alpha_mean)
+       << " deg: the most |";
+    if (!def.empty()) md << " `" << def << "`: time at 1-2 m, mean \\|alpha\\| |";
+    md << "\n|---|---|---|---|" << (def.empty() ? "" : "---|") << "\n";
+    auto boundRow = [&](const std::string& family, const std::string& label) {
+      const FollowBoundTotals b = boundTotals(result, family);
+      const double least = b.minAlphaAtShare(c.min_share_in_band);
+      md << "| " << label << " | " << fmt("%.1f %%", 100 * b.maxShareInBand()) << " | "
+         << (std::isfinite(least) ? fmt("%.1f", least) : std::string("none reaches it")) << " | "
+         << fmt("%.1f %%", 100 * b.maxShareAtAlpha(c.max_alpha_mean)) << " |";
+      if (!def.empty()) {
+        const ClosedLoopTotals t = totals(result, family, def);
+        md << " " << fmt("%.1f %%", 100 * t.shareInBand()) << ", " << fmt("%.1f", t.alphaMean()) << " |";
+      }
+      md << "\n";
+    };
+    for (const ClosedLoopFamily& fam : spec.families) boundRow(fam.id, fam.id);
+    boundRow("", "the whole suite");
+    md << "\n";
+  }
   // Per walk: the default against the baseline, and how much the walk hides the person from the formation.
   md << "**Per walk** (mean over the seeds; `formation blocked`: share of the walk at which the point 1.5 m "
         "straight ahead of the person is in an obstacle or out of the person's sight, a property of the "
         "walk)\n\n"
-     << "| walk | family | formation blocked | baseline: at 1-2 m, reward/step, occluded |";
+     << "| walk | family | formation blocked | at 1-2 m: the most any planner could | baseline: at 1-2 m, "
+        "reward/step, occluded |";
   if (!def.empty()) md << " `" << def << "`: at 1-2 m, reward/step, occluded |";
-  md << "\n|---|---|---|---|" << (def.empty() ? "" : "---|") << "\n";
+  md << "\n|---|---|---|---|---|" << (def.empty() ? "" : "---|") << "\n";
   for (const ClosedLoopFamily& fam : spec.families) {
     for (const std::string& file : fam.scenarios) {
       md << "| " << fs::path(file).stem().string() << " | " << fam.id << " | "
-         << fmt("%.0f %%", 100 * result.formation_blocked.at(file)) << " |";
+         << fmt("%.0f %%", 100 * result.formation_blocked.at(file)) << " | ";
+      const auto b = result.bound.find(file);
+      md << (b == result.bound.end() || b->second.steps == 0
+                 ? std::string("-")
+                 : fmt("%.0f %%", 100 * b->second.value.front() / b->second.steps))
+         << " |";
       for (const std::string& m : {spec.baseline, def}) {
         if (m.empty()) continue;
         ClosedLoopTotals t;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "followahead/sim/bound.hpp"
 #include "followahead/sim/report.hpp"
 #include "followahead/sim/simulator.hpp"
 
@@ -52,6 +53,9 @@ struct ClosedLoopSpec {
   /// how much a faster base would follow better. Never set by a suite file, so the report's figures stay at
   /// 0.65.
   std::optional<double> max_speed;
+  /// The grid of each walk's bound (FollowBoundConfig::cells_per_step): finer to check that the bound has
+  /// converged; 0 skips the bounds.
+  int bound_cells_per_step = FollowBoundConfig{}.cells_per_step;
 };
 
 /// Reads the suite file; throws std::runtime_error naming the file and the field.
@@ -95,11 +99,16 @@ struct ClosedLoopResult {
   /// obstacles hide the person from a robot that stays in formation.
   std::map<std::string, double> formation_blocked;
   std::map<std::string, std::string> family_of;  ///< scenario file -> family id
-  double seconds = 0.0;                          ///< wall time of the suite
+  /// Per scenario file: what no planner could beat there (followBound at the suite's top speed).
+  std::map<std::string, FollowBound> bound;
+  double seconds = 0.0;  ///< wall time of the suite
 };
 
 /// Runs the suite, `jobs` runs at a time; prints progress to stderr.
 ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory& factory, int jobs);
+
+/// The walks' bounds pooled over the family, or over the whole suite when `family` is empty.
+FollowBoundTotals boundTotals(const ClosedLoopResult& result, const std::string& family);
 
 /// Totals of `method` over the family (every seed), or over the whole suite when `family` is empty.
 ClosedLoopTotals totals(const ClosedLoopResult& result, const std::string& family, const std::string& method);
