@@ -366,8 +366,9 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
               std::to_string(runs) + " runs" + worst);
   }
   if (spec.max_speed)
-    md << "**The robot base's top speed is " << fmt("%.2f", *spec.max_speed)
-       << " m/s here, not the suite's 0.65 m/s (`--max-speed`): a what-if, not the suite's figures.**\n\n";
+    md << "**The robot base's top speed is " << fmt("%.2f", *spec.max_speed) << " m/s here, not the suite's "
+       << fmt("%.2f", NavStackConfig{}.max_speed)
+       << " m/s (`--max-speed`): a what-if, not the suite's figures.**\n\n";
   md << checks.str() << "\n";
   auto table = [&](const std::string& family, const std::string& title) {
     md << "**" << title << "**\n\n" << kHeader;
