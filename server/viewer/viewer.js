@@ -120,9 +120,10 @@
   }
 
   function options() {
-    const int = (id) => { const v = Number($(id).value); return Number.isFinite(v) ? v : $(id).value; };
-    const o = { method: $('opt-method').value, expansions: int('opt-expansions'), depth: int('opt-depth'),
-                seed: int('opt-seed'), tree: 'full' };
+    const num = (id) => { const v = Number($(id).value); return Number.isFinite(v) ? v : $(id).value; };
+    const o = { method: $('opt-method').value, expansions: num('opt-expansions'), depth: num('opt-depth'),
+                seed: num('opt-seed'), robot_radius: num('opt-robot-radius'),
+                safety_margin: num('opt-safety-margin'), tree: 'full' };
     if ($('opt-predictor').value) o.predictor = $('opt-predictor').value;  // "": the method's own
     return o;
   }
@@ -189,6 +190,7 @@
     const set = (id, v) => { if (v !== undefined) $(id).value = v; };
     set('opt-method', o.method); set('opt-expansions', o.expansions); set('opt-depth', o.depth);
     set('opt-predictor', o.predictor); set('opt-seed', o.seed);
+    set('opt-robot-radius', o.robot_radius); set('opt-safety-margin', o.safety_margin);
     const mapId = req.map && req.map.id ? req.map.id : '';
     if ((state.map ? state.map.id : '') !== mapId && [...$('map').options].some((op) => op.value === mapId)) {
       $('map').value = mapId;
@@ -570,7 +572,8 @@
     ev.target.value = '';
     sendJson();
   });
-  for (const id of ['opt-method', 'opt-expansions', 'opt-depth', 'opt-predictor', 'opt-seed']) {
+  for (const id of ['opt-method', 'opt-expansions', 'opt-depth', 'opt-predictor', 'opt-seed', 'opt-robot-radius',
+                    'opt-safety-margin']) {
     $(id).addEventListener('change', () => { if ($('auto-plan').checked && ready()) plan(); });
   }
   window.addEventListener('resize', resize);

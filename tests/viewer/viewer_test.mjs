@@ -107,6 +107,8 @@ async function main() {
     const answer = await response.json();
     check(response.status() === 200 && answer.status === 'ok', 'the click planned', `${response.status()} ${answer.status || JSON.stringify(answer)} ${JSON.stringify(sent)}`);
     check(sent.map && sent.map.id === mapId && sent.human.history.length === history.length, 'the request names the map and the walk');
+    check(sent.options.robot_radius === 0.3 && sent.options.safety_margin === 0, 'the footprint options are sent',
+      JSON.stringify(sent.options));
     if (response.status() !== 200 || answer.status !== 'ok') throw new Error('no plan to check further');
     await page.waitForFunction((n) => Number(document.getElementById('canvas').dataset.planCount) >= n, 1);
 
@@ -158,6 +160,20 @@ async function main() {
     await page.selectOption('#map', mapId);
     check((await back).status() === 200, 'switching back to the map plans again');
 
+    // ---- the robot's footprint and margin, as a robot team would set theirs (one plan for both fields) ----
+    await page.uncheck('#auto-plan');
+    await page.fill('#opt-robot-radius', '0.45');
+    await page.fill('#opt-safety-margin', '0.1');
+    const wider = page.waitForResponse((r) => r.url().endsWith('/v1/plan') && r.request().method() === 'POST');
+    await page.click('#plan');
+    const widerRes = await wider;
+    const widerSent = widerRes.request().postDataJSON();
+    check(widerRes.status() === 200 && widerSent.options.robot_radius === 0.45 && widerSent.options.safety_margin === 0.1,
+      'the footprint and margin typed in are planned with', `${widerRes.status()} ${JSON.stringify(widerSent.options)}`);
+    await page.fill('#opt-robot-radius', '0.3');
+    await page.fill('#opt-safety-margin', '0');
+    await page.check('#auto-plan');
+
     check(problems.length === 0, 'no console errors while loading and planning', problems.join(' ; '));
     const before = problems.length;
 
@@ -185,14 +201,15 @@ async function main() {
     check(mal.status() === 400 && (await page.locator('#error-detail').innerText()) === malBody.detail, 'malformed JSON is explained', malBody.detail);
 
     // ---- a recorded request loads and plans again ----
-    const recorded = { ...sent, options: { ...sent.options, expansions: 150 } };
+    const recorded = { ...sent, options: { ...sent.options, expansions: 150, robot_radius: 0.35 } };
     await page.fill('#request-json', JSON.stringify(recorded));
     const again = page.waitForResponse((r) => r.url().endsWith('/v1/plan'));
     await page.click('#send-json');
     const ok2 = await again;
     check(ok2.status() === 200, 'a recorded request plans', String(ok2.status()));
     await page.waitForFunction(() => document.getElementById('error').hidden);
-    check(await page.locator('#opt-expansions').inputValue() === '150', 'the recorded options are adopted');
+    check(await page.locator('#opt-expansions').inputValue() === '150' &&
+          await page.locator('#opt-robot-radius').inputValue() === '0.35', 'the recorded options are adopted');
 
     // Chromium logs every 4xx fetch as "Failed to load resource"; only the statuses provoked above may appear.
     const provoked = [bad.status(), mal.status()];
