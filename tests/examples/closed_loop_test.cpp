@@ -330,3 +330,23 @@ TEST(SimBound, PooledBoundsTradeTimeInTheBandAgainstAlpha) {
   bad.cells_per_step = 0;
   EXPECT_THROW(followBound(sc, FreeSpace{}, bad), std::invalid_argument);
 }
+
+TEST(SimBound, ForesightPutsTheGoalAheadOfWhereTheWalkerWillBe) {
+  // Straight along +x at 0.5 m/s; the robot 1.5 m ahead. With the truth known, the goal 1.5 s on is still
+  // 1-2 m ahead of where the person will be then, on their line, facing their way.
+  const Scenario sc = walk({{0.0, 0.0, 0.0, 0.0}, {20.0, 10.0, 0.0, 0.0}}, {1.5, 0.0, 0.0});
+  auto open = [](double, double) { return true; };
+  const Pose2D goal = foresightGoal(sc, sc.robot.start, 0.0, open);
+  const TimedPose then = sc.person.poseAt(3 * sc.dt);
+  EXPECT_GE(goal.x - then.x, 1.0 - 0.11);
+  EXPECT_LE(goal.x - then.x, 2.0 + 0.11);
+  EXPECT_LT(std::abs(goal.y), 0.25);
+  EXPECT_NEAR(goal.theta, 0.0, 1e-9);
+  // Nowhere to stand but the robot's own cell: the goal stays there.
+  const Pose2D stuck = foresightGoal(sc, sc.robot.start, 2.0,
+                                     [](double x, double y) { return std::hypot(x - 1.5, y) < 0.06; });
+  EXPECT_LT(std::hypot(stuck.x - 1.5, stuck.y), 0.11);
+  ForesightConfig bad;
+  bad.carrot = bad.horizon + 1;
+  EXPECT_THROW(foresightGoal(sc, sc.robot.start, 2.0, open, bad), std::invalid_argument);
+}

@@ -227,7 +227,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
         MethodSpec method;
         findMethod(task.method, method);
         PlanBackend* backend = nullptr;
-        if (!method.stand && !method.ahead) {
+        if (!method.stand && !method.ahead && !method.foresight) {
           auto& b = backends[task.entry];
           if (!b) b = factory(e.scenario, e.world);
           backend = b.get();

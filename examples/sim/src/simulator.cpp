@@ -1,9 +1,12 @@
 #include "followahead/sim/simulator.hpp"
 
+#include "followahead/sim/bound.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -11,6 +14,7 @@
 #include <string>
 
 #include "followahead/reward.hpp"
+#include "followahead/sim/bound.hpp"
 #include "followahead/sim/tracker.hpp"
 
 namespace followahead::sim {
@@ -87,6 +91,9 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec oracle = row("mcts_drl_oracle", SearchMethod::MctsDrl, PredictorKind::Linear);
   oracle.oracle = true;
   t.push_back(oracle);
+  MethodSpec foresight = row("dp_oracle", SearchMethod::MctsDrl, PredictorKind::Linear);
+  foresight.foresight = true;
+  t.push_back(foresight);
   MethodSpec stand = row("stand", SearchMethod::MctsDrl, PredictorKind::Linear);
   stand.stand = true;
   t.push_back(stand);
@@ -282,7 +289,7 @@ void finishMetrics(RunResult& run, const Scenario& sc, double top_speed, double 
 RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend, const MethodSpec& method,
                    const SimOptions& opt) {
   opt.limits.validate();
-  const bool planner = !method.stand && !method.ahead;
+  const bool planner = !method.stand && !method.ahead && !method.foresight;
   if (planner && backend == nullptr) throw std::invalid_argument("simulate: method needs a plan backend");
   const DriveMode drive = sc.robot.drive;
   RunResult run;
@@ -315,6 +322,14 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   config.robot_radius = sc.robot.radius;  // the contact check below uses the radius alone
   config.safety_margin = sc.robot.plan_margin;
   const double plan_radius = config.robot_radius + config.safety_margin;
+  // Where `dp_oracle` may put a goal: where the navigation stack accepts one, or the planner's clearance.
+  const std::function<bool(double, double)> standable = [&](double x, double y) {
+    if (costmap && costmap->bounded()) {
+      const Eigen::Vector2i c = costmap->cellOf(x, y);
+      return costmap->inside(c.x(), c.y()) && costmap->standable(c.x(), c.y());
+    }
+    return world.exactClearance(x, y, plan_radius) >= plan_radius;
+  };
 
   Pose2D robot = sc.robot.start;
   UnicycleCommand cmd;  // the NavStack drive's current command (acceleration limits)
@@ -370,6 +385,11 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
       } else if (method.ahead) {
         goal = ahead.goal(request.history);
         have_goal = true;
+      } else if (method.foresight) {
+        ForesightConfig fc;
+        fc.max_speed = top_speed;
+        goal = foresightGoal(sc, robot, t, standable, fc);
+        have_goal = true;
       } else {
         if (method.oracle) {
           // Lead reads 3 s past its horizon.
@@ -406,7 +426,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
             if (!nav->setGoal(robot, goal)) step.hold = "navigation stack: no path to the goal";
           }
           holding = false;
-        } else if (!method.ahead) {
+        } else if (planner) {
           // The paper's robot (a navigation stack driving to the goal 3 s ahead): straight at the goal on the
           // plan's clock; where that line is blocked, the tree's collision-free path instead.
           const bool direct = drive == DriveMode::Direct &&

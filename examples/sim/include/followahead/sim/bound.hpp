@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -35,6 +36,26 @@ struct FollowBound {
 
 /// The walk's bound. Throws std::invalid_argument on a bad config.
 FollowBound followBound(const Scenario& scenario, const World& world, const FollowBoundConfig& config = {});
+
+/// A diagnostic planner with foresight (`fa-sim`'s `dp_oracle`): from the robot's pose, the same optimum over
+/// the person's true next `horizon` steps (steps at 1-2 m minus `alpha_weight` |alpha| / 180 deg), on the
+/// cells a navigation stack accepts as goals; the goal is that path's cell `carrot` steps ahead, facing the
+/// person's heading then. What a perfect prediction buys a robot driven by a goal every 0.5 s, for comparison
+/// with the bound (no drive) and with `lead_oracle` (lead's search given the truth).
+struct ForesightConfig {
+  double max_speed = 0.65;  ///< m/s
+  int cells_per_step = 3;
+  int horizon = 16;  ///< steps of the true future (8 s)
+  int carrot = 3;    ///< steps ahead on the optimum: the goal handed over
+  double alpha_weight = 1.0;
+  double margin = 3.0;
+};
+
+/// The goal at time `t` for a robot at `robot`; `standable(x, y)` says where the robot may be. Throws
+/// std::invalid_argument on a bad config.
+Pose2D foresightGoal(const Scenario& scenario, const Pose2D& robot, double t,
+                     const std::function<bool(double, double)>& standable,
+                     const ForesightConfig& config = {});
 
 /// Bounds pooled over walks (each walk's optimum is its own; a planner scores at most their sum).
 struct FollowBoundTotals {

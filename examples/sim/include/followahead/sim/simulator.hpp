@@ -35,6 +35,10 @@ struct MethodSpec {
   /// direction of the last second's observed displacement (kept while that is shorter than 0.15 m), facing
   /// that way. What a robotics team tries first; the `ahead` baseline beside every method.
   bool ahead = false;
+  /// No planner either, and a diagnostic like `oracle`: the goal is foresightGoal's, the grid optimum over
+  /// the person's true next 8 s (`dp_oracle`): what perfect foresight buys a robot driven by a goal every 0.5
+  /// s.
+  bool foresight = false;
   LeafValue leaf = LeafValue::Net;  ///< Lead's value beyond its horizon
   bool map_aware = true;            ///< Lead's prediction follows free space
   bool spread = true;               ///< Lead averages each step's reward over the person's spread
