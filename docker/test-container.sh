@@ -163,17 +163,25 @@ say "fa-bridge: SIGTERM: exit 0"
 podman run -d --name "$name-ros2" --network none --read-only --cap-drop ALL --security-opt no-new-privileges \
   --entrypoint /usr/local/bin/fa-bridge -e FA_SERVER=http://127.0.0.1:9 -e FA_BRIDGE_ADAPTER=ros2 \
   -e ROS_DOMAIN_ID=7 -e CYCLONEDDS_URI= "$image" >/dev/null || fail "podman run fa-bridge --adapter ros2"
-for _ in $(seq 1 100); do
-  podman logs "$name-ros2" 2>&1 | grep -q 'state: waiting: no transform map -> base_link' && break
-  sleep 0.1
+# The log is read into a variable before grep: under `set -o pipefail`, `podman logs | grep -q` fails when grep
+# stops at a match while podman is still writing (SIGPIPE), which once failed a CI run whose log had both lines.
+# The deadline is wall-clock, not a count of polls, since each `podman logs` takes its own time.
+ros2_log() { podman logs "$name-ros2" 2>&1; }
+t_ros2=$SECONDS
+until grep -q 'state: waiting: no transform map -> base_link' <<<"$(ros2_log)"; do
+  [ $((SECONDS - t_ros2)) -lt 60 ] || break
+  [ "$(podman inspect --format '{{.State.Running}}' "$name-ros2")" = true ] || break
+  sleep 0.2
 done
-podman logs "$name-ros2" 2>&1 | grep -q '^fa-bridge: ROS 2 node /fa_bridge on DDS domain 7' \
-  && podman logs "$name-ros2" 2>&1 | grep -q 'state: waiting: no transform map -> base_link' \
-  || { podman logs "$name-ros2" >&2; fail "fa-bridge's ros2 mode did not start on domain 7"; }
+ros2_s=$((SECONDS - t_ros2))
+log=$(ros2_log)
+grep -q '^fa-bridge: ROS 2 node /fa_bridge on DDS domain 7' <<<"$log" \
+  && grep -q 'state: waiting: no transform map -> base_link' <<<"$log" \
+  || { printf '%s\n' "$log" >&2; fail "fa-bridge's ros2 mode did not start on domain 7"; }
 podman stop -t 10 "$name-ros2" >/dev/null
 [ "$(podman inspect --format '{{.State.ExitCode}}' "$name-ros2")" = 0 ] \
   || { podman logs "$name-ros2" >&2; fail "fa-bridge ros2 exit code after SIGTERM"; }
-say "fa-bridge --adapter ros2: participant on domain 7, state published, SIGTERM: exit 0"
+say "fa-bridge --adapter ros2: participant on domain 7, state published within ${ros2_s} s, SIGTERM: exit 0"
 
 # SIGTERM to PID 1: a clean exit (0) well inside podman's 10 s before SIGKILL.
 t_stop=$(date +%s%N)
