@@ -227,7 +227,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
         MethodSpec method;
         findMethod(task.method, method);
         PlanBackend* backend = nullptr;
-        if (!method.stand && !method.ahead && !method.foresight) {
+        if (method.plans()) {
           auto& b = backends[task.entry];
           if (!b) b = factory(e.scenario, e.world);
           backend = b.get();
@@ -384,8 +384,7 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
   table("", "The whole suite");
   if (!result.bound.empty()) {
     md << "**What no planner could beat** (each walk's offline optimum: a robot that knows the person's "
-          "whole "
-          "walk and moves anywhere at "
+          "whole walk and moves anywhere at "
        << fmt("%.2f", boundSpeed(spec)) << " m/s with no heading and no acceleration limit, its footprint "
        << "off the obstacles, on a grid of "
        << fmt("%.3f", boundSpeed(spec) * 0.5 / spec.bound_cells_per_step)

@@ -1,7 +1,5 @@
 #include "followahead/sim/simulator.hpp"
 
-#include "followahead/sim/bound.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -289,7 +287,7 @@ void finishMetrics(RunResult& run, const Scenario& sc, double top_speed, double 
 RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend, const MethodSpec& method,
                    const SimOptions& opt) {
   opt.limits.validate();
-  const bool planner = !method.stand && !method.ahead && !method.foresight;
+  const bool planner = method.plans();
   if (planner && backend == nullptr) throw std::invalid_argument("simulate: method needs a plan backend");
   const DriveMode drive = sc.robot.drive;
   RunResult run;

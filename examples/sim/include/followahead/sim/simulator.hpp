@@ -48,6 +48,9 @@ struct MethodSpec {
   /// sight: from the last history, the request's `now` the robot's time, so the service predicts the person
   /// forward and the robot goes where they are likely to be instead of stopping where it lost them.
   bool seek = false;
+
+  /// True when the goal comes from a plan backend (the planner library or a server), not from the simulator.
+  bool plans() const { return !stand && !ahead && !foresight; }
 };
 
 /// Metres ahead of the person the `ahead` baseline puts its goal (the middle of eq. 1's [1, 2] m band).
