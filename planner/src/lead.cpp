@@ -18,11 +18,27 @@ constexpr double kSubstep = 0.05;  // s, the drive model's integration step
 constexpr double kFar = 30.0;      // m: the cost-to-go of a robot no path joins to the person
 constexpr double kTurnFree = 0.5;  // m: goals closer than this keep the robot's heading
 
+// The formation tail: weight of the time to reach the formation point where obstacles are near the person
+// (against 1 in open space), and the clearance round the person that counts as open space beyond the lead.
+constexpr double kFormationNearWeight = 0.1;
+constexpr double kOpenBeyondLead = 1.0;  // m
+
 constexpr std::size_t kMaxCandidates = 127;  // a node's action index is an int8_t
 constexpr double kCarrotDepth = 2.0;         // steps ahead: the goal a pacing candidate hands over
 constexpr double kNoPace = std::numeric_limits<double>::quiet_NaN();
 
 Pose2D toPose(const TimedPose& p) { return {p.x, p.y, p.theta}; }
+
+// Seconds a robot at `speed` needs to reach a point `offset` away that moves at `velocity` (in straight
+// lines): the positive root of (speed^2 - |velocity|^2) t^2 - 2 (offset . velocity) t - |offset|^2 = 0, that
+// is |offset + velocity t| = speed t. In the first term the point's speed is at most 0.8 of the robot's, so
+// that a walker as fast as the robot gives a finite time that still grows with how far behind the robot is.
+double interceptTime(const Eigen::Vector2d& offset, const Eigen::Vector2d& velocity, double speed) {
+  const double vp = std::min(velocity.norm(), 0.8 * speed);
+  const double a = speed * speed - vp * vp;
+  const double b = offset.dot(velocity);
+  return (b + std::sqrt(std::max(0.0, b * b + a * offset.squaredNorm()))) / a;
+}
 
 class Lead {
  public:
@@ -409,7 +425,12 @@ class Lead {
   // Beyond the horizon: the robot still has to close the distance to the person round the obstacles (the
   // cost-to-go: the shortest path to the person at the horizon, less the lead and half a metre, at max_speed,
   // every step of it worth reward_floor), then the leaf value. In the units of the horizon's discounted
-  // rewards.
+  // rewards. With formation_tail, the steps are instead (towards) those to reach the formation point lead
+  // ahead of the walking person, less half a metre: a robot behind or beside the person, or too close in
+  // front of them, has further to go than its distance says, at the speed the walker leaves it. In open space
+  // that counts in full; near obstacles, where the horizon's sight terms must decide (in full it lost the
+  // person at junctions on the tuning seeds), a tenth of the difference. Only where the formation point is
+  // free and in the person's sight: it is the same for every candidate of a hypothesis.
   double tail(const Pose2D& robot, const Pose2D& person, std::size_t h) {
     double distance = std::hypot(person.x - robot.x, person.y - robot.y);
     if (bounded_ && !world_.segmentClear({robot.x, robot.y}, {person.x, person.y}, c_.robot_radius)) {
@@ -419,7 +440,33 @@ class Lead {
       }
       distance = std::min(s_.to_person[h].length(robot.x, robot.y), kFar);
     }
-    const double steps = std::max(0.0, distance - c_.lead_distance - 0.5) / (c_.max_speed * c_.time_step);
+    double steps = std::max(0.0, distance - c_.lead_distance - 0.5) / (c_.max_speed * c_.time_step);
+    if (c_.formation_tail) {
+      const Eigen::Vector2d heading(std::cos(person.theta), std::sin(person.theta));
+      const Eigen::Vector2d at(person.x, person.y), front = at + c_.lead_distance * heading;
+      if (formation_weight_[h] < 0.0) {  // once per hypothesis: it depends on the person alone
+        const double open = c_.lead_distance + kOpenBeyondLead;
+        double w = 1.0;
+        if (bounded_) {
+          if (world_.exactClearance(front.x(), front.y(), radius_) < radius_ ||
+              !world_.segmentClear(at, front, c_.robot_radius))
+            w = 0.0;
+          else if (world_.exactClearance(person.x, person.y, open) < open)
+            w = kFormationNearWeight;
+        }
+        formation_weight_[h] = w;
+      }
+      const double weight = formation_weight_[h];
+      if (weight > 0.0) {
+        const Pose2D before = humanAt(depth_ - 1, h);
+        const Eigen::Vector2d velocity = (at - Eigen::Vector2d(before.x, before.y)) / c_.time_step;
+        const double straight = std::hypot(person.x - robot.x, person.y - robot.y);
+        const double v = c_.max_speed;
+        const double t = interceptTime(front - Eigen::Vector2d(robot.x, robot.y), velocity, v) +
+                         std::max(0.0, distance - straight) / v;  // the detour round obstacles
+        steps += weight * std::max(0.0, std::max(0.0, t - 0.5 / v) / c_.time_step - steps);
+      }
+    }
     const double g = c_.discount, gn = std::pow(g, steps);
     const double floor = c_.reward_floor;
     const double closing = g < 1.0 ? floor * g * (1.0 - gn) / (1.0 - g) : floor * steps;
@@ -496,6 +543,7 @@ class Lead {
   bool bounded_ = false;
   bool field_ready_ = false;
   bool to_person_ready_[4] = {false, false, false, false};
+  double formation_weight_[4] = {-1.0, -1.0, -1.0, -1.0};  ///< per hypothesis; < 0: not yet known
   double root_value_sum_ = 0.0;
   std::vector<std::size_t> level_start_;
   std::vector<std::size_t> rank_;

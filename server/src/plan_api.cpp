@@ -109,6 +109,7 @@ std::optional<Problem> planQueryFrom(const api::PlanRequest& r, int max_expansio
   if (o.person_spread_rate) c.person_spread_rate = *o.person_spread_rate;
   if (o.reward_floor) c.reward_floor = *o.reward_floor;
   if (o.keep_pace) c.keep_pace = *o.keep_pace;
+  if (o.formation_tail) c.formation_tail = *o.formation_tail;
   if (o.leaf && !parseLeafValue(*o.leaf, c.leaf))
     return unprocessable("/options/leaf", "leaf is one of net, zero, rollout");
   if (o.tree) {

@@ -170,9 +170,12 @@ const LeadStates& leadStates(const std::string& map) {
   return cache.emplace(map, std::move(st)).first->second;
 }
 
-// `previous`: the default of stop 18 (`lead_eq1` in the report: goals driven to once, eq. 1 at the predicted
-// point), beside today's, in the same run.
-void BM_PlanLead(benchmark::State& state, const std::string& map, bool previous = false) {
+// Earlier defaults beside today's, in the same run: `Eq1` that of stop 18 (`lead_eq1` in the report: goals
+// driven to once, eq. 1 at the predicted point), and `Formation` today's with the tail valued by the time to
+// reach the formation point (`lead_formation`, a candidate).
+enum class LeadVariant { Today, Eq1, Formation };
+
+void BM_PlanLead(benchmark::State& state, const std::string& map, LeadVariant variant = LeadVariant::Today) {
   static const auto net =
       std::make_shared<const QNet>(io::readWeightsFile(FA_SOURCE_DIR "/models/qnet-lead.json"));
   const LeadStates& st = leadStates(map);
@@ -183,7 +186,8 @@ void BM_PlanLead(benchmark::State& state, const std::string& map, bool previous 
   SearchConfig config = SearchConfig::lead();
   config.robot_radius = 0.25;
   config.safety_margin = 0.15;
-  if (previous) {
+  config.formation_tail = variant == LeadVariant::Formation;
+  if (variant == LeadVariant::Eq1) {
     config.keep_pace = false;
     config.person_spread = config.person_spread_rate = 0.0;
     config.reward_floor = -1.0;
@@ -210,14 +214,27 @@ BENCHMARK_CAPTURE(BM_PlanLead, aws_small_house, std::string("house"))->Unit(benc
 BENCHMARK_CAPTURE(BM_PlanLead, aws_bookstore, std::string("bookstore"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse, std::string("warehouse"))->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world, std::string("tb3"))->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, willow_garage_eq1, std::string("willow"), true)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, aws_small_house_eq1, std::string("house"), true)
+BENCHMARK_CAPTURE(BM_PlanLead, willow_garage_eq1, std::string("willow"), LeadVariant::Eq1)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, aws_bookstore_eq1, std::string("bookstore"), true)
+BENCHMARK_CAPTURE(BM_PlanLead, aws_small_house_eq1, std::string("house"), LeadVariant::Eq1)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse_eq1, std::string("warehouse"), true)
+BENCHMARK_CAPTURE(BM_PlanLead, aws_bookstore_eq1, std::string("bookstore"), LeadVariant::Eq1)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world_eq1, std::string("tb3"), true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse_eq1, std::string("warehouse"), LeadVariant::Eq1)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world_eq1, std::string("tb3"), LeadVariant::Eq1)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, willow_garage_formation, std::string("willow"), LeadVariant::Formation)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, aws_small_house_formation, std::string("house"), LeadVariant::Formation)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, aws_bookstore_formation, std::string("bookstore"), LeadVariant::Formation)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse_formation, std::string("warehouse"),
+                  LeadVariant::Formation)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world_formation, std::string("tb3"), LeadVariant::Formation)
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_PlanMctsDrl_64x64)->Apply(budgets);
 BENCHMARK(BM_PlanMctsDrl_16)->Apply(budgets);

@@ -228,6 +228,24 @@ TEST(Lead, AFasterRobotKeepsPaceWithTheFormationInsteadOfRunningAheadAndWaiting)
   EXPECT_LT(mean_pace, mean_once - 0.1);
 }
 
+// A robot behind a walker at 1.5 m is in the band but 3 m from the formation, and gains on it at only the
+// speed the walker leaves it: with formation_tail the search values what lies beyond its horizon by the time
+// to reach the point 1.5 m ahead, and ends its horizon nearer that point than the distance-only tail does.
+TEST(Lead, TheFormationTailTakesARobotBehindTheWalkerNearerTheFront) {
+  Planner planner(steeringNet());
+  auto miss = [&](bool formation_tail) {
+    SearchConfig c = leadConfig();
+    c.formation_tail = formation_tail;
+    const PlanRequest req = walkRequest({-1.5, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.5);
+    const PlanResult r = planner.plan(req, FreeSpace{}, c, budget(300));
+    EXPECT_EQ(r.status, PlanStatus::Ok) << r.reason;
+    const TimedPose& p = r.human_prediction.back();
+    const Pose2D& end = r.path.back();
+    return std::hypot(end.x - (p.x + 1.5 * std::cos(p.theta)), end.y - (p.y + 1.5 * std::sin(p.theta)));
+  };
+  EXPECT_LT(miss(true), miss(false) - 0.3);
+}
+
 // Tree layout: siblings contiguous, each node its parent's child, the goal's chain the answer's path.
 void checkLeadTree(const PlanResult& r) {
   const SearchTree& t = r.tree;

@@ -71,6 +71,7 @@ api::PlanRequest leadRequest() {
   o.person_spread_rate = 0.1;
   o.reward_floor = -3.0;
   o.keep_pace = false;
+  o.formation_tail = true;
   return r;
 }
 
@@ -125,6 +126,7 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   EXPECT_DOUBLE_EQ(q.config.person_spread_rate, 0.1);
   EXPECT_DOUBLE_EQ(q.config.reward_floor, -3.0);
   EXPECT_FALSE(q.config.keep_pace);
+  EXPECT_TRUE(q.config.formation_tail);
   EXPECT_EQ(q.request.now, std::optional<double>(11.25));
   auto back = api::planRequestFromJson(json::parse(text));
   ASSERT_TRUE(back);

@@ -64,6 +64,10 @@ struct SearchConfig {
   /// Also try keeping pace with the formation (handing over its point a second ahead, re-planned every step)
   /// besides goals driven to once, which a robot faster than the person overshoots and then waits at.
   bool keep_pace = true;
+  /// Value beyond the horizon by the time to reach the formation point ahead of the walking person, not only
+  /// by the distance to the person (lead.cpp's tail says how). Off: it did not meet the rule for a new
+  /// default (examples/results/REPORT.md, `lead_formation`).
+  bool formation_tail = false;
 
   void validate() const;
 

@@ -260,6 +260,7 @@ ojson toJson(const PlanRequest& r) {
   if (p.person_spread_rate) o["person_spread_rate"] = *p.person_spread_rate;
   if (p.reward_floor) o["reward_floor"] = *p.reward_floor;
   if (p.keep_pace) o["keep_pace"] = *p.keep_pace;
+  if (p.formation_tail) o["formation_tail"] = *p.formation_tail;
   if (!o.empty()) j["options"] = std::move(o);
   return j;
 }
@@ -315,6 +316,7 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
     opt.person_spread_rate = in.optNumber(*o, "person_spread_rate", p);
     opt.reward_floor = in.optNumber(*o, "reward_floor", p);
     opt.keep_pace = in.optBool(*o, "keep_pace", p);
+    opt.formation_tail = in.optBool(*o, "formation_tail", p);
   }
   return in.result(std::move(r));
 }
@@ -948,7 +950,8 @@ ojson toJson(const Info& info) {
                {"person_spread", d.person_spread},
                {"person_spread_rate", d.person_spread_rate},
                {"reward_floor", d.reward_floor},
-               {"keep_pace", d.keep_pace}}},
+               {"keep_pace", d.keep_pace},
+               {"formation_tail", d.formation_tail}}},
              {"limits",
               {{"max_expansions", l.max_expansions},
                {"max_body_kb", l.max_body_kb},

@@ -57,6 +57,7 @@ struct PlanOptions {
   std::optional<double> person_spread_rate;  ///< m/s, its growth with the lead time
   std::optional<double> reward_floor;        ///< the search's floor of eq. 1 and a step out of sight's value
   std::optional<bool> keep_pace;             ///< also try keeping pace with the formation
+  std::optional<bool> formation_tail;        ///< value beyond the horizon by the time to the formation point
   std::optional<std::uint64_t> seed;
 };
 
@@ -205,6 +206,7 @@ struct Info {
     double person_spread_rate = 0.0;
     double reward_floor = 0.0;
     bool keep_pace = false;
+    bool formation_tail = false;
   } planner;
   struct Limits {
     int max_expansions = 0;
