@@ -13,6 +13,7 @@
 # Methods: the baseline; the paper's three and our variants of them; `lead` (the service's default) and its
 # ablations (what the search tries and values: `lead_eq1` is the default until stop 19, goals driven to once and
 # eq. 1 itself at the predicted pose; `lead_no_pace` without the candidates that keep pace with the formation,
+# `lead_formation` with the tail valued by the time to reach the formation point (a candidate, not the default),
 # `lead_point` without the person's spread, `lead_clipped` at eq. 1's floor of -1; the leaf value: net / zero /
 # rollouts; the predictor: the paper's line fit; the map-aware ways; the bridge's seeking of a lost person, which
 # every lead row has as fa-bridge does by default, and `lead_hold` not);
@@ -22,8 +23,8 @@
 seeds: 3
 baseline: ahead
 default: lead
-methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_eq1, lead_no_pace, lead_point,
-          lead_clipped, lead_zero, lead_rollout, lead_linear, lead_no_map_prediction, lead_hold, lead_oracle,
+methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_eq1, lead_no_pace, lead_formation,
+          lead_point, lead_clipped, lead_zero, lead_rollout, lead_linear, lead_no_map_prediction, lead_hold, lead_oracle,
           dp_oracle]
 checks:
   min_share_in_band: 0.85      # the default's time at 1-2 m, pooled over the suite

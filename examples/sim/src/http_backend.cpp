@@ -103,6 +103,7 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
     o.person_spread_rate = config.person_spread_rate;
     o.reward_floor = config.reward_floor;
     o.keep_pace = config.keep_pace;
+    o.formation_tail = config.formation_tail;
   }
 
   auto result = impl_->client->plan(r);

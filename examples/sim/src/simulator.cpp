@@ -62,8 +62,9 @@ std::vector<MethodSpec> methodTable() {
   nomap.map_aware = false;
   t.push_back(nomap);
   // What the search tries and values: `lead_eq1` is the default before stop 19 (goals driven to once, eq. 1
-  // itself at the predicted pose); `lead_no_pace` has no pacing candidates, `lead_point` no spread of the
-  // person, `lead_clipped` eq. 1's own floor of -1.
+  // itself at the predicted pose); `lead_no_pace` has no pacing candidates, `lead_formation` values the
+  // tail by the time to reach the formation point (a candidate that did not become the default), `lead_point`
+  // no spread of the person, `lead_clipped` eq. 1's own floor of -1.
   MethodSpec eq1 = lead("lead_eq1", PredictorKind::Cv);
   eq1.spread = false;
   eq1.reward_floor = -1.0;
@@ -72,6 +73,9 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec no_pace = lead("lead_no_pace", PredictorKind::Cv);
   no_pace.keep_pace = false;
   t.push_back(no_pace);
+  MethodSpec formation = lead("lead_formation", PredictorKind::Cv);
+  formation.formation_tail = true;
+  t.push_back(formation);
   MethodSpec point = lead("lead_point", PredictorKind::Cv);
   point.spread = false;
   t.push_back(point);
@@ -316,6 +320,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   if (!method.spread) config.person_spread = config.person_spread_rate = 0.0;
   config.reward_floor = method.reward_floor;
   config.keep_pace = method.keep_pace;
+  config.formation_tail = method.formation_tail;
   config.max_speed = drive == DriveMode::NavStack ? opt.nav.max_speed : opt.limits.v_max;
   config.robot_radius = sc.robot.radius;  // the contact check below uses the radius alone
   config.safety_margin = sc.robot.plan_margin;
