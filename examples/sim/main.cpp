@@ -159,6 +159,15 @@ int main(int argc, char** argv) {
       ->add_option("--max-speed", closed_max_speed,
                    "the robot base's top speed in m/s in place of 0.65 (what a faster base would do)")
       ->check(CLI::Range(0.1, 3.0));
+  double closed_goal_min_move = 0.0, closed_goal_min_turn_deg = 0.0;
+  closed
+      ->add_option("--goal-min-move", closed_goal_min_move,
+                   "m: fa-bridge's goal_min_move in place of 0.15 (a smaller goal change is not re-sent)")
+      ->check(CLI::Range(0.0, 2.0));
+  closed
+      ->add_option("--goal-min-turn-deg", closed_goal_min_turn_deg,
+                   "deg: fa-bridge's goal_min_turn_deg in place of 11.5 (a smaller goal turn is not re-sent)")
+      ->check(CLI::Range(0.0, 180.0));
   std::string closed_default;
   int closed_bound_cells = 0;
   closed
@@ -234,6 +243,8 @@ int main(int argc, char** argv) {
       if (closed_seeds > 0) spec.seeds = closed_seeds;
       spec.first_seed = closed_first_seed;
       if (closed_max_speed > 0.0) spec.max_speed = closed_max_speed;
+      if (closed->count("--goal-min-move")) spec.goal_min_move = closed_goal_min_move;
+      if (closed->count("--goal-min-turn-deg")) spec.goal_min_turn = closed_goal_min_turn_deg * M_PI / 180.0;
       if (closed->count("--bound-cells")) spec.bound_cells_per_step = closed_bound_cells;
       if (!closed_default.empty()) spec.default_method = closed_default;
       if (!closed_only.empty()) {

@@ -277,6 +277,33 @@ TEST(SimSuite, AFasterBaseIsAWhatIfTheSuiteNeverSets) {
   EXPECT_THROW(runClosedLoop(spec, none, 1), std::invalid_argument);
 }
 
+TEST(SimSuite, TheBridgesGoalHysteresisIsAWhatIfTheSuiteNeverSets) {
+  ClosedLoopSpec spec = readClosedLoopSpec(kReal / "suite.yaml");
+  EXPECT_FALSE(spec.goal_min_move || spec.goal_min_turn) << "a suite file sets the bridge's hysteresis";
+  for (ClosedLoopFamily& f : spec.families)
+    f.scenarios.erase(f.scenarios.begin() + (f.id == "tracks"), f.scenarios.end());
+  std::erase_if(spec.families, [](const ClosedLoopFamily& f) { return f.scenarios.empty(); });
+  spec.methods = {spec.baseline};
+  spec.seeds = 1;
+  const BackendFactory none = [](const Scenario&, std::shared_ptr<const World>) {
+    return std::unique_ptr<PlanBackend>();
+  };
+  auto robotTrace = [&](const ClosedLoopSpec& s) {
+    return runClosedLoop(s, none, 1).runs.begin()->second.at(s.baseline).front().robot_trace;
+  };
+  const std::vector<TimedPose> stock = robotTrace(spec);
+  spec.goal_min_move = 0.0;  // every new goal re-sent: the stock 0.15 m has held some back
+  spec.goal_min_turn = 0.0;
+  const std::vector<TimedPose> eager = robotTrace(spec);
+  ASSERT_EQ(stock.size(), eager.size());
+  double apart = 0.0;
+  for (std::size_t i = 0; i < stock.size(); ++i)
+    apart = std::max(apart, std::hypot(stock[i].x - eager[i].x, stock[i].y - eager[i].y));
+  EXPECT_GT(apart, 0.01) << "re-sending every goal drove the same way";
+  spec.goal_min_move = -0.1;
+  EXPECT_THROW(runClosedLoop(spec, none, 1), std::invalid_argument);
+}
+
 TEST(SimBound, ARobotAlreadyInFormationWithAStandingPersonKeepsItEveryStep) {
   const Scenario sc = walk({{0.0, 0.0, 0.0, 0.0}, {10.0, 0.0, 0.0, 0.0}}, {1.5, 0.0, 0.0});
   const FollowBound b = followBound(sc, FreeSpace{});

@@ -172,6 +172,11 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
       throw std::invalid_argument("closed loop: max_speed must be a positive number of m/s");
     defaults.nav.max_speed = *spec.max_speed;
   }
+  for (const std::optional<double>* v : {&spec.goal_min_move, &spec.goal_min_turn})
+    if (*v && !(std::isfinite(**v) && **v >= 0.0))
+      throw std::invalid_argument("closed loop: goal_min_move and goal_min_turn must be >= 0");
+  if (spec.goal_min_move) defaults.bridge.goal_min_move = *spec.goal_min_move;
+  if (spec.goal_min_turn) defaults.bridge.goal_min_turn = *spec.goal_min_turn;
   for (const ClosedLoopFamily& fam : spec.families) {
     for (const std::string& file : fam.scenarios) {
       Entry e;
@@ -234,6 +239,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
         }
         SimOptions so;
         so.nav = defaults.nav;
+        so.bridge = defaults.bridge;
         so.seed = static_cast<std::uint64_t>(spec.first_seed + task.seed);
         so.costmap = e.costmap;
         RunResult r = simulate(e.scenario, *e.world, backend, method, so);
@@ -369,6 +375,14 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
     md << "**The robot base's top speed is " << fmt("%.2f", *spec.max_speed) << " m/s here, not the suite's "
        << fmt("%.2f", NavStackConfig{}.max_speed)
        << " m/s (`--max-speed`): a what-if, not the suite's figures.**\n\n";
+  if (spec.goal_min_move || spec.goal_min_turn) {
+    const BridgeSpec stock;
+    md << "**fa-bridge re-sends a goal only when it moved "
+       << fmt("%.2f", spec.goal_min_move.value_or(stock.goal_min_move)) << " m or turned "
+       << fmt("%.1f", spec.goal_min_turn.value_or(stock.goal_min_turn) * 180.0 / M_PI) << " deg here, not "
+       << fmt("%.2f", stock.goal_min_move) << " m or " << fmt("%.1f", stock.goal_min_turn * 180.0 / M_PI)
+       << " deg (`--goal-min-move`, `--goal-min-turn-deg`): a what-if, not the suite's figures.**\n\n";
+  }
   md << checks.str() << "\n";
   auto table = [&](const std::string& family, const std::string& title) {
     md << "**" << title << "**\n\n" << kHeader;

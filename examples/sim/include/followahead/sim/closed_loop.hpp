@@ -53,6 +53,10 @@ struct ClosedLoopSpec {
   /// how much a faster base would follow better. Never set by a suite file, so the report's figures stay at
   /// 0.65.
   std::optional<double> max_speed;
+  /// fa-bridge's goal hysteresis (BridgeSpec::goal_min_move, goal_min_turn) in place of its defaults: what
+  /// another `goal_min_move` / `goal_min_turn_deg` in fa_bridge.yaml would do. Never set by a suite file
+  /// either.
+  std::optional<double> goal_min_move, goal_min_turn;
   /// The grid of each walk's bound (FollowBoundConfig::cells_per_step): finer to check that the bound has
   /// converged; 0 skips the bounds.
   int bound_cells_per_step = FollowBoundConfig{}.cells_per_step;
