@@ -72,6 +72,21 @@ MethodSpec method(const std::string& name) {
 
 }  // namespace
 
+// kStraight's person walks through the standing robot: centres closer than 0.3 + 0.25 m from x = 2.5 (t =
+// 6.25 s) to x = 3.6 (t = 9 s). One metre to the side it never touches.
+TEST(SimScoring, APersonWalkingThroughTheRobotTouchesItOnce) {
+  Scenario sc = parse(kStraight);
+  FreeSpace world;
+  const MethodSpec stand = method("stand");
+  const RunResult through = simulate(sc, world, nullptr, stand, SimOptions{});
+  EXPECT_EQ(through.metrics.person_touches, 1);
+  EXPECT_NEAR(through.metrics.person_touch_time, 2.75, 0.06);
+  sc.robot.start.y = 1.0;
+  const RunResult beside = simulate(sc, world, nullptr, stand, SimOptions{});
+  EXPECT_EQ(beside.metrics.person_touches, 0);
+  EXPECT_EQ(beside.metrics.person_touch_time, 0.0);
+}
+
 TEST(SimScoring, RobotStandingStillScoresEq1) {
   const Scenario sc = parse(kStraight);
   FreeSpace world;

@@ -105,6 +105,9 @@ void ClosedLoopTotals::add(const RunResult& run) {
   steps += m.steps;
   contacts += m.collisions;
   contact_ticks += m.contact_ticks;
+  person_touches += m.person_touches;
+  person_touch_time += m.person_touch_time;
+  if (!run.steps.empty()) seconds += run.steps.back().t;
   for (std::size_t k = 1; k < run.steps.size(); ++k) {
     const StepRecord& s = run.steps[k];
     in_band += s.distance >= 1.0 && s.distance <= 2.0;
@@ -284,7 +287,8 @@ namespace {
 
 std::string row(const std::string& label, const ClosedLoopTotals& t) {
   std::ostringstream s;
-  s << "| " << label << " | " << t.contacts << " | " << fmt("%.1f %%", 100.0 * t.shareInBand()) << " | "
+  s << "| " << label << " | " << t.contacts << " | " << fmt("%.1f %%", 100.0 * t.sharePersonTouched()) << " ("
+    << t.person_touches << ") | " << fmt("%.1f %%", 100.0 * t.shareInBand()) << " | "
     << fmt("%.1f", t.alphaMean()) << " | " << fmt("%.1f %%", 100.0 * t.shareOccluded()) << " | " << t.lost
     << " (" << t.lost_keepable << ") | " << fmt("%.3f", t.rewardPerStep()) << " | " << t.no_goal << " / "
     << t.holds << " | " << t.reversals << " | " << t.loops << " | " << fmt("%.2f", t.jerk()) << " | "
@@ -295,10 +299,11 @@ std::string row(const std::string& label, const ClosedLoopTotals& t) {
 }
 
 const char* kHeader =
-    "| method | contacts | time at 1-2 m | mean \\|alpha\\| (deg) | occluded | lost (keepable) | reward/step "
+    "| method | contacts | touching the person (entries) | time at 1-2 m | mean \\|alpha\\| (deg) | occluded "
+    "| lost (keepable) | reward/step "
     "| "
     "no-goal answers / holds | reversals | loops | jerk (m/s³, RMS) | plan ms p50 / p95 |\n"
-    "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 
 }  // namespace
 
@@ -474,14 +479,16 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
 std::string closedLoopCsv(const ClosedLoopResult& result) {
   std::ostringstream out;
   out << "family," << metricsCsvHeader()
-      << ",reward_mean,contact_ticks,lost,lost_keepable,holds,reversals,loops,jerk_rms\n";
+      << ",reward_mean,contact_ticks,person_touches,person_touch_s,lost,lost_keepable,holds,reversals,loops,"
+         "jerk_rms\n";
   for (const auto& [file, by_method] : result.runs) {
     for (const auto& [method, runs] : by_method) {
       for (const RunResult& r : runs) {
         const RunMetrics& m = r.metrics;
         out << result.family_of.at(file) << "," << metricsCsvRow(r) << "," << fmt("%.4f", m.reward_mean)
-            << "," << m.contact_ticks << "," << m.lost << "," << m.lost_keepable << "," << m.holds << ","
-            << m.reversals << "," << m.loops << "," << fmt("%.3f", m.jerk_rms) << "\n";
+            << "," << m.contact_ticks << "," << m.person_touches << "," << fmt("%.2f", m.person_touch_time)
+            << "," << m.lost << "," << m.lost_keepable << "," << m.holds << "," << m.reversals << ","
+            << m.loops << "," << fmt("%.3f", m.jerk_rms) << "\n";
       }
     }
   }

@@ -343,6 +343,9 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   int collisions = 0, contact_ticks = 0;
   double collision_time = 0.0;
   bool touching = false;
+  int person_touches = 0;
+  double person_touch_time = 0.0;
+  bool touching_person = false;
 
   // The tracker has been watching since a window before the start, the robot at its start pose.
   Tracker tracker(sc.observation, opt.seed);
@@ -481,6 +484,12 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
         robot = next;
       }
       touching = blocked;
+      const TimedPose person_now = sc.person.poseAt(tt);
+      const bool on_person =
+          std::hypot(robot.x - person_now.x, robot.y - person_now.y) < sc.robot.radius + sc.person_radius;
+      if (on_person && !touching_person) ++person_touches;
+      if (on_person) person_touch_time += h;
+      touching_person = on_person;
       run.robot_trace.push_back({tt, robot.x, robot.y, robot.theta});
       run.speed_trace.push_back(blocked ? 0.0 : c.v);
       for (; static_cast<double>(report) / rate <= tt + 1e-9; ++report)
@@ -495,6 +504,8 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   }
   run.metrics = computeMetrics(run.steps, collisions, collision_time);
   run.metrics.contact_ticks = contact_ticks;
+  run.metrics.person_touches = person_touches;
+  run.metrics.person_touch_time = person_touch_time;
   finishMetrics(run, sc, top_speed, h);
   return run;
 }

@@ -72,6 +72,9 @@ struct ClosedLoopTotals {
   int runs = 0;
   int contacts = 0;
   int contact_ticks = 0;
+  int person_touches = 0;
+  double person_touch_time = 0.0;  ///< s
+  double seconds = 0.0;            ///< s scored
   long in_band = 0;
   double alpha_sum = 0.0;
   long occluded = 0;
@@ -89,6 +92,7 @@ struct ClosedLoopTotals {
   void add(const RunResult& run);
   double shareInBand() const { return steps ? static_cast<double>(in_band) / steps : 0.0; }
   double alphaMean() const { return steps ? alpha_sum / steps : 0.0; }
+  double sharePersonTouched() const { return seconds > 0 ? person_touch_time / seconds : 0.0; }
   double shareOccluded() const { return steps ? static_cast<double>(occluded) / steps : 0.0; }
   double rewardPerStep() const { return steps ? reward_sum / steps : 0.0; }
   double jerk() const { return steps ? jerk_weighted / steps : 0.0; }

@@ -135,6 +135,11 @@ struct RunMetrics {
   int collisions = 0;           ///< contact events: free -> touching an obstacle (20 Hz)
   int contact_ticks = 0;        ///< 20 Hz ticks spent touching
   double collision_time = 0.0;  ///< s spent touching
+  /// The robot bumping into the person: entries into, and seconds of, the footprint overlapping the person's
+  /// disc (centres closer than the robot's radius + Scenario::person_radius), at 20 Hz. The navigation stack
+  /// model plans round the map only, so nothing but the planner keeps the robot off the person.
+  int person_touches = 0;
+  double person_touch_time = 0.0;
   double share_occluded = 0.0;
   /// Entries into "lost": the person farther than 4 m, or out of sight for more than 2 s.
   int lost = 0;
