@@ -53,6 +53,8 @@ void SearchConfig::validate() const {
           "must be in [-4, -1] (eq. 1 spans [-4, 2]; -1 is eq. 1's own floor)");
   require(std::isfinite(person_clearance) && person_clearance >= 0.0, "person_clearance",
           "must be finite and >= 0");
+  require(std::isfinite(person_radius) && person_radius >= 0.0 && person_radius <= 1.0, "person_radius",
+          "must be in [0, 1] m");
   require(std::isfinite(sight.sensor_height) && sight.sensor_height >= 0.0, "sight.sensor_height",
           "must be finite and >= 0");
   require(std::isfinite(sight.person_height) && sight.person_height >= 0.0, "sight.person_height",

@@ -1,4 +1,5 @@
 // Lead (SearchMethod::Lead) and the pieces it stands on: the local field and the map-aware prediction.
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -244,6 +245,33 @@ TEST(Lead, TheFormationTailTakesARobotBehindTheWalkerNearerTheFront) {
     return std::hypot(end.x - (p.x + 1.5 * std::cos(p.theta)), end.y - (p.y + 1.5 * std::sin(p.theta)));
   };
   EXPECT_LT(miss(true), miss(false) - 0.3);
+}
+
+// A robot 0.9 m behind a slow walker reaches the front fastest straight through them, and a navigation stack
+// that plans over the map alone would drive it so. With person_radius the plan goes round the person's body.
+TEST(Lead, APersonRadiusTakesAnOvertakingRobotRoundThePerson) {
+  Planner planner(steeringNet());
+  auto closest = [&](double person_radius) {
+    SearchConfig c = leadConfig();
+    c.person_radius = person_radius;
+    const PlanRequest req = walkRequest({-0.9, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.3);
+    const PlanResult r = planner.plan(req, FreeSpace{}, c, budget(300));
+    EXPECT_EQ(r.status, PlanStatus::Ok) << r.reason;
+    EXPECT_EQ(r.path.size(), r.human_prediction.size());
+    double nearest = 1e9;
+    for (std::size_t k = 1; k < std::min(r.path.size(), r.human_prediction.size()); ++k) {
+      // Both move straight within a step: the closest approach of the two.
+      const Eigen::Vector2d d0(r.path[k - 1].x - r.human_prediction[k - 1].x,
+                               r.path[k - 1].y - r.human_prediction[k - 1].y);
+      const Eigen::Vector2d d1(r.path[k].x - r.human_prediction[k].x, r.path[k].y - r.human_prediction[k].y);
+      const Eigen::Vector2d v = d1 - d0;
+      const double f = v.squaredNorm() > 1e-12 ? std::clamp(-d0.dot(v) / v.squaredNorm(), 0.0, 1.0) : 0.0;
+      nearest = std::min(nearest, (d0 + f * v).norm());
+    }
+    return nearest;
+  };
+  EXPECT_LT(closest(0.0), 0.25 + 0.25) << "the test's robot does not pass through the person without it";
+  EXPECT_GE(closest(0.25), 0.25 + 0.25);
 }
 
 // Tree layout: siblings contiguous, each node its parent's child, the goal's chain the answer's path.

@@ -72,6 +72,7 @@ api::PlanRequest leadRequest() {
   o.reward_floor = -3.0;
   o.keep_pace = false;
   o.formation_tail = true;
+  o.person_radius = 0.25;
   return r;
 }
 
@@ -127,6 +128,7 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   EXPECT_DOUBLE_EQ(q.config.reward_floor, -3.0);
   EXPECT_FALSE(q.config.keep_pace);
   EXPECT_TRUE(q.config.formation_tail);
+  EXPECT_DOUBLE_EQ(q.config.person_radius, 0.25);
   EXPECT_EQ(q.request.now, std::optional<double>(11.25));
   auto back = api::planRequestFromJson(json::parse(text));
   ASSERT_TRUE(back);
@@ -161,6 +163,12 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   problem = server::decodePlanRequest(high_floor.dump(), schemas(), 20000, q);
   ASSERT_TRUE(problem);
   EXPECT_EQ(problem->errors.at(0).pointer, "/options/reward_floor");
+  json big_body = api::toJson(leadRequest());
+  big_body["options"]["person_radius"] = 1.5;
+  problem = server::decodePlanRequest(big_body.dump(), schemas(), 20000, q);
+  ASSERT_TRUE(problem);
+  EXPECT_EQ(problem->kind, server::ProblemKind::SchemaViolation);
+  EXPECT_EQ(problem->errors.at(0).pointer, "/options/person_radius");
 }
 
 TEST(Codec, TheApisRulesAreOnePlaceForBothSides) {

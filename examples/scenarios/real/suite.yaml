@@ -14,9 +14,10 @@
 # ablations (what the search tries and values: `lead_eq1` is the default until stop 19, goals driven to once and
 # eq. 1 itself at the predicted pose; `lead_no_pace` without the candidates that keep pace with the formation,
 # `lead_formation` with the tail valued by the time to reach the formation point (a candidate, not the default),
-# `lead_point` without the person's spread, `lead_clipped` at eq. 1's floor of -1; the leaf value: net / zero /
-# rollouts; the predictor: the paper's line fit; the map-aware ways; the bridge's seeking of a lost person, which
-# every lead row has as fa-bridge does by default, and `lead_hold` not);
+# `lead_person` keeping its moves off the person's body (a candidate, added in stop 22 with the column of the time
+# the robot touches the person), `lead_point` without the person's spread, `lead_clipped` at eq. 1's floor of -1;
+# the leaf value: net / zero / rollouts; the predictor: the paper's line fit; the map-aware ways; the bridge's
+# seeking of a lost person, which every lead row has as fa-bridge does by default, and `lead_hold` not);
 # `lead_oracle`, a diagnostic (lead given the person's true future), to show what the prediction costs;
 # `dp_oracle`, another (no planner: the grid optimum over the person's true next 8 s, its pose 1.5 s ahead handed to
 # the navigation stack; it does not look for sight lines), to show what perfect foresight buys through a nav stack.
@@ -24,8 +25,8 @@ seeds: 3
 baseline: ahead
 default: lead
 methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_eq1, lead_no_pace, lead_formation,
-          lead_point, lead_clipped, lead_zero, lead_rollout, lead_linear, lead_no_map_prediction, lead_hold, lead_oracle,
-          dp_oracle]
+          lead_person, lead_point, lead_clipped, lead_zero, lead_rollout, lead_linear, lead_no_map_prediction, lead_hold,
+          lead_oracle, dp_oracle]
 checks:
   min_share_in_band: 0.85      # the default's time at 1-2 m, pooled over the suite
   max_alpha_mean_deg: 20.0     # the default's mean |alpha|, pooled over the suite

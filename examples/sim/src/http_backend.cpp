@@ -104,6 +104,7 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
     o.reward_floor = config.reward_floor;
     o.keep_pace = config.keep_pace;
     o.formation_tail = config.formation_tail;
+    o.person_radius = config.person_radius;
   }
 
   auto result = impl_->client->plan(r);

@@ -63,8 +63,9 @@ std::vector<MethodSpec> methodTable() {
   t.push_back(nomap);
   // What the search tries and values: `lead_eq1` is the default before stop 19 (goals driven to once, eq. 1
   // itself at the predicted pose); `lead_no_pace` has no pacing candidates, `lead_formation` values the
-  // tail by the time to reach the formation point (a candidate that did not become the default), `lead_point`
-  // no spread of the person, `lead_clipped` eq. 1's own floor of -1.
+  // tail by the time to reach the formation point (a candidate that did not become the default),
+  // `lead_person` keeps its moves off the person's body (0.25 m), `lead_point` no spread of the person,
+  // `lead_clipped` eq. 1's own floor of -1.
   MethodSpec eq1 = lead("lead_eq1", PredictorKind::Cv);
   eq1.spread = false;
   eq1.reward_floor = -1.0;
@@ -76,6 +77,9 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec formation = lead("lead_formation", PredictorKind::Cv);
   formation.formation_tail = true;
   t.push_back(formation);
+  MethodSpec person = lead("lead_person", PredictorKind::Cv);
+  person.person_radius = 0.25;
+  t.push_back(person);
   MethodSpec point = lead("lead_point", PredictorKind::Cv);
   point.spread = false;
   t.push_back(point);
@@ -321,6 +325,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   config.reward_floor = method.reward_floor;
   config.keep_pace = method.keep_pace;
   config.formation_tail = method.formation_tail;
+  config.person_radius = method.person_radius;
   config.max_speed = drive == DriveMode::NavStack ? opt.nav.max_speed : opt.limits.v_max;
   config.robot_radius = sc.robot.radius;  // the contact check below uses the radius alone
   config.safety_margin = sc.robot.plan_margin;

@@ -261,6 +261,7 @@ ojson toJson(const PlanRequest& r) {
   if (p.reward_floor) o["reward_floor"] = *p.reward_floor;
   if (p.keep_pace) o["keep_pace"] = *p.keep_pace;
   if (p.formation_tail) o["formation_tail"] = *p.formation_tail;
+  if (p.person_radius) o["person_radius"] = *p.person_radius;
   if (!o.empty()) j["options"] = std::move(o);
   return j;
 }
@@ -317,6 +318,7 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
     opt.reward_floor = in.optNumber(*o, "reward_floor", p);
     opt.keep_pace = in.optBool(*o, "keep_pace", p);
     opt.formation_tail = in.optBool(*o, "formation_tail", p);
+    opt.person_radius = in.optNumber(*o, "person_radius", p);
   }
   return in.result(std::move(r));
 }
@@ -951,7 +953,8 @@ ojson toJson(const Info& info) {
                {"person_spread_rate", d.person_spread_rate},
                {"reward_floor", d.reward_floor},
                {"keep_pace", d.keep_pace},
-               {"formation_tail", d.formation_tail}}},
+               {"formation_tail", d.formation_tail},
+               {"person_radius", d.person_radius}}},
              {"limits",
               {{"max_expansions", l.max_expansions},
                {"max_body_kb", l.max_body_kb},

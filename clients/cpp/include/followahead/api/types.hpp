@@ -58,6 +58,7 @@ struct PlanOptions {
   std::optional<double> reward_floor;        ///< the search's floor of eq. 1 and a step out of sight's value
   std::optional<bool> keep_pace;             ///< also try keeping pace with the formation
   std::optional<bool> formation_tail;        ///< value beyond the horizon by the time to the formation point
+  std::optional<double> person_radius;       ///< m of the person's body that the robot's moves keep off
   std::optional<std::uint64_t> seed;
 };
 
@@ -207,6 +208,7 @@ struct Info {
     double reward_floor = 0.0;
     bool keep_pace = false;
     bool formation_tail = false;
+    double person_radius = 0.0;
   } planner;
   struct Limits {
     int max_expansions = 0;

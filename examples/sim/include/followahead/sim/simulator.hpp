@@ -45,6 +45,7 @@ struct MethodSpec {
   double reward_floor = -2.0;       ///< Lead's floor of eq. 1 (-1: eq. 1's own)
   bool keep_pace = true;            ///< Lead also tries keeping pace with the formation
   bool formation_tail = false;      ///< Lead values the tail by the time to reach the formation point
+  double person_radius = 0.0;       ///< m: Lead keeps its moves this far beyond its footprint off the person
   /// The bridge keeps planning for BridgeSpec::seek_for seconds after it would hold for a person out of
   /// sight: from the last history, the request's `now` the robot's time, so the service predicts the person
   /// forward and the robot goes where they are likely to be instead of stopping where it lost them.
