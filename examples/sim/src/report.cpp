@@ -479,7 +479,10 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory,
           "faster "
           "than 0.65 m/s over the 5 s before); reversals: the heading turned more than 10 deg one way in a "
           "0.5 s step and more than 10 deg back in the next; "
-          "loops: the heading covered a full turn within 10 s. Every run is in `closed_loop_runs.csv`.\n\n"
+          "loops: the heading covered a full turn within 10 s; touching the person: the share of the time "
+          "(20 Hz) the robot's footprint overlaps the person's disc (the walk's person_radius, 0.25 m by "
+          "default), and how often it began (the navigation stack plans over the map alone, so only the "
+          "planner keeps the robot off the person). Every run is in `closed_loop_runs.csv`.\n\n"
        << section << "\n";
     // Figures: the default beside the baseline on a few walks (the first seed).
     const std::vector<std::string> shown{"willow_corridor_t.yaml", "house_kitchen_loop.yaml",
