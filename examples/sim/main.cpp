@@ -168,6 +168,11 @@ int main(int argc, char** argv) {
       ->add_option("--goal-min-turn-deg", closed_goal_min_turn_deg,
                    "deg: fa-bridge's goal_min_turn_deg in place of 11.5 (a smaller goal turn is not re-sent)")
       ->check(CLI::Range(0.0, 180.0));
+  bool closed_nav_sees_person = false;
+  closed->add_flag(
+      "--nav-sees-person", closed_nav_sees_person,
+      "the navigation stack's costmap sees the person: it plans round them, replans every second "
+      "and stops short of them (a what-if: the suite's stack plans over the map alone)");
   std::string closed_default;
   int closed_bound_cells = 0;
   closed
@@ -243,6 +248,7 @@ int main(int argc, char** argv) {
       if (closed_seeds > 0) spec.seeds = closed_seeds;
       spec.first_seed = closed_first_seed;
       if (closed_max_speed > 0.0) spec.max_speed = closed_max_speed;
+      spec.nav_sees_person = closed_nav_sees_person;
       if (closed->count("--goal-min-move")) spec.goal_min_move = closed_goal_min_move;
       if (closed->count("--goal-min-turn-deg")) spec.goal_min_turn = closed_goal_min_turn_deg * M_PI / 180.0;
       if (closed->count("--bound-cells")) spec.bound_cells_per_step = closed_bound_cells;

@@ -85,6 +85,46 @@ TEST(SimNavStack, DrivesRoundAWallWithinItsLimitsAndStopsAtTheGoal) {
   EXPECT_LT(cmd.v, 1e-9);                   // and stands at the goal
 }
 
+// The --nav-sees-person what-if: a person between the robot and its goal is planned round, on a map and in
+// free space, and a robot driving at a standing person stops short of them.
+TEST(SimNavStack, ACostmapThatSeesThePersonPlansRoundThemAndStopsShortOfThem) {
+  const OccupancyGrid map = grid(8, 8, 0, 0, {});
+  NavStackConfig cfg;
+  cfg.sees_person = true;
+  const PersonObstacle person{{4.0, 4.0}, 0.25};
+  const double touch = 0.25 + person.radius;
+  auto nearest = [&](const std::vector<Eigen::Vector2d>& path) {
+    double d = 1e9;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const Eigen::Vector2d a = path[i - 1], v = path[i] - a;
+      const double f = std::clamp((person.at - a).dot(v) / std::max(1e-12, v.squaredNorm()), 0.0, 1.0);
+      d = std::min(d, (a + f * v - person.at).norm());
+    }
+    return d;
+  };
+  FreeSpace open;
+  for (const World* world : {static_cast<const World*>(&map), static_cast<const World*>(&open)}) {
+    const NavCostmap costmap(*world, 0.25, cfg);
+    EXPECT_LT(nearest(costmap.plan({1.0, 4.02}, {7.0, 4.02})), 0.1)
+        << "the straight line passes through them";
+    EXPECT_GE(nearest(costmap.plan({1.0, 4.02}, {7.0, 4.02}, &person)), touch);
+  }
+  auto costmap = std::make_shared<NavCostmap>(map, 0.25, cfg);
+  NavStack nav(costmap);
+  Pose2D robot{1.0, 4.0, 0.0};
+  ASSERT_TRUE(nav.setGoal(robot, {7.0, 4.0, 0.0}));  // planned before it saw the person: straight through
+  nav.seePerson(person);
+  UnicycleCommand cmd;
+  double closest = 1e9;
+  for (int i = 0; i < 10 * 20; ++i) {
+    cmd = nav.command(robot, cmd, 0.05);
+    robot = integrateUnicycle(robot, cmd, 0.05);
+    closest = std::min(closest, std::hypot(robot.x - person.at.x(), robot.y - person.at.y()));
+  }
+  EXPECT_GE(closest, touch) << "it drove into the person";
+  EXPECT_GT(robot.x, person.at.x()) << "the replan took it round them to the goal";
+}
+
 TEST(SimNavStack, AGoalInAnObstacleMovesToTheNearestFreeCellAndAnEnclosedOneHasNoPath) {
   const OccupancyGrid map = grid(8, 8, 0, 0,
                                  {{{5.0, 3.0, 6.0, 4.0}},

@@ -180,6 +180,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
       throw std::invalid_argument("closed loop: goal_min_move and goal_min_turn must be >= 0");
   if (spec.goal_min_move) defaults.bridge.goal_min_move = *spec.goal_min_move;
   if (spec.goal_min_turn) defaults.bridge.goal_min_turn = *spec.goal_min_turn;
+  defaults.nav.sees_person = spec.nav_sees_person;
   for (const ClosedLoopFamily& fam : spec.families) {
     for (const std::string& file : fam.scenarios) {
       Entry e;
@@ -380,6 +381,10 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
     md << "**The robot base's top speed is " << fmt("%.2f", *spec.max_speed) << " m/s here, not the suite's "
        << fmt("%.2f", NavStackConfig{}.max_speed)
        << " m/s (`--max-speed`): a what-if, not the suite's figures.**\n\n";
+  if (spec.nav_sees_person)
+    md << "**The navigation stack's costmap sees the person here (it plans round them, replans every "
+       << fmt("%.1f", NavStackConfig{}.replan_period)
+       << " s and stops short of them; `--nav-sees-person`): a what-if, not the suite's figures.**\n\n";
   if (spec.goal_min_move || spec.goal_min_turn) {
     const BridgeSpec stock;
     md << "**fa-bridge re-sends a goal only when it moved "

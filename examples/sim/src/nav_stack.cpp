@@ -34,6 +34,7 @@ void NavStackConfig::validate() const {
   need(std::isfinite(yaw_goal_tolerance) && yaw_goal_tolerance > 0, "yaw_goal_tolerance");
   need(std::isfinite(rotate_to_heading) && rotate_to_heading > 0, "rotate_to_heading");
   need(std::isfinite(rotate_speed) && rotate_speed > 0, "rotate_speed");
+  need(std::isfinite(replan_period) && replan_period > 0, "replan_period");
 }
 
 NavCostmap::NavCostmap(const World& world, double robot_radius, const NavStackConfig& config)
@@ -93,15 +94,35 @@ Eigen::Vector2d NavCostmap::centre(int cx, int cy) const {
   return {min_x_ + (cx + 0.5) * config_.resolution, min_y_ + (cy + 0.5) * config_.resolution};
 }
 
-std::vector<Eigen::Vector2d> NavCostmap::plan(const Eigen::Vector2d& from,
-                                              const Eigen::Vector2d& goal) const {
+std::vector<Eigen::Vector2d> NavCostmap::plan(const Eigen::Vector2d& from, const Eigen::Vector2d& goal,
+                                              const PersonObstacle* person) const {
   if (!from.allFinite() || !goal.allFinite()) return {};
-  if (!bounded()) return {from, goal};
+  const double touch = person ? robot_radius_ + person->radius : 0.0, keep = touch + config_.inflation;
+  if (!bounded()) {
+    if (!person) return {from, goal};
+    // Free space: the goal pushed out of the person's inflation, and a waypoint beside them, on the side the
+    // straight line passes, where it would come closer than that.
+    Eigen::Vector2d to = goal;
+    const Eigen::Vector2d off = to - person->at;
+    if (off.norm() < keep)
+      to = person->at + keep * (off.norm() > 1e-9 ? off.normalized() : Eigen::Vector2d(1, 0));
+    const Eigen::Vector2d d = to - from;
+    const double f =
+        d.squaredNorm() > 1e-12 ? std::clamp((person->at - from).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+    const Eigen::Vector2d near = from + f * d;
+    if ((near - person->at).norm() >= keep || f <= 0.0 || f >= 1.0) return {from, to};
+    Eigen::Vector2d side = near - person->at;
+    if (side.norm() < 1e-9) side = Eigen::Vector2d(-d.y(), d.x());
+    return {from, person->at + 1.2 * keep * side.normalized(), to};
+  }
+  const auto clear_of_person = [&](int cx, int cy, double need) {
+    return !person || (centre(cx, cy) - person->at).norm() >= need;
+  };
   const Eigen::Vector2i s = cellOf(from.x(), from.y());
   Eigen::Vector2i g = cellOf(goal.x(), goal.y());
   if (!inside(s.x(), s.y())) return {};
   Eigen::Vector2d target = goal;
-  if (!standable(g.x(), g.y())) {
+  if (!standable(g.x(), g.y()) || !clear_of_person(g.x(), g.y(), keep)) {
     // The nearest standable cell within goal_search, as a global planner's goal tolerance does.
     const int reach = static_cast<int>(std::ceil(config_.goal_search / config_.resolution));
     double best = std::numeric_limits<double>::infinity();
@@ -109,7 +130,7 @@ std::vector<Eigen::Vector2d> NavCostmap::plan(const Eigen::Vector2d& from,
     for (int dy = -reach; dy <= reach; ++dy) {
       for (int dx = -reach; dx <= reach; ++dx) {
         const int cx = g.x() + dx, cy = g.y() + dy;
-        if (!standable(cx, cy)) continue;
+        if (!standable(cx, cy) || !clear_of_person(cx, cy, keep)) continue;
         const double d = (centre(cx, cy) - goal).norm();
         if (d <= config_.goal_search && d < best) {
           best = d;
@@ -158,10 +179,16 @@ std::vector<Eigen::Vector2d> NavCostmap::plan(const Eigen::Vector2d& from,
       if (!inside(nx, ny)) continue;
       const std::size_t ni = index(nx, ny);
       if (cost_[ni] < 0.0f) continue;
+      float cost = cost_[ni];
+      if (person && ni != si) {
+        const double to_person = (centre(nx, ny) - person->at).norm();
+        if (to_person < touch) continue;
+        if (to_person < keep) cost += static_cast<float>(config_.inflated_cost);
+      }
       if (k >= 4 && (cost_[index(cx + kDx[k], cy)] < 0.0f || cost_[index(cx, cy + kDy[k])] < 0.0f))
         continue;  // no corner cutting
       const float step = static_cast<float>(k < 4 ? res : res * std::sqrt(2.0));
-      const float nd = dist[c] + step * 0.5f * (own + cost_[ni]);
+      const float nd = dist[c] + step * 0.5f * (own + cost);
       if (nd < dist[ni]) {
         dist[ni] = nd;
         parent[ni] = ci;
@@ -190,7 +217,9 @@ NavStack::NavStack(std::shared_ptr<const NavCostmap> costmap) : costmap_(std::mo
 }
 
 bool NavStack::setGoal(const Pose2D& robot, const Pose2D& goal) {
-  path_ = costmap_->plan({robot.x, robot.y}, {goal.x, goal.y});
+  requested_ = goal;
+  since_plan_ = 0.0;
+  path_ = costmap_->plan({robot.x, robot.y}, {goal.x, goal.y}, person_ ? &*person_ : nullptr);
   progress_ = 0;
   at_goal_ = false;
   active_ = !path_.empty();
@@ -202,6 +231,10 @@ bool NavStack::setGoal(const Pose2D& robot, const Pose2D& goal) {
   return active_;
 }
 
+void NavStack::seePerson(const PersonObstacle& person) {
+  if (costmap_->config().sees_person) person_ = person;
+}
+
 void NavStack::cancel() {
   active_ = false;
   path_.clear();
@@ -210,6 +243,20 @@ void NavStack::cancel() {
 UnicycleCommand NavStack::command(const Pose2D& robot, const UnicycleCommand& current, double dt) {
   const NavStackConfig& cfg = costmap_->config();
   double v_des = 0.0, w_des = 0.0;
+  since_plan_ += dt;
+  if (active_ && !at_goal_ && person_ && since_plan_ >= cfg.replan_period - 1e-9) {
+    // Replanned round where the person is now; where no path is left the old one stands (the check below
+    // still stops short of the person).
+    const Pose2D goal = requested_;
+    std::vector<Eigen::Vector2d> path = costmap_->plan({robot.x, robot.y}, {goal.x, goal.y}, &*person_);
+    since_plan_ = 0.0;
+    if (!path.empty()) {
+      path_ = std::move(path);
+      progress_ = 0;
+      goal_.x = path_.back().x();
+      goal_.y = path_.back().y();
+    }
+  }
   if (active_) {
     const Eigen::Vector2d r(robot.x, robot.y);
     // Progress: the robot's projection onto the nearest of the next few segments (never backwards).
@@ -287,11 +334,16 @@ UnicycleCommand NavStack::command(const Pose2D& robot, const UnicycleCommand& cu
   out.omega = std::clamp(out.omega, -cfg.max_turn_rate, cfg.max_turn_rate);
   // Collision check: project the command ahead; where the footprint would touch, do not drive on (turning is
   // still allowed, so that the robot can face its path again). A robot already touching is not stopped by it.
-  if (out.v > 0.0 && costmap_->footprintClear(robot.x, robot.y)) {
+  const auto clear = [&](double x, double y) {
+    return costmap_->footprintClear(x, y) &&
+           (!person_ ||
+            (Eigen::Vector2d(x, y) - person_->at).norm() >= costmap_->robotRadius() + person_->radius + 0.02);
+  };
+  if (out.v > 0.0 && clear(robot.x, robot.y)) {
     Pose2D p = robot;
     for (double t = 0.0; t < cfg.collision_time - 1e-9; t += 0.1) {
       p = integrateUnicycle(p, out, 0.1);
-      if (!costmap_->footprintClear(p.x, p.y)) {
+      if (!clear(p.x, p.y)) {
         out.v = std::max(0.0, current.v - cfg.accel * dt);
         if (t < 0.3) out.v = 0.0;
         break;

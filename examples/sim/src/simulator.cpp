@@ -434,6 +434,8 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
           if (moved) {
             handed_over = true;
             last_handed = goal;
+            const TimedPose seen = sc.person.poseAt(t);
+            nav->seePerson({{seen.x, seen.y}, sc.person_radius});
             if (!nav->setGoal(robot, goal)) step.hold = "navigation stack: no path to the goal";
           }
           holding = false;
@@ -464,6 +466,8 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
       UnicycleCommand c;
       if (!method.stand) {
         if (drive == DriveMode::NavStack) {
+          const TimedPose seen = sc.person.poseAt(t + i * h);
+          nav->seePerson({{seen.x, seen.y}, sc.person_radius});
           cmd = nav->command(robot, cmd, h);
           c = cmd;
         } else if (!path.empty()) {

@@ -57,6 +57,9 @@ struct ClosedLoopSpec {
   /// another `goal_min_move` / `goal_min_turn_deg` in fa_bridge.yaml would do. Never set by a suite file
   /// either.
   std::optional<double> goal_min_move, goal_min_turn;
+  /// The navigation stack's costmap sees the person (NavStackConfig::sees_person): what a robot whose laser
+  /// marks people would do. Never set by a suite file either.
+  bool nav_sees_person = false;
   /// The grid of each walk's bound (FollowBoundConfig::cells_per_step): finer to check that the bound has
   /// converged; 0 skips the bounds.
   int bound_cells_per_step = FollowBoundConfig{}.cells_per_step;

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -50,7 +51,19 @@ struct NavStackConfig {
   /// s: the follower projects its command this far ahead and does not drive on where the footprint would
   /// touch (RPP's collision check, max_allowed_time_to_collision_up_to_carrot); it may still turn.
   double collision_time = 1.0;
-  void validate() const;  ///< throws std::invalid_argument naming the field
+  /// The costmap sees the person, as a laser's obstacle layer does: the global planner keeps the footprint
+  /// + inflation off them, replans every `replan_period` while they are seen (nav2's default behaviour tree
+  /// replans at 1 Hz), and the collision check stops short of them. Off in the suite (`fa-sim closed-loop
+  /// --nav-sees-person` is the what-if).
+  bool sees_person = false;
+  double replan_period = 1.0;  ///< s
+  void validate() const;       ///< throws std::invalid_argument naming the field
+};
+
+/// A person the costmap sees: a disc at `at` (map frame).
+struct PersonObstacle {
+  Eigen::Vector2d at = Eigen::Vector2d::Zero();
+  double radius = 0.25;
 };
 
 /// The global planner's costmap, built once per world and robot radius (a few hundred ms on the largest
@@ -78,8 +91,11 @@ class NavCostmap {
   int height() const { return height_; }
 
   /// Shortest path (map frame) from `from` to `goal` over the costmap (A*, 8-connected); `goal` moved to the
-  /// nearest standable cell within goal_search if it is not standable itself. Empty when there is none.
-  std::vector<Eigen::Vector2d> plan(const Eigen::Vector2d& from, const Eigen::Vector2d& goal) const;
+  /// nearest standable cell within goal_search if it is not standable itself. Empty when there is none. With
+  /// `person`, cells where the footprint would touch them are impassable and their inflation costs as the
+  /// map's does (in free space: a waypoint beside them where the straight line would pass too close).
+  std::vector<Eigen::Vector2d> plan(const Eigen::Vector2d& from, const Eigen::Vector2d& goal,
+                                    const PersonObstacle* person = nullptr) const;
 
  private:
   NavStackConfig config_;
@@ -109,13 +125,19 @@ class NavStack {
   /// The command for the next `dt` seconds, from the current one within the acceleration limits.
   UnicycleCommand command(const Pose2D& robot, const UnicycleCommand& current, double dt);
 
+  /// Where the person is now (NavStackConfig::sees_person; ignored without it).
+  void seePerson(const PersonObstacle& person);
+
  private:
   std::shared_ptr<const NavCostmap> costmap_;
   std::vector<Eigen::Vector2d> path_;
   std::size_t progress_ = 0;  ///< index of the path point nearest the robot, never decreasing
   Pose2D goal_;
+  Pose2D requested_;  ///< the goal as handed over (goal_ is where the path ends)
   bool active_ = false;
   bool at_goal_ = false;
+  std::optional<PersonObstacle> person_;
+  double since_plan_ = 0.0;  ///< s since the path was planned
 };
 
 }  // namespace followahead::sim
