@@ -461,13 +461,13 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
       }
     }
     bool hit = false;
+    TimedPose person_now = sc.person.poseAt(t);  // at the tick's start; the nav stack may see them
     for (int i = 0; i < ticks; ++i) {
       const double tt = t + (i + 1) * h;
       UnicycleCommand c;
       if (!method.stand) {
         if (drive == DriveMode::NavStack) {
-          const TimedPose seen = sc.person.poseAt(t + i * h);
-          nav->seePerson({{seen.x, seen.y}, sc.person_radius});
+          nav->seePerson({{person_now.x, person_now.y}, sc.person_radius});
           cmd = nav->command(robot, cmd, h);
           c = cmd;
         } else if (!path.empty()) {
@@ -493,7 +493,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
         robot = next;
       }
       touching = blocked;
-      const TimedPose person_now = sc.person.poseAt(tt);
+      person_now = sc.person.poseAt(tt);
       const bool on_person =
           std::hypot(robot.x - person_now.x, robot.y - person_now.y) < sc.robot.radius + sc.person_radius;
       if (on_person && !touching_person) ++person_touches;
