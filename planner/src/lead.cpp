@@ -17,6 +17,10 @@ constexpr int kRolloutSteps = 6;
 constexpr double kSubstep = 0.05;  // s, the drive model's integration step
 constexpr double kFar = 30.0;      // m: the cost-to-go of a robot no path joins to the person
 constexpr double kTurnFree = 0.5;  // m: goals closer than this keep the robot's heading
+// The person's body in the paths: the room left between the robot's footprint and it (more than a cell of
+// the local field, whose start cell needs passable neighbours), and the smallest body worth planning round.
+constexpr double kDiscStartGap = 0.25;  // m
+constexpr double kMinDisc = 0.05;       // m
 
 // The formation tail: weight of the time to reach the formation point where obstacles are near the person
 // (against 1 in open space), and the clearance round the person that counts as open space beyond the lead.
@@ -59,6 +63,15 @@ class Lead {
   void run() {
     robot_ = tree_[0].robot;
     bounded_ = std::isfinite(world_.bounds().max_x);
+    if (c_.person_radius > 0.0) {
+      // The person's body as the robot's costmap sees it, shrunk so that the robot (and the cell it starts
+      // in) is outside it: a robot already touching the person is left to the reward's penalty.
+      const Pose2D p = humanAt(0);
+      person_at_ = {p.x, p.y};
+      const double gap = std::hypot(robot_.x - p.x, robot_.y - p.y) - c_.robot_radius - kDiscStartGap;
+      disc_radius_ = std::min(c_.person_radius, gap);
+      if (disc_radius_ < kMinDisc) disc_radius_ = 0.0;
+    }
     makeCandidates();
     const std::size_t n = s_.goals.size(), K = static_cast<std::size_t>(depth_);
     s_.valid.assign(n, 0);
@@ -282,6 +295,9 @@ class Lead {
   // cover it). The goal is checked on its own as well: with max_depth 1 the horizon ends before it.
   bool keepPace(const Eigen::Vector2d& offset, const Pose2D& goal) {
     if (bounded_ && world_.exactClearance(goal.x, goal.y, radius_) < radius_) return false;
+    // Through the person's body the stack would go round them, which this drive does not model: the goals
+    // driven to once, with their paths round the person, cover it.
+    if (!personClear({robot_.x, robot_.y}, {goal.x, goal.y})) return false;
     std::vector<Pose2D>& at = s_.robot_at;
     at.assign(static_cast<std::size_t>(depth_) + 1, robot_);
     Pose2D r = robot_;
@@ -340,12 +356,12 @@ class Lead {
   bool pathTo(const Pose2D& goal) {
     s_.path.clear();
     const Eigen::Vector2d a(robot_.x, robot_.y), b(goal.x, goal.y);
-    if ((b - a).norm() < 1e-6 || world_.segmentClear(a, b, radius_)) {
+    if ((b - a).norm() < 1e-6 || (world_.segmentClear(a, b, radius_) && personClear(a, b))) {
       s_.path.push_back(a);
       s_.path.push_back(b);
       return true;
     }
-    if (!bounded_) return false;
+    if (!bounded_ && disc_radius_ <= 0.0) return false;
     if (!field_ready_) {
       computeField();
       field_ready_ = true;
@@ -375,7 +391,23 @@ class Lead {
     return fc;
   }
 
-  void computeField() { s_.field.compute(world_, {robot_.x, robot_.y}, window(), fieldConfig()); }
+  void computeField() {
+    LocalField::Config fc = fieldConfig();
+    fc.disc_centre = person_at_;
+    fc.disc_radius = disc_radius_;
+    s_.field.compute(world_, {robot_.x, robot_.y}, window(), fc);
+  }
+
+  // Whether the straight line a -> b keeps the robot's footprint off the person's body (always, without
+  // one).
+  bool personClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    if (disc_radius_ <= 0.0) return true;
+    const Eigen::Vector2d ab = b - a;
+    const double ll = ab.squaredNorm();
+    const double f = ll > 1e-12 ? std::clamp((person_at_ - a).dot(ab) / ll, 0.0, 1.0) : 0.0;
+    const double reach = c_.robot_radius + disc_radius_;
+    return (a + f * ab - person_at_).squaredNorm() >= reach * reach;
+  }
 
   // The robot's poses at each depth while its navigation stack drives s_.path: it turns on the spot while the
   // path leads more than 45 deg off its heading, then drives at up to max_speed, accelerating and braking at
@@ -556,6 +588,8 @@ class Lead {
   Pose2D robot_;
   bool bounded_ = false;
   bool field_ready_ = false;
+  Eigen::Vector2d person_at_{0.0, 0.0};  ///< the person's body now (person_radius > 0)
+  double disc_radius_ = 0.0;             ///< its radius in the paths; 0: not planned round
   bool to_person_ready_[4] = {false, false, false, false};
   double formation_weight_[4] = {-1.0, -1.0, -1.0, -1.0};  ///< per hypothesis; < 0: not yet known
   double root_value_sum_ = 0.0;

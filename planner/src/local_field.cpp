@@ -37,7 +37,10 @@ void LocalField::compute(const World& world, const Eigen::Vector2d& from, const 
     const double y = min_y_ + (cy + 0.5) * res;
     for (int cx = 0; cx < width_; ++cx) {
       const double x = min_x_ + (cx + 0.5) * res;
-      const double c = world.clearance(x, y);
+      double c = world.clearance(x, y);
+      if (config.disc_radius > 0.0)
+        c = std::min(c,
+                     std::hypot(x - config.disc_centre.x(), y - config.disc_centre.y()) - config.disc_radius);
       float cost = -1.0f;
       if (c > 0.0 && c >= config.body_radius)
         cost = c >= outer ? 1.0f : static_cast<float>(config.inside_margin_cost);

@@ -57,6 +57,29 @@ TEST(LocalField, OpenGroundIsStraightAndAWallIsGoneRound) {
     EXPECT_GE(wall.exactClearance(p.x(), p.y(), 1.0), 0.25 - 1e-9) << p.transpose();
 }
 
+// The person's body, as a costmap that sees them has it: a disc the paths go round like any obstacle.
+TEST(LocalField, ADiscIsGoneRoundLikeAnObstacle) {
+  const OccupancyGrid open = GridBuilder(10, 10, 0, 0).build();
+  LocalField field;
+  LocalField::Config fc;
+  fc.body_radius = 0.25;
+  fc.disc_centre = {4.5, 5.0};
+  fc.disc_radius = 0.5;
+  field.compute(open, {2.0, 5.0}, open.bounds(), fc);
+  // Round a disc of 0.75 m (body + disc) from 2.5 m before its centre to 2.5 m past it: at least the two
+  // tangent-ish legs.
+  EXPECT_GE(field.length(7.0, 5.0), 2.0 * std::hypot(2.5, 0.75) - 0.2);
+  std::vector<Eigen::Vector2d> path;
+  field.path(7.0, 5.0, path);
+  ASSERT_GE(path.size(), 3u);
+  for (const Eigen::Vector2d& p : path)
+    EXPECT_GE((p - Eigen::Vector2d(4.5, 5.0)).norm(), 0.75 - 1e-9) << p.transpose();
+  EXPECT_FALSE(field.reachable(4.5, 5.0));
+  fc.disc_radius = 0.0;  // none
+  field.compute(open, {2.0, 5.0}, open.bounds(), fc);
+  EXPECT_NEAR(field.length(7.0, 5.0), 5.0, 0.2);
+}
+
 TEST(LocalField, AnEnclosedPlaceIsUnreachable) {
   const OccupancyGrid boxed = GridBuilder(10, 10, 0, 0)
                                   .box(6.0, 4.0, 8.0, 4.2)
@@ -272,6 +295,28 @@ TEST(Lead, APersonRadiusTakesAnOvertakingRobotRoundThePerson) {
   };
   EXPECT_LT(closest(0.0), 0.25 + 0.25) << "the test's robot does not pass through the person without it";
   EXPECT_GE(closest(0.25), 0.25 + 0.25);
+}
+
+// In a corridor too narrow to pass the person, a robot behind them cannot reach the front: a navigation stack
+// whose costmap sees the person finds no path there. With person_radius the plan knows it and follows
+// behind; without it, the straight lines along the corridor reach the front on paper (the robot never
+// catches up within the horizon, so no step touches the person either).
+TEST(Lead, APersonRadiusFindsNoWayPastThePersonInANarrowCorridor) {
+  // A corridor along y = 5, 1.1 m wide: the robot's centre has 0.3 m either side of the middle.
+  const OccupancyGrid corridor =
+      GridBuilder(20, 10, 0, 0).box(0.0, 0.0, 20.0, 4.45).box(0.0, 5.55, 20.0, 10.0).build();
+  Planner planner(steeringNet());
+  auto goal = [&](double person_radius) {
+    SearchConfig c = leadConfig();
+    c.safety_margin = 0.0;
+    c.person_radius = person_radius;
+    const PlanRequest req = walkRequest({6.8, 5.0, 0.0}, 8.0, 5.0, 0.0, 0.5);
+    const PlanResult r = planner.plan(req, corridor, c, budget(300));
+    EXPECT_EQ(r.status, PlanStatus::Ok) << r.reason;
+    return r.goal;
+  };
+  EXPECT_GT(goal(0.0).x, 8.0) << "without it the test's goal is not in front of the person";
+  EXPECT_LT(goal(0.25).x, 8.0 - 0.5);
 }
 
 // Tree layout: siblings contiguous, each node its parent's child, the goal's chain the answer's path.

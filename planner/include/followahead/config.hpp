@@ -71,7 +71,9 @@ struct SearchConfig {
   /// m: the person's body. Above 0, a step on which the robot's footprint would come closer to the predicted
   /// person than robot_radius + person_radius is valued at twice reward_floor, so that the robot goes round a
   /// person it overtakes instead of through them (a navigation stack that plans over the map alone does not
-  /// see them). 0: off, as it did not meet the rule for a new default (REPORT.md, `lead_person`).
+  /// see them), and the candidates' paths go round the person's body as a costmap that sees them would plan
+  /// them (planner/README.md). 0: off, as it did not meet the rule for a new default (REPORT.md,
+  /// `lead_person`).
   double person_radius = 0.0;
 
   void validate() const;

@@ -23,6 +23,10 @@ class LocalField {
     double margin = 0.0;              ///< m beyond the body where paths cost more
     double inside_margin_cost = 4.0;  ///< cost per metre inside the margin
     int max_cells = 160 * 160;        ///< the window is shrunk round `from` to at most this many cells
+    /// A round obstacle that is not on the map (a person the robot's costmap sees): the distance to it,
+    /// less disc_radius, counts as clearance where it is the smaller. disc_radius 0: none.
+    Eigen::Vector2d disc_centre{0.0, 0.0};
+    double disc_radius = 0.0;
   };
 
   /// Dijkstra (8-connected, no corner cutting) from `from` over `window` (map frame) of `world`.
