@@ -168,11 +168,16 @@ int main(int argc, char** argv) {
       ->add_option("--goal-min-turn-deg", closed_goal_min_turn_deg,
                    "deg: fa-bridge's goal_min_turn_deg in place of 11.5 (a smaller goal turn is not re-sent)")
       ->check(CLI::Range(0.0, 180.0));
-  bool closed_nav_sees_person = false;
-  closed->add_flag(
+  bool closed_nav_sees_person = false, closed_nav_blind = false;
+  CLI::Option* sees_flag = closed->add_flag(
       "--nav-sees-person", closed_nav_sees_person,
       "the navigation stack's costmap sees the person: it plans round them, replans every second "
-      "and stops short of them (a what-if: the suite's stack plans over the map alone)");
+      "and stops short of them (a what-if for a suite whose file does not set nav_sees_person)");
+  closed
+      ->add_flag("--nav-blind", closed_nav_blind,
+                 "the navigation stack plans over the map alone, blind to the person (a what-if for a suite "
+                 "whose file sets nav_sees_person)")
+      ->excludes(sees_flag);
   std::string closed_default;
   int closed_bound_cells = 0;
   closed
@@ -248,7 +253,8 @@ int main(int argc, char** argv) {
       if (closed_seeds > 0) spec.seeds = closed_seeds;
       spec.first_seed = closed_first_seed;
       if (closed_max_speed > 0.0) spec.max_speed = closed_max_speed;
-      spec.nav_sees_person = closed_nav_sees_person;
+      if (closed_nav_sees_person) spec.nav_sees_person = true;
+      if (closed_nav_blind) spec.nav_sees_person = false;
       if (closed->count("--goal-min-move")) spec.goal_min_move = closed_goal_min_move;
       if (closed->count("--goal-min-turn-deg")) spec.goal_min_turn = closed_goal_min_turn_deg * M_PI / 180.0;
       if (closed->count("--bound-cells")) spec.bound_cells_per_step = closed_bound_cells;

@@ -344,6 +344,41 @@ TEST(SimSuite, TheBridgesGoalHysteresisIsAWhatIfTheSuiteNeverSets) {
   EXPECT_THROW(runClosedLoop(spec, none, 1), std::invalid_argument);
 }
 
+// The suite's navigation stack sees the person, as a robot's laser marks them; the blind stack
+// (`--nav-blind`) is a what-if the tables flag. The baseline, a goal 1.5 m ahead of a walker it cannot outrun
+// by much, drives through the person's body when blind and less when it sees them (on the first walk: 2.35 s
+// against 4.25 s; a person who walks into the stopped robot still touches it).
+TEST(SimSuite, TheSuitesStackSeesThePersonAndABlindOneIsAWhatIf) {
+  ClosedLoopSpec spec = readClosedLoopSpec(kReal / "suite.yaml");
+  EXPECT_TRUE(spec.suite_nav_sees_person);
+  EXPECT_TRUE(spec.nav_sees_person);
+  for (ClosedLoopFamily& f : spec.families)
+    f.scenarios.erase(f.scenarios.begin() + (f.id == "maps"), f.scenarios.end());
+  std::erase_if(spec.families, [](const ClosedLoopFamily& f) { return f.scenarios.empty(); });
+  ASSERT_EQ(spec.families.size(), 1u);
+  spec.methods = {spec.baseline};
+  spec.default_method = spec.baseline;
+  spec.seeds = 1;
+  spec.bound_cells_per_step = 0;
+  const BackendFactory none = [](const Scenario&, std::shared_ptr<const World>) {
+    return std::unique_ptr<PlanBackend>();
+  };
+  auto run = [&](const ClosedLoopSpec& s, std::string& md) {
+    const ClosedLoopResult r = runClosedLoop(s, none, 1);
+    int failed = 0;
+    md = closedLoopMarkdown(s, r, failed);
+    return r.runs.begin()->second.at(s.baseline).front().metrics.person_touch_time;
+  };
+  std::string seeing_md, blind_md;
+  const double seeing = run(spec, seeing_md);
+  spec.nav_sees_person = false;
+  const double blind = run(spec, blind_md);
+  EXPECT_GT(blind, 1.0) << "the blind stack's baseline never drove through the person";
+  EXPECT_LT(seeing, blind - 1.0) << "the stack that sees the person drove through them as often";
+  EXPECT_EQ(seeing_md.find("what-if"), std::string::npos);
+  EXPECT_NE(blind_md.find("`--nav-blind`): a what-if"), std::string::npos);
+}
+
 TEST(SimBound, ARobotAlreadyInFormationWithAStandingPersonKeepsItEveryStep) {
   const Scenario sc = walk({{0.0, 0.0, 0.0, 0.0}, {10.0, 0.0, 0.0, 0.0}}, {1.5, 0.0, 0.0});
   const FollowBound b = followBound(sc, FreeSpace{});

@@ -3,8 +3,9 @@
 # the defaults of fa-sim: the tracker reports the person at 10 Hz with 0.05 m of Gaussian noise, drops 10 % of the
 # reports, sees nothing through walls or beyond 8 m and gives no heading; the bridge plans every 0.5 s with the last
 # 3 s of reports, holds after 2 s without one and hands a goal over only when it moved 0.15 m or turned 11.5 deg; the
-# navigation stack plans over the map inflated by the footprint + 0.15 m and follows with regulated pure pursuit
-# (v <= 0.65 m/s, |omega| <= 2 rad/s, 1 m/s^2). Scores use the true poses.
+# navigation stack plans over the map inflated by the footprint + 0.15 m and over the person (nav_sees_person,
+# below) and follows with regulated pure pursuit (v <= 0.65 m/s, |omega| <= 2 rad/s, 1 m/s^2). Scores use the true
+# poses.
 #
 # The checks below were written before any result of the suite was seen; they are issue #14's "what to deliver 4".
 # `gate` names the ones that fail CI (fa-sim report --check): those the default met when it was chosen, kept as a
@@ -22,6 +23,11 @@
 # `dp_oracle`, another (no planner: the grid optimum over the person's true next 8 s, its pose 1.5 s ahead handed to
 # the navigation stack; it does not look for sight lines), to show what perfect foresight buys through a nav stack.
 seeds: 3
+# The navigation stack's costmap sees the person, as a laser's obstacle layer marks them on a real robot: it plans
+# round them, replans every second while it sees them and stops short of them (since stop 23; until then it planned
+# over the map alone and let every method drive through the person's body). `fa-sim closed-loop --nav-blind` is the
+# old stack, a what-if.
+nav_sees_person: true
 baseline: ahead
 default: lead
 methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_eq1, lead_no_pace, lead_formation,

@@ -44,6 +44,8 @@ ClosedLoopSpec readClosedLoopSpec(const fs::path& file) {
   spec.baseline = root["baseline"].as<std::string>("ahead");
   spec.default_method = root["default"].as<std::string>("");
   spec.seeds = root["seeds"].as<int>(3);
+  spec.suite_nav_sees_person = root["nav_sees_person"].as<bool>(false);
+  spec.nav_sees_person = spec.suite_nav_sees_person;
   spec.track_pick = stringList(root["track_pick"], f + ": track_pick");
   if (spec.methods.empty()) throw std::runtime_error(f + ": methods: list at least one method");
   if (std::find(spec.methods.begin(), spec.methods.end(), spec.baseline) == spec.methods.end())
@@ -381,10 +383,13 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
     md << "**The robot base's top speed is " << fmt("%.2f", *spec.max_speed) << " m/s here, not the suite's "
        << fmt("%.2f", NavStackConfig{}.max_speed)
        << " m/s (`--max-speed`): a what-if, not the suite's figures.**\n\n";
-  if (spec.nav_sees_person)
+  if (spec.nav_sees_person && !spec.suite_nav_sees_person)
     md << "**The navigation stack's costmap sees the person here (it plans round them, replans every "
        << fmt("%.1f", NavStackConfig{}.replan_period)
        << " s and stops short of them; `--nav-sees-person`): a what-if, not the suite's figures.**\n\n";
+  if (!spec.nav_sees_person && spec.suite_nav_sees_person)
+    md << "**The navigation stack plans over the map alone here, blind to the person (`--nav-blind`): a "
+          "what-if, not the suite's figures.**\n\n";
   if (spec.goal_min_move || spec.goal_min_turn) {
     const BridgeSpec stock;
     md << "**fa-bridge re-sends a goal only when it moved "

@@ -472,17 +472,29 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory,
           "goal over "
           "only when it moved 0.15 m or turned 11.5 deg; the navigation stack plans over the map inflated by "
           "the "
-          "footprint + 0.15 m and follows with regulated pure pursuit (v <= 0.65 m/s, |omega| <= 2 rad/s, 1 "
+          "footprint + 0.15 m"
+       << (spec.nav_sees_person
+               ? " and over the person its costmap sees (as a laser's obstacle layer marks them: their disc "
+                 "is "
+                 "impassable and inflated as a wall; it replans every second while it sees them)"
+               : "")
+       << " and follows with regulated pure pursuit (v <= 0.65 m/s, |omega| <= 2 rad/s, 1 "
           "m/s^2, "
-          "a 1 s collision check). Scores use the true poses. Time-weighted over every scored 0.5 s step; "
+          "a 1 s collision check"
+       << (spec.nav_sees_person ? " that stops short of the person too" : "")
+       << "). Scores use the true poses. Time-weighted over every scored 0.5 s step; "
           "\"lost\": farther than 4 m or out of sight for more than 2 s (keepable: the person walked no "
           "faster "
           "than 0.65 m/s over the 5 s before); reversals: the heading turned more than 10 deg one way in a "
           "0.5 s step and more than 10 deg back in the next; "
           "loops: the heading covered a full turn within 10 s; touching the person: the share of the time "
           "(20 Hz) the robot's footprint overlaps the person's disc (the walk's person_radius, 0.25 m by "
-          "default), and how often it began (the navigation stack plans over the map alone, so only the "
-          "planner keeps the robot off the person). Every run is in `closed_loop_runs.csv`.\n\n"
+          "default), and how often it began"
+       << (spec.nav_sees_person ? " (the navigation stack sees the person, so it is rare: a person who walks "
+                                  "into the robot, or a robot that turns into them on the spot)"
+                                : " (the navigation stack plans over the map alone, so only the "
+                                  "planner keeps the robot off the person)")
+       << ". Every run is in `closed_loop_runs.csv`.\n\n"
        << section << "\n";
     // Figures: the default beside the baseline on a few walks (the first seed).
     const std::vector<std::string> shown{"willow_corridor_t.yaml", "house_kitchen_loop.yaml",

@@ -57,8 +57,10 @@ struct ClosedLoopSpec {
   /// another `goal_min_move` / `goal_min_turn_deg` in fa_bridge.yaml would do. Never set by a suite file
   /// either.
   std::optional<double> goal_min_move, goal_min_turn;
-  /// The navigation stack's costmap sees the person (NavStackConfig::sees_person): what a robot whose laser
-  /// marks people would do. Never set by a suite file either.
+  /// The navigation stack's costmap sees the person (NavStackConfig::sees_person), as a robot's laser
+  /// obstacle layer marks people: the suite file's `nav_sees_person`, and what the runs use (`fa-sim
+  /// closed-loop --nav-sees-person / --nav-blind` change the second, a what-if the report flags).
+  bool suite_nav_sees_person = false;
   bool nav_sees_person = false;
   /// The grid of each walk's bound (FollowBoundConfig::cells_per_step): finer to check that the bound has
   /// converged; 0 skips the bounds.
