@@ -103,10 +103,7 @@ class Lead {
           const Pose2D person = humanAt(static_cast<int>(k), h);
           const Pose2D& r = s_.robot_at[k];
           const bool seen = world_.lineOfSight(r, person, c_.sight);
-          double reward = seen ? expectedReward(r, person, k) : c_.reward_floor;
-          if (c_.person_radius > 0.0 &&
-              touches(s_.robot_at[k - 1], r, humanAt(static_cast<int>(k) - 1, h), person))
-            reward = 2.0 * c_.reward_floor;
+          const double reward = seen ? expectedReward(r, person, k) : c_.reward_floor;
           sum += discount * reward;
           if (k == K) sum += discount * tail(r, person, h);
           const std::size_t j = i * K + (k - 1);
@@ -184,17 +181,6 @@ class Lead {
   }
 
  private:
-  // Whether the robot, moving straight from r0 to r1 while the person moves straight from p0 to p1 in the
-  // same step, comes closer to them than robot_radius + person_radius (the closest approach of the two
-  // lines).
-  bool touches(const Pose2D& r0, const Pose2D& r1, const Pose2D& p0, const Pose2D& p1) const {
-    const Eigen::Vector2d d0(r0.x - p0.x, r0.y - p0.y), d1(r1.x - p1.x, r1.y - p1.y), v = d1 - d0;
-    const double vv = v.squaredNorm();
-    const double f = vv > 1e-12 ? std::clamp(-d0.dot(v) / vv, 0.0, 1.0) : 0.0;
-    const double reach = c_.robot_radius + c_.person_radius;
-    return (d0 + f * v).squaredNorm() < reach * reach;
-  }
-
   Pose2D humanAt(int k, std::size_t h = 0) const {
     const std::vector<TimedPose>& p = person_[h].poses;
     return toPose(p[std::min(static_cast<std::size_t>(k), p.size() - 1)]);

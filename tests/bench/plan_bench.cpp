@@ -170,11 +170,11 @@ const LeadStates& leadStates(const std::string& map) {
   return cache.emplace(map, std::move(st)).first->second;
 }
 
-// An earlier default and two candidates beside today's, in the same run: `Eq1` the default of stop 18
-// (`lead_eq1` in the report: goals driven to once, eq. 1 at the predicted point), `Formation` today's with
-// the tail valued by the time to reach the formation point (`lead_formation`), and `Person` today's with its
-// moves kept off the person's body (`lead_person`).
-enum class LeadVariant { Today, Eq1, Formation, Person };
+// Two earlier defaults and a candidate beside today's, in the same run: `Eq1` the default of stop 18
+// (`lead_eq1` in the report: goals driven to once, eq. 1 at the predicted point), `Blind` the default of stop
+// 22 (`lead_blind`: paths over the map alone, through the person's body), and `Formation` today's with the
+// tail valued by the time to reach the formation point (`lead_formation`).
+enum class LeadVariant { Today, Eq1, Formation, Blind };
 
 void BM_PlanLead(benchmark::State& state, const std::string& map, LeadVariant variant = LeadVariant::Today) {
   static const auto net =
@@ -188,7 +188,7 @@ void BM_PlanLead(benchmark::State& state, const std::string& map, LeadVariant va
   config.robot_radius = 0.25;
   config.safety_margin = 0.15;
   config.formation_tail = variant == LeadVariant::Formation;
-  if (variant == LeadVariant::Person) config.person_radius = 0.25;
+  if (variant == LeadVariant::Blind || variant == LeadVariant::Eq1) config.person_radius = 0.0;
   if (variant == LeadVariant::Eq1) {
     config.keep_pace = false;
     config.person_spread = config.person_spread_rate = 0.0;
@@ -237,15 +237,15 @@ BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse_formation, std::string("wareh
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world_formation, std::string("tb3"), LeadVariant::Formation)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, willow_garage_person, std::string("willow"), LeadVariant::Person)
+BENCHMARK_CAPTURE(BM_PlanLead, willow_garage_blind, std::string("willow"), LeadVariant::Blind)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, aws_small_house_person, std::string("house"), LeadVariant::Person)
+BENCHMARK_CAPTURE(BM_PlanLead, aws_small_house_blind, std::string("house"), LeadVariant::Blind)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, aws_bookstore_person, std::string("bookstore"), LeadVariant::Person)
+BENCHMARK_CAPTURE(BM_PlanLead, aws_bookstore_blind, std::string("bookstore"), LeadVariant::Blind)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse_person, std::string("warehouse"), LeadVariant::Person)
+BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse_blind, std::string("warehouse"), LeadVariant::Blind)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world_person, std::string("tb3"), LeadVariant::Person)
+BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world_blind, std::string("tb3"), LeadVariant::Blind)
     ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_PlanMctsDrl_64x64)->Apply(budgets);

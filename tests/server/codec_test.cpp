@@ -72,7 +72,7 @@ api::PlanRequest leadRequest() {
   o.reward_floor = -3.0;
   o.keep_pace = false;
   o.formation_tail = true;
-  o.person_radius = 0.25;
+  o.person_radius = 0.4;  // not the default (0.25), so that a value ignored shows
   return r;
 }
 
@@ -128,7 +128,7 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   EXPECT_DOUBLE_EQ(q.config.reward_floor, -3.0);
   EXPECT_FALSE(q.config.keep_pace);
   EXPECT_TRUE(q.config.formation_tail);
-  EXPECT_DOUBLE_EQ(q.config.person_radius, 0.25);
+  EXPECT_DOUBLE_EQ(q.config.person_radius, 0.4);
   EXPECT_EQ(q.request.now, std::optional<double>(11.25));
   auto back = api::planRequestFromJson(json::parse(text));
   ASSERT_TRUE(back);

@@ -12,11 +12,12 @@
 # regression guard. The others are printed as "FAIL (open)" while they fail: issue #14 stays open on them.
 #
 # Methods: the baseline; the paper's three and our variants of them; `lead` (the service's default) and its
-# ablations (what the search tries and values: `lead_eq1` is the default until stop 19, goals driven to once and
-# eq. 1 itself at the predicted pose; `lead_no_pace` without the candidates that keep pace with the formation,
-# `lead_formation` with the tail valued by the time to reach the formation point (a candidate, not the default),
-# `lead_person` keeping its moves off the person's body (a candidate, added in stop 22 with the column of the time
-# the robot touches the person), `lead_point` without the person's spread, `lead_clipped` at eq. 1's floor of -1;
+# ablations (what the search tries and values: `lead_eq1` is the default until stop 19, goals driven to once,
+# eq. 1 itself at the predicted pose and paths over the map alone; `lead_blind` is the default until stop 23, its
+# paths over the map alone, through the person's body (the default's go round it: person_radius 0.25);
+# `lead_no_pace` without the candidates that keep pace with the formation, `lead_formation` with the tail valued by
+# the time to reach the formation point (a candidate, not the default), `lead_point` without the person's spread,
+# `lead_clipped` at eq. 1's floor of -1;
 # the leaf value: net / zero / rollouts; the predictor: the paper's line fit; the map-aware ways; the bridge's
 # seeking of a lost person, which every lead row has as fa-bridge does by default, and `lead_hold` not);
 # `lead_oracle`, a diagnostic (lead given the person's true future), to show what the prediction costs;
@@ -30,8 +31,8 @@ seeds: 3
 nav_sees_person: true
 baseline: ahead
 default: lead
-methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_eq1, lead_no_pace, lead_formation,
-          lead_person, lead_point, lead_clipped, lead_zero, lead_rollout, lead_linear, lead_no_map_prediction, lead_hold,
+methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_eq1, lead_blind, lead_no_pace,
+          lead_formation, lead_point, lead_clipped, lead_zero, lead_rollout, lead_linear, lead_no_map_prediction, lead_hold,
           lead_oracle, dp_oracle]
 checks:
   min_share_in_band: 0.85      # the default's time at 1-2 m, pooled over the suite

@@ -62,14 +62,15 @@ std::vector<MethodSpec> methodTable() {
   nomap.map_aware = false;
   t.push_back(nomap);
   // What the search tries and values: `lead_eq1` is the default before stop 19 (goals driven to once, eq. 1
-  // itself at the predicted pose); `lead_no_pace` has no pacing candidates, `lead_formation` values the
-  // tail by the time to reach the formation point (a candidate that did not become the default),
-  // `lead_person` keeps its moves off the person's body (0.25 m), `lead_point` no spread of the person,
-  // `lead_clipped` eq. 1's own floor of -1.
+  // itself at the predicted pose, paths over the map alone); `lead_blind` the default before stop 23 (paths
+  // over the map alone, through the person's body); `lead_no_pace` has no pacing candidates,
+  // `lead_formation` values the tail by the time to reach the formation point (a candidate that did not
+  // become the default), `lead_point` no spread of the person, `lead_clipped` eq. 1's own floor of -1.
   MethodSpec eq1 = lead("lead_eq1", PredictorKind::Cv);
   eq1.spread = false;
   eq1.reward_floor = -1.0;
   eq1.keep_pace = false;
+  eq1.person_radius = 0.0;
   t.push_back(eq1);
   MethodSpec no_pace = lead("lead_no_pace", PredictorKind::Cv);
   no_pace.keep_pace = false;
@@ -77,9 +78,9 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec formation = lead("lead_formation", PredictorKind::Cv);
   formation.formation_tail = true;
   t.push_back(formation);
-  MethodSpec person = lead("lead_person", PredictorKind::Cv);
-  person.person_radius = 0.25;
-  t.push_back(person);
+  MethodSpec blind_paths = lead("lead_blind", PredictorKind::Cv);
+  blind_paths.person_radius = 0.0;
+  t.push_back(blind_paths);
   MethodSpec point = lead("lead_point", PredictorKind::Cv);
   point.spread = false;
   t.push_back(point);

@@ -68,13 +68,11 @@ struct SearchConfig {
   /// by the distance to the person (lead.cpp's tail says how). Off: it did not meet the rule for a new
   /// default (examples/results/REPORT.md, `lead_formation`).
   bool formation_tail = false;
-  /// m: the person's body. Above 0, a step on which the robot's footprint would come closer to the predicted
-  /// person than robot_radius + person_radius is valued at twice reward_floor, so that the robot goes round a
-  /// person it overtakes instead of through them (a navigation stack that plans over the map alone does not
-  /// see them), and the candidates' paths go round the person's body as a costmap that sees them would plan
-  /// them (planner/README.md). 0: off, as it did not meet the rule for a new default (REPORT.md,
-  /// `lead_person`).
-  double person_radius = 0.0;
+  /// m: the person's body. Above 0, the candidates' paths go round it (where the person is now) as the
+  /// robot's navigation stack plans them when its costmap sees the person: behind a person in a corridor
+  /// too narrow to pass, the front has no path (planner/README.md). 0: paths over the map alone, through
+  /// the person (REPORT.md's `lead_blind`, the default until stop 23).
+  double person_radius = 0.25;
 
   void validate() const;
 

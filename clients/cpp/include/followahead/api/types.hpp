@@ -208,7 +208,7 @@ struct Info {
     double reward_floor = 0.0;
     bool keep_pace = false;
     bool formation_tail = false;
-    double person_radius = 0.0;
+    double person_radius = 0.25;
   } planner;
   struct Limits {
     int max_expansions = 0;

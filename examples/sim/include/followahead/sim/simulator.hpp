@@ -45,7 +45,7 @@ struct MethodSpec {
   double reward_floor = -2.0;       ///< Lead's floor of eq. 1 (-1: eq. 1's own)
   bool keep_pace = true;            ///< Lead also tries keeping pace with the formation
   bool formation_tail = false;      ///< Lead values the tail by the time to reach the formation point
-  double person_radius = 0.0;       ///< m: Lead keeps its moves this far beyond its footprint off the person
+  double person_radius = SearchConfig{}.person_radius;  ///< m: Lead's paths go round the person's body
   /// The bridge keeps planning for BridgeSpec::seek_for seconds after it would hold for a person out of
   /// sight: from the last history, the request's `now` the robot's time, so the service predicts the person
   /// forward and the robot goes where they are likely to be instead of stopping where it lost them.
@@ -137,8 +137,9 @@ struct RunMetrics {
   int contact_ticks = 0;        ///< 20 Hz ticks spent touching
   double collision_time = 0.0;  ///< s spent touching
   /// The robot bumping into the person: entries into, and seconds of, the footprint overlapping the person's
-  /// disc (centres closer than the robot's radius + Scenario::person_radius), at 20 Hz. The navigation stack
-  /// model plans round the map only, so nothing but the planner keeps the robot off the person.
+  /// disc (centres closer than the robot's radius + Scenario::person_radius), at 20 Hz. A navigation stack
+  /// model blind to the person (NavStackConfig::sees_person false) plans round the map only, so then nothing
+  /// but the planner keeps the robot off the person.
   int person_touches = 0;
   double person_touch_time = 0.0;
   double share_occluded = 0.0;
