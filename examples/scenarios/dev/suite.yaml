@@ -4,6 +4,8 @@
 # the suite does not use: zara03 (no suite track comes from it) and the next-longest tracks of the other scenes
 # under the suite's rule.
 seeds: 3
+# As the suite's: the navigation stack's costmap sees the person (since stop 23).
+nav_sees_person: true
 baseline: ahead
 default: lead
 methods: [ahead, lead]
