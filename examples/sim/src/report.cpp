@@ -490,8 +490,8 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory,
           "loops: the heading covered a full turn within 10 s; touching the person: the share of the time "
           "(20 Hz) the robot's footprint overlaps the person's disc (the walk's person_radius, 0.25 m by "
           "default), and how often it began"
-       << (spec.nav_sees_person ? " (the navigation stack sees the person, so it is rare: a person who walks "
-                                  "into the robot, or a robot that turns into them on the spot)"
+       << (spec.nav_sees_person ? " (the navigation stack sees the person and stops short of them, but a "
+                                  "person may still walk into the robot)"
                                 : " (the navigation stack plans over the map alone, so only the "
                                   "planner keeps the robot off the person)")
        << ". Every run is in `closed_loop_runs.csv`.\n\n"
