@@ -65,7 +65,7 @@ class Lead {
     bounded_ = std::isfinite(world_.bounds().max_x);
     if (c_.person_radius > 0.0) {
       // The person's body as the robot's costmap sees it, shrunk so that the robot (and the cell it starts
-      // in) is outside it: a robot already touching the person is left to the reward's penalty.
+      // in) is outside it: a robot already touching the person plans over the map alone.
       const Pose2D p = humanAt(0);
       person_at_ = {p.x, p.y};
       const double gap = std::hypot(robot_.x - p.x, robot_.y - p.y) - c_.robot_radius - kDiscStartGap;

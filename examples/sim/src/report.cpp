@@ -475,8 +475,7 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory,
           "footprint + 0.15 m"
        << (spec.nav_sees_person
                ? " and over the person its costmap sees (as a laser's obstacle layer marks them: their disc "
-                 "is "
-                 "impassable and inflated as a wall; it replans every second while it sees them)"
+                 "is impassable and inflated as a wall; it replans every second while it sees them)"
                : "")
        << " and follows with regulated pure pursuit (v <= 0.65 m/s, |omega| <= 2 rad/s, 1 "
           "m/s^2, "
