@@ -103,7 +103,7 @@ class Lead {
           const Pose2D person = humanAt(static_cast<int>(k), h);
           const Pose2D& r = s_.robot_at[k];
           const bool seen = world_.lineOfSight(r, person, c_.sight);
-          const double reward = seen ? expectedReward(r, person, k) : c_.reward_floor;
+          const double reward = seen ? expectedReward(r, person, k) : c_.reward_floor - c_.occlusion_penalty;
           sum += discount * reward;
           if (k == K) sum += discount * tail(r, person, h);
           const std::size_t j = i * K + (k - 1);

@@ -416,6 +416,38 @@ TEST(Lead, APersonBehindAWallIsSoughtWhereTheLineOfSightComesBack) {
   EXPECT_GT(r.goal.y, robot.y) << "it goes north, round the wall's end, not back";
 }
 
+// A step out of sight is worth occlusion_penalty less than the floor, so less than any step in sight: at the
+// floor itself (0, the default) a robot behind the person in sight (alpha above 135 deg, also at the floor)
+// is worth as much as one that has lost them.
+TEST(Lead, AStepOutOfSightIsWorthLessThanAnyStepInSight) {
+  const OccupancyGrid map = GridBuilder(10, 10, -5, -5).box(0.0, -5, 0.3, -1.2).build();
+  Planner planner(steeringNet());
+  const PlanRequest req = walkRequest({-1.5, -2.0, kPi / 2}, 1.5, -2.0, kPi / 2, 0.4);
+  auto occluded_values = [&](double penalty) {
+    SearchConfig config = leadConfig();
+    config.occlusion_penalty = penalty;
+    const PlanResult r = planner.plan(req, map, config, budget(300));
+    EXPECT_EQ(r.status, PlanStatus::Ok) << r.reason;
+    std::vector<double> out;
+    for (std::size_t i = 1; i < r.tree.size(); ++i)
+      if (r.tree[i].status == NodeStatus::Occluded) out.push_back(r.tree[i].own_value);
+    return out;
+  };
+  const SearchConfig defaults = leadConfig();
+  // One way for the person (free space north along the wall), so a step out of its sight is out of sight
+  // for every hypothesis and its own value is exactly the occluded one.
+  for (double penalty : {0.0, 1.0, 2.5}) {
+    const std::vector<double> values = occluded_values(penalty);
+    ASSERT_GT(values.size(), 5u) << "the test needs steps behind the wall";
+    for (double v : values) EXPECT_DOUBLE_EQ(v, defaults.reward_floor - penalty);
+  }
+  SearchConfig bad = leadConfig();
+  bad.occlusion_penalty = -0.5;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad.occlusion_penalty = 4.5;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
 TEST(Lead, EqualInputsGiveEqualAnswersAndAReusedPlannerKeepsItsStorage) {
   const OccupancyGrid map = io::loadMapServerMap(FA_SOURCE_DIR "/examples/maps/aws_small_house.yaml");
   for (LeafValue leaf : {LeafValue::Net, LeafValue::Zero, LeafValue::Rollout}) {

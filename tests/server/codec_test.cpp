@@ -72,7 +72,8 @@ api::PlanRequest leadRequest() {
   o.reward_floor = -3.0;
   o.keep_pace = false;
   o.formation_tail = true;
-  o.person_radius = 0.4;  // not the default (0.25), so that a value ignored shows
+  o.person_radius = 0.4;      // not the default (0.25), so that a value ignored shows
+  o.occlusion_penalty = 2.0;  // nor this (0)
   return r;
 }
 
@@ -129,6 +130,7 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   EXPECT_FALSE(q.config.keep_pace);
   EXPECT_TRUE(q.config.formation_tail);
   EXPECT_DOUBLE_EQ(q.config.person_radius, 0.4);
+  EXPECT_DOUBLE_EQ(q.config.occlusion_penalty, 2.0);
   EXPECT_EQ(q.request.now, std::optional<double>(11.25));
   auto back = api::planRequestFromJson(json::parse(text));
   ASSERT_TRUE(back);
@@ -169,6 +171,12 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   ASSERT_TRUE(problem);
   EXPECT_EQ(problem->kind, server::ProblemKind::SchemaViolation);
   EXPECT_EQ(problem->errors.at(0).pointer, "/options/person_radius");
+  json negative_penalty = api::toJson(leadRequest());
+  negative_penalty["options"]["occlusion_penalty"] = -1.0;
+  problem = server::decodePlanRequest(negative_penalty.dump(), schemas(), 20000, q);
+  ASSERT_TRUE(problem);
+  EXPECT_EQ(problem->kind, server::ProblemKind::SchemaViolation);
+  EXPECT_EQ(problem->errors.at(0).pointer, "/options/occlusion_penalty");
 }
 
 TEST(Codec, TheApisRulesAreOnePlaceForBothSides) {

@@ -105,6 +105,7 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
     o.keep_pace = config.keep_pace;
     o.formation_tail = config.formation_tail;
     o.person_radius = config.person_radius;
+    o.occlusion_penalty = config.occlusion_penalty;
   }
 
   auto result = impl_->client->plan(r);

@@ -58,8 +58,8 @@ struct SearchConfig {
   /// m: the spread (std) of the person's position now that each predicted step's reward is averaged over ...
   double person_spread = 0.1;
   double person_spread_rate = 0.05;  ///< m/s: ... growing with the lead time (0 and 0: the predicted point)
-  /// The floor of the search's eq. 1 and the value of a step out of sight (eq. 1 itself: -1). Below -1, a
-  /// robot behind the person is valued by how far behind it is, and losing sight costs more than that.
+  /// The floor of the search's eq. 1 (eq. 1 itself: -1). Below -1, a robot beside the person is valued by
+  /// how far round it is; a step out of sight is worth occlusion_penalty less than the floor.
   double reward_floor = -2.0;
   /// Also try keeping pace with the formation (handing over its point a second ahead, re-planned every step)
   /// besides goals driven to once, which a robot faster than the person overshoots and then waits at.
@@ -73,6 +73,11 @@ struct SearchConfig {
   /// too narrow to pass, the front has no path (planner/README.md). 0: paths over the map alone, through
   /// the person (REPORT.md's `lead_blind`, the default until stop 23).
   double person_radius = 0.25;
+  /// How much less than reward_floor a step with the person out of sight is worth. At the floor itself (0) a
+  /// step behind the person in sight (alpha above 135 deg) and a step out of sight are worth the same, so the
+  /// search cannot tell following from losing the person; above 0, every step out of sight is worth less than
+  /// any step in sight. 0: 1 did not meet the rule for a new default (REPORT.md, `lead_occlusion_penalty`).
+  double occlusion_penalty = 0.0;
 
   void validate() const;
 

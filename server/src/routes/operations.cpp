@@ -54,7 +54,8 @@ std::string infoJson(const ServiceState& s) {
                   d.reward_floor,
                   d.keep_pace,
                   d.formation_tail,
-                  d.person_radius};
+                  d.person_radius,
+                  d.occlusion_penalty};
   info.limits.max_expansions = s.config.max_expansions;
   info.limits.max_body_kb = static_cast<long long>(s.config.max_body_kb);
   info.limits.max_map_pixels = s.config.max_map_pixels;

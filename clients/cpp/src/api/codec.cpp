@@ -262,6 +262,7 @@ ojson toJson(const PlanRequest& r) {
   if (p.keep_pace) o["keep_pace"] = *p.keep_pace;
   if (p.formation_tail) o["formation_tail"] = *p.formation_tail;
   if (p.person_radius) o["person_radius"] = *p.person_radius;
+  if (p.occlusion_penalty) o["occlusion_penalty"] = *p.occlusion_penalty;
   if (!o.empty()) j["options"] = std::move(o);
   return j;
 }
@@ -319,6 +320,7 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
     opt.keep_pace = in.optBool(*o, "keep_pace", p);
     opt.formation_tail = in.optBool(*o, "formation_tail", p);
     opt.person_radius = in.optNumber(*o, "person_radius", p);
+    opt.occlusion_penalty = in.optNumber(*o, "occlusion_penalty", p);
   }
   return in.result(std::move(r));
 }
@@ -383,7 +385,9 @@ std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
                                     {o.lead_distance, "lead_distance"},
                                     {o.person_spread, "person_spread"},
                                     {o.person_spread_rate, "person_spread_rate"},
-                                    {o.reward_floor, "reward_floor"}}) {
+                                    {o.reward_floor, "reward_floor"},
+                                    {o.person_radius, "person_radius"},
+                                    {o.occlusion_penalty, "occlusion_penalty"}}) {
     if (value && !std::isfinite(*value))
       errors.push_back({std::string("/options/") + name, "number is not finite"});
   }
@@ -954,7 +958,8 @@ ojson toJson(const Info& info) {
                {"reward_floor", d.reward_floor},
                {"keep_pace", d.keep_pace},
                {"formation_tail", d.formation_tail},
-               {"person_radius", d.person_radius}}},
+               {"person_radius", d.person_radius},
+               {"occlusion_penalty", d.occlusion_penalty}}},
              {"limits",
               {{"max_expansions", l.max_expansions},
                {"max_body_kb", l.max_body_kb},

@@ -55,10 +55,11 @@ struct PlanOptions {
   std::optional<bool> map_aware_prediction;  ///< the person walks along free space
   std::optional<double> person_spread;       ///< m, the person's position spread the reward is averaged over
   std::optional<double> person_spread_rate;  ///< m/s, its growth with the lead time
-  std::optional<double> reward_floor;        ///< the search's floor of eq. 1 and a step out of sight's value
+  std::optional<double> reward_floor;        ///< the search's floor of eq. 1
   std::optional<bool> keep_pace;             ///< also try keeping pace with the formation
   std::optional<bool> formation_tail;        ///< value beyond the horizon by the time to the formation point
   std::optional<double> person_radius;       ///< m of the person's body that the robot's moves keep off
+  std::optional<double> occlusion_penalty;   ///< how much less than the floor a step out of sight is worth
   std::optional<std::uint64_t> seed;
 };
 
@@ -209,6 +210,7 @@ struct Info {
     bool keep_pace = false;
     bool formation_tail = false;
     double person_radius = 0.25;
+    double occlusion_penalty = 0.0;
   } planner;
   struct Limits {
     int max_expansions = 0;
