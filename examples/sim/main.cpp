@@ -178,6 +178,11 @@ int main(int argc, char** argv) {
                  "the navigation stack plans over the map alone, blind to the person (a what-if for a suite "
                  "whose file sets nav_sees_person)")
       ->excludes(sees_flag);
+  int closed_foresight = 0;
+  closed
+      ->add_option("--foresight-steps", closed_foresight,
+                   "0.5 s steps the dp_oracle / dp_predicted rows look ahead in place of 16 (a what-if)")
+      ->check(CLI::Range(3, 40));
   std::string closed_default;
   int closed_bound_cells = 0;
   closed
@@ -258,6 +263,7 @@ int main(int argc, char** argv) {
       if (closed->count("--goal-min-move")) spec.goal_min_move = closed_goal_min_move;
       if (closed->count("--goal-min-turn-deg")) spec.goal_min_turn = closed_goal_min_turn_deg * M_PI / 180.0;
       if (closed->count("--bound-cells")) spec.bound_cells_per_step = closed_bound_cells;
+      if (closed->count("--foresight-steps")) spec.foresight_horizon = closed_foresight;
       if (!closed_default.empty()) spec.default_method = closed_default;
       if (!closed_only.empty()) {
         // A walk is named by its file, with or without ".yaml"; a name that picks nothing is a typo, not an

@@ -451,4 +451,31 @@ TEST(SimBound, ForesightPutsTheGoalAheadOfWhereTheWalkerWillBe) {
   ForesightConfig bad;
   bad.carrot = bad.horizon + 1;
   EXPECT_THROW(foresightGoal(sc, sc.robot.start, 2.0, open, bad), std::invalid_argument);
+  // Over given poses (dp_predicted's: the service's prediction): the walk's own poses give the same goal,
+  // a person who stands gives a goal 1-2 m in front of them, and too few poses throw.
+  std::vector<TimedPose> truth;
+  for (int k = 0; k <= ForesightConfig{}.horizon; ++k) truth.push_back(sc.person.poseAt(k * sc.dt));
+  const Pose2D same = foresightGoal(truth, sc.dt, sc.robot.start, open);
+  EXPECT_DOUBLE_EQ(same.x, goal.x);
+  EXPECT_DOUBLE_EQ(same.y, goal.y);
+  const std::vector<TimedPose> standing(truth.size(), truth.front());
+  const Pose2D stay = foresightGoal(standing, sc.dt, sc.robot.start, open);
+  const TimedPose& p = standing.front();
+  EXPECT_GE(std::hypot(stay.x - p.x, stay.y - p.y), 1.0 - 0.11);
+  EXPECT_LE(std::hypot(stay.x - p.x, stay.y - p.y), 2.0 + 0.11);
+  EXPECT_LT(std::abs(std::atan2(stay.y - p.y, stay.x - p.x)), 0.35) << "in front of the standing person";
+  truth.pop_back();
+  EXPECT_THROW(foresightGoal(truth, sc.dt, sc.robot.start, open), std::invalid_argument);
+}
+
+// dp_predicted: the same optimum over the service's own prediction; a closed loop with it runs and follows.
+TEST(SimBound, ForesightOverThePredictionFollowsAStraightWalker) {
+  const Scenario sc = walk({{0.0, 0.0, 0.0, 0.0}, {20.0, 10.0, 0.0, 0.0}}, {1.5, 0.0, 0.0});
+  MethodSpec m;
+  ASSERT_TRUE(findMethod("dp_predicted", m));
+  EXPECT_FALSE(m.plans());
+  const RunResult r = simulate(sc, FreeSpace{}, nullptr, m, SimOptions{});
+  EXPECT_EQ(r.metrics.collisions, 0);
+  EXPECT_GT(r.metrics.share_in_band, 0.6);
+  EXPECT_LT(r.metrics.alpha_mean, 30.0);
 }

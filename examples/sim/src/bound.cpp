@@ -158,18 +158,26 @@ FollowBound followBound(const Scenario& sc, const World& world, const FollowBoun
 
 Pose2D foresightGoal(const Scenario& sc, const Pose2D& robot, double t,
                      const std::function<bool(double, double)>& standable, const ForesightConfig& config) {
+  if (config.horizon < 1 || !(sc.dt > 0.0)) throw std::invalid_argument("foresightGoal: needs horizon >= 1");
+  std::vector<TimedPose> person(static_cast<std::size_t>(config.horizon + 1));
+  for (int k = 0; k <= config.horizon; ++k)
+    person[static_cast<std::size_t>(k)] = sc.person.poseAt(t + k * sc.dt);
+  return foresightGoal(person, sc.dt, robot, standable, config);
+}
+
+Pose2D foresightGoal(const std::vector<TimedPose>& person, double dt, const Pose2D& robot,
+                     const std::function<bool(double, double)>& standable, const ForesightConfig& config) {
   const int reach = config.cells_per_step, horizon = config.horizon;
   if (!(config.max_speed > 0.0) || reach < 1 || reach > 12 || horizon < 1 || config.carrot < 1 ||
-      config.carrot > horizon || !(config.margin >= 0.0) || !(sc.dt > 0.0))
+      config.carrot > horizon || !(config.margin >= 0.0) || !(dt > 0.0) ||
+      person.size() < static_cast<std::size_t>(horizon + 1))
     throw std::invalid_argument(
-        "foresightGoal: needs max_speed > 0, cells_per_step 1-12, 1 <= carrot <= horizon, margin >= 0");
-  std::vector<TimedPose> person(static_cast<std::size_t>(horizon + 1));
+        "foresightGoal: needs max_speed > 0, cells_per_step 1-12, 1 <= carrot <= horizon, margin >= 0, "
+        "horizon + 1 poses");
   std::vector<Eigen::Vector2d> points{{robot.x, robot.y}};
-  for (int k = 0; k <= horizon; ++k) {
-    const TimedPose& p = person[static_cast<std::size_t>(k)] = sc.person.poseAt(t + k * sc.dt);
-    points.emplace_back(p.x, p.y);
-  }
-  ReachGrid grid(points, config.max_speed * sc.dt, reach, config.margin, standable);
+  for (int k = 0; k <= horizon; ++k)
+    points.emplace_back(person[static_cast<std::size_t>(k)].x, person[static_cast<std::size_t>(k)].y);
+  ReachGrid grid(points, config.max_speed * dt, reach, config.margin, standable);
   const std::size_t cells = grid.cells();
   // Backwards: togo[k](c) = the best sum of steps k .. horizon for a robot at c at step k.
   std::vector<std::vector<float>> togo(static_cast<std::size_t>(horizon + 1));

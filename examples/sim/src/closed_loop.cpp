@@ -182,6 +182,11 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
       throw std::invalid_argument("closed loop: goal_min_move and goal_min_turn must be >= 0");
   if (spec.goal_min_move) defaults.bridge.goal_min_move = *spec.goal_min_move;
   if (spec.goal_min_turn) defaults.bridge.goal_min_turn = *spec.goal_min_turn;
+  if (spec.foresight_horizon) {
+    if (*spec.foresight_horizon < 3 || *spec.foresight_horizon > 40)
+      throw std::invalid_argument("closed loop: foresight_horizon must be 3-40 steps");
+    defaults.foresight_horizon = *spec.foresight_horizon;
+  }
   defaults.nav.sees_person = spec.nav_sees_person;
   for (const ClosedLoopFamily& fam : spec.families) {
     for (const std::string& file : fam.scenarios) {
@@ -246,6 +251,7 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
         SimOptions so;
         so.nav = defaults.nav;
         so.bridge = defaults.bridge;
+        so.foresight_horizon = defaults.foresight_horizon;
         so.seed = static_cast<std::uint64_t>(spec.first_seed + task.seed);
         so.costmap = e.costmap;
         RunResult r = simulate(e.scenario, *e.world, backend, method, so);
@@ -390,6 +396,10 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
   if (!spec.nav_sees_person && spec.suite_nav_sees_person)
     md << "**The navigation stack plans over the map alone here, blind to the person (`--nav-blind`): a "
           "what-if, not the suite's figures.**\n\n";
+  if (spec.foresight_horizon)
+    md << "**The `dp_` rows look " << fmt("%.1f", *spec.foresight_horizon * 0.5) << " s ahead here, not "
+       << fmt("%.1f", ForesightConfig{}.horizon * 0.5)
+       << " s (`--foresight-steps`): a what-if, not the suite's figures.**\n\n";
   if (spec.goal_min_move || spec.goal_min_turn) {
     const BridgeSpec stock;
     md << "**fa-bridge re-sends a goal only when it moved "

@@ -11,6 +11,8 @@
 #include <random>
 #include <string>
 
+#include "followahead/human_predictor.hpp"
+#include "followahead/map_prediction.hpp"
 #include "followahead/reward.hpp"
 #include "followahead/sim/bound.hpp"
 #include "followahead/sim/tracker.hpp"
@@ -63,9 +65,10 @@ std::vector<MethodSpec> methodTable() {
   t.push_back(nomap);
   // What the search tries and values: `lead_eq1` is the default before stop 19 (goals driven to once, eq. 1
   // itself at the predicted pose, paths over the map alone); `lead_blind` the default before stop 23 (paths
-  // over the map alone, through the person's body); `lead_no_pace` has no pacing candidates,
-  // `lead_formation` values the tail by the time to reach the formation point (a candidate that did not
-  // become the default), `lead_point` no spread of the person, `lead_clipped` eq. 1's own floor of -1.
+  // over the map alone, through the person's body); `lead_occlusion_penalty` values a step out of sight one
+  // below the floor (a candidate that did not become the default); `lead_no_pace` has no pacing candidates,
+  // `lead_formation` values the tail by the time to reach the formation point (another candidate),
+  // `lead_point` no spread of the person, `lead_clipped` eq. 1's own floor of -1.
   MethodSpec eq1 = lead("lead_eq1", PredictorKind::Cv);
   eq1.spread = false;
   eq1.reward_floor = -1.0;
@@ -81,6 +84,9 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec blind_paths = lead("lead_blind", PredictorKind::Cv);
   blind_paths.person_radius = 0.0;
   t.push_back(blind_paths);
+  MethodSpec occlusion = lead("lead_occlusion_penalty", PredictorKind::Cv);
+  occlusion.occlusion_penalty = 1.0;
+  t.push_back(occlusion);
   MethodSpec point = lead("lead_point", PredictorKind::Cv);
   point.spread = false;
   t.push_back(point);
@@ -101,6 +107,10 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec foresight = row("dp_oracle", SearchMethod::MctsDrl, PredictorKind::Linear);
   foresight.foresight = true;
   t.push_back(foresight);
+  MethodSpec predicted = row("dp_predicted", SearchMethod::MctsDrl, PredictorKind::Cv);
+  predicted.foresight = predicted.foresight_predicted = true;
+  predicted.seek = true;
+  t.push_back(predicted);
   MethodSpec stand = row("stand", SearchMethod::MctsDrl, PredictorKind::Linear);
   stand.stand = true;
   t.push_back(stand);
@@ -327,6 +337,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   config.keep_pace = method.keep_pace;
   config.formation_tail = method.formation_tail;
   config.person_radius = method.person_radius;
+  config.occlusion_penalty = method.occlusion_penalty;
   config.max_speed = drive == DriveMode::NavStack ? opt.nav.max_speed : opt.limits.v_max;
   config.robot_radius = sc.robot.radius;  // the contact check below uses the radius alone
   config.safety_margin = sc.robot.plan_margin;
@@ -340,6 +351,8 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
     return world.exactClearance(x, y, plan_radius) >= plan_radius;
   };
 
+  LocalField prediction_field;  // dp_predicted's scratch
+  std::vector<Hypothesis> hypotheses;
   Pose2D robot = sc.robot.start;
   UnicycleCommand cmd;  // the NavStack drive's current command (acceleration limits)
   std::vector<Pose2D> path;
@@ -400,7 +413,22 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
       } else if (method.foresight) {
         ForesightConfig fc;
         fc.max_speed = top_speed;
-        goal = foresightGoal(sc, robot, t, standable, fc);
+        fc.horizon = opt.foresight_horizon;
+        if (method.foresight_predicted) {
+          PredictorConfig pc;
+          pc.kind = PredictorKind::Cv;
+          pc.time_step = sc.dt;
+          PredictionInfo info;
+          std::vector<TimedPose> base = HumanPredictor(pc).predict(request.history, fc.horizon, t, &info);
+          if (info.standing && !info.heading_known) {
+            const double bearing = std::atan2(robot.y - base[0].y, robot.x - base[0].x);
+            for (TimedPose& p : base) p.theta = bearing;
+          }
+          predictAlongFreeSpace(world, config.person_clearance, base, prediction_field, hypotheses);
+          goal = foresightGoal(hypotheses.front().poses, sc.dt, robot, standable, fc);
+        } else {
+          goal = foresightGoal(sc, robot, t, standable, fc);
+        }
         have_goal = true;
       } else {
         if (method.oracle) {

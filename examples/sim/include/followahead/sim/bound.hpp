@@ -56,6 +56,10 @@ struct ForesightConfig {
 Pose2D foresightGoal(const Scenario& scenario, const Pose2D& robot, double t,
                      const std::function<bool(double, double)>& standable,
                      const ForesightConfig& config = {});
+/// The same over given person poses (horizon + 1 of them, `dt` apart, index 0 now).
+Pose2D foresightGoal(const std::vector<TimedPose>& person, double dt, const Pose2D& robot,
+                     const std::function<bool(double, double)>& standable,
+                     const ForesightConfig& config = {});
 
 /// Bounds pooled over walks (each walk's optimum is its own; a planner scores at most their sum).
 struct FollowBoundTotals {

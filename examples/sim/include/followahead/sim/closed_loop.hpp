@@ -57,6 +57,9 @@ struct ClosedLoopSpec {
   /// another `goal_min_move` / `goal_min_turn_deg` in fa_bridge.yaml would do. Never set by a suite file
   /// either.
   std::optional<double> goal_min_move, goal_min_turn;
+  /// Steps the `dp_oracle` / `dp_predicted` rows look ahead (SimOptions::foresight_horizon) in place of 16:
+  /// how much of perfect foresight's gain needs the far future. Never set by a suite file.
+  std::optional<int> foresight_horizon;
   /// The navigation stack's costmap sees the person (NavStackConfig::sees_person), as a robot's laser
   /// obstacle layer marks people: the suite file's `nav_sees_person`, and what the runs use (`fa-sim
   /// closed-loop --nav-sees-person / --nav-blind` change the second, a what-if the report flags).

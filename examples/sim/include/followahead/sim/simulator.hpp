@@ -10,6 +10,7 @@
 #include "followahead/mcts.hpp"
 #include "followahead/plan.hpp"
 #include "followahead/qnet.hpp"
+#include "followahead/sim/bound.hpp"
 #include "followahead/sim/nav_stack.hpp"
 #include "followahead/sim/scenario.hpp"
 #include "followahead/sim/unicycle.hpp"
@@ -39,6 +40,9 @@ struct MethodSpec {
   /// the person's true next 8 s (`dp_oracle`): what perfect foresight buys a robot driven by a goal every 0.5
   /// s.
   bool foresight = false;
+  /// With `foresight`: the optimum over the service's own prediction (cv, along free space) of the person's
+  /// next 8 s instead of the truth (`dp_predicted`).
+  bool foresight_predicted = false;
   LeafValue leaf = LeafValue::Net;  ///< Lead's value beyond its horizon
   bool map_aware = true;            ///< Lead's prediction follows free space
   bool spread = true;               ///< Lead averages each step's reward over the person's spread
@@ -46,6 +50,7 @@ struct MethodSpec {
   bool keep_pace = true;            ///< Lead also tries keeping pace with the formation
   bool formation_tail = false;      ///< Lead values the tail by the time to reach the formation point
   double person_radius = SearchConfig{}.person_radius;  ///< m: Lead's paths go round the person's body
+  double occlusion_penalty = SearchConfig{}.occlusion_penalty;  ///< Lead: a step out of sight below the floor
   /// The bridge keeps planning for BridgeSpec::seek_for seconds after it would hold for a person out of
   /// sight: from the last history, the request's `now` the robot's time, so the service predicts the person
   /// forward and the robot goes where they are likely to be instead of stopping where it lost them.
@@ -186,6 +191,8 @@ struct SimOptions {
   std::shared_ptr<const NavCostmap> costmap;
   BridgeSpec bridge;
   std::uint64_t seed = 0;  ///< seeds the tracker and the MCTS rollouts
+  /// Steps of the future (0.5 s each) the `dp_oracle` / `dp_predicted` optimum looks ahead.
+  int foresight_horizon = ForesightConfig{}.horizon;
 };
 
 /// Runs one closed loop: every scenario.dt the bridge plans from the true robot pose and the tracker's
