@@ -24,7 +24,9 @@
 # seeking of a lost person, which every lead row has as fa-bridge does by default, and `lead_hold` not);
 # `lead_oracle`, a diagnostic (lead given the person's true future), to show what the prediction costs;
 # `dp_oracle`, another (no planner: the grid optimum over the person's true next 8 s, its pose 1.5 s ahead handed to
-# the navigation stack; it does not look for sight lines), to show what perfect foresight buys through a nav stack.
+# the navigation stack; it does not look for sight lines), to show what perfect foresight buys through a nav stack;
+# `dp_predicted`, the same optimum over the service's own prediction of those 8 s instead of the truth (since stop
+# 24), to show whether the foresight or the optimum's search is what helps.
 seeds: 3
 # The navigation stack's costmap sees the person, as a laser's obstacle layer marks them on a real robot: it plans
 # round them, replans every second while it sees them and stops short of them (since stop 23; until then it planned
@@ -35,7 +37,7 @@ baseline: ahead
 default: lead
 methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_eq1, lead_blind, lead_occlusion_penalty,
           lead_no_pace, lead_formation, lead_point, lead_clipped, lead_zero, lead_rollout, lead_linear,
-          lead_no_map_prediction, lead_hold, lead_oracle, dp_oracle]
+          lead_no_map_prediction, lead_hold, lead_oracle, dp_oracle, dp_predicted]
 checks:
   min_share_in_band: 0.85      # the default's time at 1-2 m, pooled over the suite
   max_alpha_mean_deg: 20.0     # the default's mean |alpha|, pooled over the suite
