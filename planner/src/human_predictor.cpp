@@ -379,4 +379,11 @@ std::vector<TimedPose> HumanPredictor::predict(std::span<const HumanSample> hist
   return out;
 }
 
+void faceRobotIfHeadingUnknown(const PredictionInfo& info, const Pose2D& robot,
+                               std::vector<TimedPose>& poses) {
+  if (!info.standing || info.heading_known || poses.empty()) return;
+  const double bearing = std::atan2(robot.y - poses[0].y, robot.x - poses[0].x);
+  for (TimedPose& p : poses) p.theta = bearing;
+}
+
 }  // namespace followahead

@@ -476,12 +476,7 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     pc.time_step = config.time_step;
     PredictionInfo info;
     person_ = HumanPredictor(pc).predict(request.history, predictionSteps(config), t_from, &info);
-    // A standing person whose heading is only noise: Lead does not chase the guess, it takes the robot's own
-    // side as the person's front (so where it stands counts as ahead).
-    if (config.method == SearchMethod::Lead && info.standing && !info.heading_known) {
-      const double bearing = std::atan2(request.robot.y - person_[0].y, request.robot.x - person_[0].x);
-      for (TimedPose& p : person_) p.theta = bearing;
-    }
+    if (config.method == SearchMethod::Lead) faceRobotIfHeadingUnknown(info, request.robot, person_);
   }
   if (config.method == SearchMethod::Lead) {
     if (config.map_aware_prediction) {

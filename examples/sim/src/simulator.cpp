@@ -420,10 +420,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
           pc.time_step = sc.dt;
           PredictionInfo info;
           std::vector<TimedPose> base = HumanPredictor(pc).predict(request.history, fc.horizon, t, &info);
-          if (info.standing && !info.heading_known) {
-            const double bearing = std::atan2(robot.y - base[0].y, robot.x - base[0].x);
-            for (TimedPose& p : base) p.theta = bearing;
-          }
+          faceRobotIfHeadingUnknown(info, robot, base);
           predictAlongFreeSpace(world, config.person_clearance, base, prediction_field, hypotheses);
           goal = foresightGoal(hypotheses.front().poses, sc.dt, robot, standable, fc);
         } else {

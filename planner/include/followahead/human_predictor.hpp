@@ -76,4 +76,10 @@ class HumanPredictor {
   PredictorConfig config_;
 };
 
+/// A standing person whose heading is only noise (info.standing and not info.heading_known) faces `robot`: a
+/// planner then takes the robot's own side as the person's front (so where it stands counts as ahead) instead
+/// of chasing the guess. Other predictions are left as they are.
+void faceRobotIfHeadingUnknown(const PredictionInfo& info, const Pose2D& robot,
+                               std::vector<TimedPose>& poses);
+
 }  // namespace followahead
