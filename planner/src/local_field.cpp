@@ -38,12 +38,17 @@ void LocalField::compute(const World& world, const Eigen::Vector2d& from, const 
     for (int cx = 0; cx < width_; ++cx) {
       const double x = min_x_ + (cx + 0.5) * res;
       double c = world.clearance(x, y);
-      if (config.disc_radius > 0.0)
-        c = std::min(c,
-                     std::hypot(x - config.disc_centre.x(), y - config.disc_centre.y()) - config.disc_radius);
+      double margin_cost = config.inside_margin_cost;
+      if (config.disc_radius > 0.0) {
+        const double to_disc =
+            std::hypot(x - config.disc_centre.x(), y - config.disc_centre.y()) - config.disc_radius;
+        if (to_disc < c) {
+          c = to_disc;
+          if (config.disc_margin_cost > 0.0) margin_cost = config.disc_margin_cost;
+        }
+      }
       float cost = -1.0f;
-      if (c > 0.0 && c >= config.body_radius)
-        cost = c >= outer ? 1.0f : static_cast<float>(config.inside_margin_cost);
+      if (c > 0.0 && c >= config.body_radius) cost = c >= outer ? 1.0f : static_cast<float>(margin_cost);
       cost_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(cx)] =
           cost;
     }

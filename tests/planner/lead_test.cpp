@@ -80,6 +80,37 @@ TEST(LocalField, ADiscIsGoneRoundLikeAnObstacle) {
   EXPECT_NEAR(field.length(7.0, 5.0), 5.0, 0.2);
 }
 
+// Inside the margin round the person a path pays disc_margin_cost per metre, as in a costmap's inflation
+// round a person: to a goal inside that margin, behind the person, a dear margin keeps the path out of it
+// until the last stretch, where a cheap one lets it hug the body all the way round.
+TEST(LocalField, ADearMarginRoundTheDiscIsEnteredOnlyAtTheEnd) {
+  const OccupancyGrid open = GridBuilder(10, 10, 0, 0).build();
+  const Eigen::Vector2d person(5.0, 5.0);
+  LocalField field;
+  LocalField::Config fc;
+  fc.body_radius = 0.25;
+  fc.margin = 0.4;
+  fc.disc_centre = person;
+  fc.disc_radius = 0.25;
+  const auto inside_margin = [&](double cost) {
+    fc.disc_margin_cost = cost;
+    field.compute(open, {2.0, 5.0}, open.bounds(), fc);
+    std::vector<Eigen::Vector2d> path;
+    field.path(5.6, 5.0, path);
+    EXPECT_GE(path.size(), 3u);
+    double metres = 0.0;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const Eigen::Vector2d mid = 0.5 * (path[i - 1] + path[i]);
+      if ((mid - person).norm() < 0.25 + 0.25 + 0.4) metres += (path[i] - path[i - 1]).norm();
+    }
+    return metres;
+  };
+  const double cheap = inside_margin(1.0);  // as outside it
+  const double dear = inside_margin(40.0);
+  EXPECT_GT(cheap, 1.0);
+  EXPECT_LT(dear, 0.5 * cheap);
+}
+
 TEST(LocalField, AnEnclosedPlaceIsUnreachable) {
   const OccupancyGrid boxed = GridBuilder(10, 10, 0, 0)
                                   .box(6.0, 4.0, 8.0, 4.2)
