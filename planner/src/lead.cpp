@@ -381,6 +381,7 @@ class Lead {
     LocalField::Config fc = fieldConfig();
     fc.disc_centre = person_at_;
     fc.disc_radius = disc_radius_;
+    fc.disc_margin_cost = c_.person_margin_cost;
     s_.field.compute(world_, {robot_.x, robot_.y}, window(), fc);
   }
 

@@ -112,6 +112,7 @@ std::optional<Problem> planQueryFrom(const api::PlanRequest& r, int max_expansio
   if (o.formation_tail) c.formation_tail = *o.formation_tail;
   if (o.person_radius) c.person_radius = *o.person_radius;
   if (o.occlusion_penalty) c.occlusion_penalty = *o.occlusion_penalty;
+  if (o.person_margin_cost) c.person_margin_cost = *o.person_margin_cost;
   if (o.leaf && !parseLeafValue(*o.leaf, c.leaf))
     return unprocessable("/options/leaf", "leaf is one of net, zero, rollout");
   if (o.tree) {

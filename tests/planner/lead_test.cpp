@@ -1,6 +1,7 @@
 // Lead (SearchMethod::Lead) and the pieces it stands on: the local field and the map-aware prediction.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -476,6 +477,11 @@ TEST(Lead, AStepOutOfSightIsWorthLessThanAnyStepInSight) {
   bad.occlusion_penalty = -0.5;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
   bad.occlusion_penalty = 4.5;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad = leadConfig();
+  bad.person_margin_cost = 0.5;  // cheaper than open floor
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad.person_margin_cost = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 

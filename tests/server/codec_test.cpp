@@ -72,8 +72,9 @@ api::PlanRequest leadRequest() {
   o.reward_floor = -3.0;
   o.keep_pace = false;
   o.formation_tail = true;
-  o.person_radius = 0.4;      // not the default (0.25), so that a value ignored shows
-  o.occlusion_penalty = 2.0;  // nor this (0)
+  o.person_radius = 0.4;        // not the default (0.25), so that a value ignored shows
+  o.occlusion_penalty = 2.0;    // nor this (0)
+  o.person_margin_cost = 30.0;  // nor this (4)
   return r;
 }
 
@@ -131,6 +132,7 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   EXPECT_TRUE(q.config.formation_tail);
   EXPECT_DOUBLE_EQ(q.config.person_radius, 0.4);
   EXPECT_DOUBLE_EQ(q.config.occlusion_penalty, 2.0);
+  EXPECT_DOUBLE_EQ(q.config.person_margin_cost, 30.0);
   EXPECT_EQ(q.request.now, std::optional<double>(11.25));
   auto back = api::planRequestFromJson(json::parse(text));
   ASSERT_TRUE(back);
@@ -177,6 +179,12 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   ASSERT_TRUE(problem);
   EXPECT_EQ(problem->kind, server::ProblemKind::SchemaViolation);
   EXPECT_EQ(problem->errors.at(0).pointer, "/options/occlusion_penalty");
+  json free_margin = api::toJson(leadRequest());
+  free_margin["options"]["person_margin_cost"] = 0.5;  // below 1: cheaper than open floor
+  problem = server::decodePlanRequest(free_margin.dump(), schemas(), 20000, q);
+  ASSERT_TRUE(problem);
+  EXPECT_EQ(problem->kind, server::ProblemKind::SchemaViolation);
+  EXPECT_EQ(problem->errors.at(0).pointer, "/options/person_margin_cost");
 }
 
 TEST(Codec, TheApisRulesAreOnePlaceForBothSides) {

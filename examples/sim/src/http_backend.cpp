@@ -106,6 +106,7 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
     o.formation_tail = config.formation_tail;
     o.person_radius = config.person_radius;
     o.occlusion_penalty = config.occlusion_penalty;
+    o.person_margin_cost = config.person_margin_cost;
   }
 
   auto result = impl_->client->plan(r);

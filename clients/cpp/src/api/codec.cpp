@@ -263,6 +263,7 @@ ojson toJson(const PlanRequest& r) {
   if (p.formation_tail) o["formation_tail"] = *p.formation_tail;
   if (p.person_radius) o["person_radius"] = *p.person_radius;
   if (p.occlusion_penalty) o["occlusion_penalty"] = *p.occlusion_penalty;
+  if (p.person_margin_cost) o["person_margin_cost"] = *p.person_margin_cost;
   if (!o.empty()) j["options"] = std::move(o);
   return j;
 }
@@ -321,6 +322,7 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
     opt.formation_tail = in.optBool(*o, "formation_tail", p);
     opt.person_radius = in.optNumber(*o, "person_radius", p);
     opt.occlusion_penalty = in.optNumber(*o, "occlusion_penalty", p);
+    opt.person_margin_cost = in.optNumber(*o, "person_margin_cost", p);
   }
   return in.result(std::move(r));
 }
@@ -387,7 +389,8 @@ std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
                                     {o.person_spread_rate, "person_spread_rate"},
                                     {o.reward_floor, "reward_floor"},
                                     {o.person_radius, "person_radius"},
-                                    {o.occlusion_penalty, "occlusion_penalty"}}) {
+                                    {o.occlusion_penalty, "occlusion_penalty"},
+                                    {o.person_margin_cost, "person_margin_cost"}}) {
     if (value && !std::isfinite(*value))
       errors.push_back({std::string("/options/") + name, "number is not finite"});
   }
@@ -959,7 +962,8 @@ ojson toJson(const Info& info) {
                {"keep_pace", d.keep_pace},
                {"formation_tail", d.formation_tail},
                {"person_radius", d.person_radius},
-               {"occlusion_penalty", d.occlusion_penalty}}},
+               {"occlusion_penalty", d.occlusion_penalty},
+               {"person_margin_cost", d.person_margin_cost}}},
              {"limits",
               {{"max_expansions", l.max_expansions},
                {"max_body_kb", l.max_body_kb},

@@ -60,6 +60,7 @@ struct PlanOptions {
   std::optional<bool> formation_tail;        ///< value beyond the horizon by the time to the formation point
   std::optional<double> person_radius;       ///< m of the person's body that the robot's moves keep off
   std::optional<double> occlusion_penalty;   ///< how much less than the floor a step out of sight is worth
+  std::optional<double> person_margin_cost;  ///< per metre of path inside the margin round the person
   std::optional<std::uint64_t> seed;
 };
 
@@ -211,6 +212,7 @@ struct Info {
     bool formation_tail = false;
     double person_radius = 0.25;
     double occlusion_penalty = 0.0;
+    double person_margin_cost = 4.0;
   } planner;
   struct Limits {
     int max_expansions = 0;
