@@ -87,6 +87,9 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec occlusion = lead("lead_occlusion_penalty", PredictorKind::Cv);
   occlusion.occlusion_penalty = 1.0;
   t.push_back(occlusion);
+  MethodSpec person_margin = lead("lead_person_margin_cost", PredictorKind::Cv);
+  person_margin.person_margin_cost = 20.0;
+  t.push_back(person_margin);
   MethodSpec point = lead("lead_point", PredictorKind::Cv);
   point.spread = false;
   t.push_back(point);
@@ -338,6 +341,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   config.formation_tail = method.formation_tail;
   config.person_radius = method.person_radius;
   config.occlusion_penalty = method.occlusion_penalty;
+  config.person_margin_cost = method.person_margin_cost;
   config.max_speed = drive == DriveMode::NavStack ? opt.nav.max_speed : opt.limits.v_max;
   config.robot_radius = sc.robot.radius;  // the contact check below uses the radius alone
   config.safety_margin = sc.robot.plan_margin;
