@@ -139,6 +139,20 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   predictors->add_option("--predictor", bench_predictors, "predictors to score")->capture_default_str();
 
+  auto* walk_predictions = app.add_subcommand("walk-predictions",
+                                              "how far the planner's person predictions are from the truth "
+                                              "seconds on, along the closed-loop suite's walks");
+  std::string walk_suite = (source_dir / "examples/scenarios/real/suite.yaml").string();
+  WalkPredictionOptions walk_options;
+  walk_predictions->add_option("suite", walk_suite, "suite file")->capture_default_str();
+  walk_predictions->add_option("--at", walk_options.at_s, "lead times in s (multiples of 0.5)")
+      ->capture_default_str();
+  walk_predictions->add_option("--seeds", walk_options.seeds, "tracker seeds per walk")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  walk_predictions->add_option("--first-seed", walk_options.first_seed, "first tracker seed")
+      ->capture_default_str();
+
   auto* closed = app.add_subcommand(
       "closed-loop", "run the closed-loop suite (real maps, real tracks) and print its tables");
   std::string closed_suite = (source_dir / "examples/scenarios/real/suite.yaml").string();
@@ -237,6 +251,11 @@ int main(int argc, char** argv) {
                   << predictorTable(benchmarkPredictors(standardScenes(data_dir), bench_predictors, po))
                   << "\n";
       }
+      return 0;
+    }
+    if (*walk_predictions) {
+      std::cout << walkPredictionTable(scoreWalkPredictions(readClosedLoopSpec(walk_suite), walk_options),
+                                       walk_options);
       return 0;
     }
     if (*tracks) {

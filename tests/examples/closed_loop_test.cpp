@@ -2,6 +2,7 @@
 // baseline, the walks planned on maps, the metrics, and the closed-loop suite's definition.
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <numbers>
 #include <set>
 
@@ -13,6 +14,7 @@
 #include "followahead/sim/bound.hpp"
 #include "followahead/sim/closed_loop.hpp"
 #include "followahead/sim/nav_stack.hpp"
+#include "followahead/sim/predictor_bench.hpp"
 #include "followahead/sim/scenario.hpp"
 #include "followahead/sim/simulator.hpp"
 #include "followahead/sim/tracker.hpp"
@@ -478,4 +480,37 @@ TEST(SimBound, ForesightOverThePredictionFollowsAStraightWalker) {
   EXPECT_EQ(r.metrics.collisions, 0);
   EXPECT_GT(r.metrics.share_in_band, 0.6);
   EXPECT_LT(r.metrics.alpha_mean, 30.0);
+}
+
+// The predictions' error along the suite's walks: every plan time of every walk is scored, the trivial
+// `stand` is the worst a couple of seconds on, the map-aware ways equal the constant velocity in free space
+// (the tracks) and are nearer the truth than it on the maps 8 s on (they walk along the corridors, not
+// through the walls), and the best pick among the ways is never farther than the likeliest.
+TEST(SimPredictions, AlongTheSuitesWalksTheMapAwareWaysBeatConstantVelocityOnTheMaps) {
+  const ClosedLoopSpec spec = readClosedLoopSpec(kReal / "suite.yaml");
+  WalkPredictionOptions options;
+  const std::vector<WalkPredictionScore> scores = scoreWalkPredictions(spec, options);
+  std::map<std::string, const WalkPredictionScore*> at;
+  for (const WalkPredictionScore& s : scores) at[s.family + "/" + s.predictor] = &s;
+  ASSERT_EQ(scores.size(), 8u);
+  for (const std::string fam : {"maps", "tracks"}) {
+    const WalkPredictionScore& stand = *at.at(fam + "/stand");
+    const WalkPredictionScore& cv = *at.at(fam + "/cv");
+    const WalkPredictionScore& likeliest = *at.at(fam + "/map_likeliest");
+    const WalkPredictionScore& best = *at.at(fam + "/map_best");
+    EXPECT_GT(cv.predictions, 500) << fam;
+    ASSERT_EQ(cv.error.size(), options.at_s.size());
+    EXPECT_GT(stand.error[0], cv.error[0]) << fam;
+    for (std::size_t j = 0; j < options.at_s.size(); ++j) {
+      EXPECT_LE(best.error[j], likeliest.error[j] + 1e-12) << fam;
+      if (fam == "tracks") {
+        EXPECT_DOUBLE_EQ(likeliest.error[j], cv.error[j]);
+      }
+    }
+  }
+  EXPECT_LT(at.at("maps/map_likeliest")->error.back(), at.at("maps/cv")->error.back());
+  options.at_s = {1.25};
+  EXPECT_THROW(scoreWalkPredictions(spec, options), std::invalid_argument);
+  const std::string table = walkPredictionTable(scores, WalkPredictionOptions{});
+  EXPECT_NE(table.find("| maps | `map_likeliest` |"), std::string::npos);
 }

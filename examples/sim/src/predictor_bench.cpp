@@ -10,7 +10,11 @@
 
 #include "followahead/config.hpp"
 #include "followahead/human_predictor.hpp"
+#include "followahead/local_field.hpp"
+#include "followahead/map_prediction.hpp"
+#include "followahead/sim/closed_loop.hpp"
 #include "followahead/sim/scenario.hpp"
+#include "followahead/sim/tracker.hpp"
 
 namespace followahead::sim {
 
@@ -132,6 +136,96 @@ std::string predictorTable(const std::vector<PredictorScore>& scores) {
     }
     std::snprintf(buf, sizeof buf, " **%.2f / %.2f** |\n", ade / scenes.size(), fde / scenes.size());
     out << buf;
+  }
+  return out.str();
+}
+
+std::vector<WalkPredictionScore> scoreWalkPredictions(const ClosedLoopSpec& spec,
+                                                      const WalkPredictionOptions& options) {
+  constexpr double kStep = 0.5;
+  std::vector<int> at_steps;
+  for (double a : options.at_s) {
+    const double k = a / kStep;
+    if (!(std::isfinite(a) && a > 0.0 && std::abs(k - std::round(k)) < 1e-9))
+      throw std::invalid_argument("walk predictions: lead times must be positive multiples of 0.5 s");
+    at_steps.push_back(static_cast<int>(std::round(k)));
+  }
+  if (at_steps.empty()) throw std::invalid_argument("walk predictions: no lead time");
+  const int horizon = *std::max_element(at_steps.begin(), at_steps.end());
+  const std::vector<std::string> names{"stand", "cv", "map_likeliest", "map_best"};
+  const std::filesystem::path dir = spec.file.parent_path();
+  const SearchConfig config;
+  std::vector<WalkPredictionScore> out;
+  LocalField field;
+  std::vector<Hypothesis> ways;
+  std::vector<HumanSample> history;
+  for (const ClosedLoopFamily& fam : spec.families) {
+    std::vector<WalkPredictionScore> rows(names.size());
+    for (std::size_t i = 0; i < names.size(); ++i)
+      rows[i] = {fam.id, names[i], 0, std::vector<double>(at_steps.size())};
+    for (const std::string& file : fam.scenarios) {
+      const Scenario sc = loadScenario(dir / file);
+      const std::shared_ptr<const World> world = loadWorld(sc);
+      const double end = sc.person.duration();
+      for (int seed = options.first_seed; seed < options.first_seed + options.seeds; ++seed) {
+        Tracker tracker(sc.observation, static_cast<std::uint64_t>(seed));
+        const double rate = sc.observation.rate;
+        long report = 0;
+        for (double t = sc.observation.window; t + horizon * kStep <= end + 1e-9; t += kStep) {
+          for (; static_cast<double>(report) / rate <= t + 1e-9; ++report) {
+            const double tr = static_cast<double>(report) / rate;
+            const TimedPose p = sc.person.poseAt(tr);
+            tracker.observe(tr, {p.x, p.y, p.theta}, sc.person, *world);  // seen from where the person is
+          }
+          tracker.history(t, history);
+          if (history.size() < 2) continue;
+          PredictorConfig pc;
+          pc.kind = PredictorKind::Cv;
+          pc.time_step = kStep;
+          const std::vector<TimedPose> base = HumanPredictor(pc).predict(history, horizon, t);
+          predictAlongFreeSpace(*world, config.person_clearance, base, field, ways);
+          for (std::size_t j = 0; j < at_steps.size(); ++j) {
+            const auto k = static_cast<std::size_t>(at_steps[j]);
+            const TimedPose truth = sc.person.poseAt(t + k * kStep);
+            const auto miss = [&](double x, double y) { return std::hypot(x - truth.x, y - truth.y); };
+            rows[0].error[j] += miss(history.back().x, history.back().y);
+            rows[1].error[j] += miss(base[k].x, base[k].y);
+            rows[2].error[j] += miss(ways.front().poses[k].x, ways.front().poses[k].y);
+            double best = std::numeric_limits<double>::infinity();
+            for (const Hypothesis& h : ways) best = std::min(best, miss(h.poses[k].x, h.poses[k].y));
+            rows[3].error[j] += best;
+          }
+          for (WalkPredictionScore& r : rows) ++r.predictions;
+        }
+      }
+    }
+    for (WalkPredictionScore& r : rows) {
+      for (double& e : r.error) e = r.predictions > 0 ? e / static_cast<double>(r.predictions) : 0.0;
+      out.push_back(std::move(r));
+    }
+  }
+  return out;
+}
+
+std::string walkPredictionTable(const std::vector<WalkPredictionScore>& scores,
+                                const WalkPredictionOptions& options) {
+  std::ostringstream out;
+  out << "| walks | predictor | predictions |";
+  char buf[64];
+  for (double a : options.at_s) {
+    std::snprintf(buf, sizeof buf, " error at %.1f s (m) |", a);
+    out << buf;
+  }
+  out << "\n|---|---|---|";
+  for (std::size_t i = 0; i < options.at_s.size(); ++i) out << "---|";
+  out << "\n";
+  for (const WalkPredictionScore& s : scores) {
+    out << "| " << s.family << " | `" << s.predictor << "` | " << s.predictions << " |";
+    for (double e : s.error) {
+      std::snprintf(buf, sizeof buf, " %.2f |", e);
+      out << buf;
+    }
+    out << "\n";
   }
   return out.str();
 }

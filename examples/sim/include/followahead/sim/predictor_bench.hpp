@@ -49,4 +49,35 @@ std::vector<PredictorScore> benchmarkPredictors(const std::vector<BenchScene>& s
 /// A Markdown table: one row per predictor, ADE / FDE per scene and their mean over the scenes.
 std::string predictorTable(const std::vector<PredictorScore>& scores);
 
+struct ClosedLoopSpec;
+
+/// How far the person predictions the planner plans on are from where the person of the closed-loop suite's
+/// walks really is, a few seconds on: at every plan time (every 0.5 s once the tracker's window is full,
+/// while the walk lasts that long), the tracker's noisy reports (the suite's tracker, always in sight) of the
+/// last window, the constant-velocity prediction and the map-aware ways over it (predictAlongFreeSpace),
+/// against the true pose. Rows: `stand` (the person stays at the newest report: the trivial baseline), `cv`,
+/// `map_likeliest` (the heaviest way, what `lead` plans its pacing on), `map_best` (the way nearest the
+/// truth, a diagnostic: what a perfect pick among the ways would give).
+struct WalkPredictionScore {
+  std::string family;
+  std::string predictor;
+  long predictions = 0;
+  std::vector<double> error;  ///< mean metres at each of WalkPredictionOptions::at_s
+};
+
+struct WalkPredictionOptions {
+  std::vector<double> at_s{2.0, 4.0, 6.0, 8.0};  ///< lead times scored, s (multiples of 0.5)
+  int seeds = 1;                                 ///< tracker seeds per walk, from first_seed
+  int first_seed = 0;
+};
+
+/// Throws what readClosedLoopSpec / loadScenario throw, and std::invalid_argument for lead times that are
+/// not positive multiples of 0.5 s.
+std::vector<WalkPredictionScore> scoreWalkPredictions(const ClosedLoopSpec& spec,
+                                                      const WalkPredictionOptions& options);
+
+/// A Markdown table: one row per family and predictor, the mean error at each lead time.
+std::string walkPredictionTable(const std::vector<WalkPredictionScore>& scores,
+                                const WalkPredictionOptions& options);
+
 }  // namespace followahead::sim
