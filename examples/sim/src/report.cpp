@@ -495,6 +495,20 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory,
                                   "planner keeps the robot off the person)")
        << ". Every run is in `closed_loop_runs.csv`.\n\n"
        << section << "\n";
+    // What the planner plans on: how far its prediction of the person is from the truth, seconds on.
+    WalkPredictionOptions wp;
+    wp.seeds = spec.seeds;
+    wp.first_seed = spec.first_seed;
+    md << "**How far the person predictions are from the truth** (`fa-sim walk-predictions`: at every plan "
+          "time "
+          "of every walk, "
+       << spec.seeds
+       << " tracker seeds, the tracker's reports of the last 3 s, always in sight; `stand`: the newest "
+          "report, "
+          "the trivial baseline; `cv`: the constant-velocity prediction; `map_likeliest`: the heaviest of "
+          "the map-aware ways over it, what `lead` paces on; `map_best`: the way nearest the truth, a "
+          "diagnostic)\n\n"
+       << walkPredictionTable(scoreWalkPredictions(spec, wp), wp) << "\n";
     // Figures: the default beside the baseline on a few walks (the first seed).
     const std::vector<std::string> shown{"willow_corridor_t.yaml", "house_kitchen_loop.yaml",
                                          "bookstore_shelf_loop.yaml", "track_zara01_76.yaml"};
