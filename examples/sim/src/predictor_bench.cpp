@@ -10,8 +10,6 @@
 
 #include "followahead/config.hpp"
 #include "followahead/human_predictor.hpp"
-#include "followahead/local_field.hpp"
-#include "followahead/map_prediction.hpp"
 #include "followahead/sim/closed_loop.hpp"
 #include "followahead/sim/scenario.hpp"
 #include "followahead/sim/tracker.hpp"
@@ -140,6 +138,19 @@ std::string predictorTable(const std::vector<PredictorScore>& scores) {
   return out.str();
 }
 
+std::vector<TimedPose> predictWays(std::span<const HumanSample> history, int steps, double t, double dt,
+                                   const World& world, double clearance, LocalField& field,
+                                   std::vector<Hypothesis>& ways, const Pose2D* robot) {
+  PredictorConfig pc;
+  pc.kind = PredictorKind::Cv;
+  pc.time_step = dt;
+  PredictionInfo info;
+  std::vector<TimedPose> base = HumanPredictor(pc).predict(history, steps, t, &info);
+  if (robot) faceRobotIfHeadingUnknown(info, *robot, base);
+  predictAlongFreeSpace(world, clearance, base, field, ways);
+  return base;
+}
+
 std::vector<WalkPredictionScore> scoreWalkPredictions(const ClosedLoopSpec& spec,
                                                       const WalkPredictionOptions& options) {
   constexpr double kStep = 0.5;
@@ -179,11 +190,8 @@ std::vector<WalkPredictionScore> scoreWalkPredictions(const ClosedLoopSpec& spec
           }
           tracker.history(t, history);
           if (history.size() < 2) continue;
-          PredictorConfig pc;
-          pc.kind = PredictorKind::Cv;
-          pc.time_step = kStep;
-          const std::vector<TimedPose> base = HumanPredictor(pc).predict(history, horizon, t);
-          predictAlongFreeSpace(*world, config.person_clearance, base, field, ways);
+          const std::vector<TimedPose> base =
+              predictWays(history, horizon, t, kStep, *world, config.person_clearance, field, ways);
           for (std::size_t j = 0; j < at_steps.size(); ++j) {
             const auto k = static_cast<std::size_t>(at_steps[j]);
             const TimedPose truth = sc.person.poseAt(t + k * kStep);

@@ -11,10 +11,9 @@
 #include <random>
 #include <string>
 
-#include "followahead/human_predictor.hpp"
-#include "followahead/map_prediction.hpp"
 #include "followahead/reward.hpp"
 #include "followahead/sim/bound.hpp"
+#include "followahead/sim/predictor_bench.hpp"
 #include "followahead/sim/tracker.hpp"
 
 namespace followahead::sim {
@@ -419,13 +418,8 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
         fc.max_speed = top_speed;
         fc.horizon = opt.foresight_horizon;
         if (method.foresight_predicted) {
-          PredictorConfig pc;
-          pc.kind = PredictorKind::Cv;
-          pc.time_step = sc.dt;
-          PredictionInfo info;
-          std::vector<TimedPose> base = HumanPredictor(pc).predict(request.history, fc.horizon, t, &info);
-          faceRobotIfHeadingUnknown(info, robot, base);
-          predictAlongFreeSpace(world, config.person_clearance, base, prediction_field, hypotheses);
+          predictWays(request.history, fc.horizon, t, sc.dt, world, config.person_clearance, prediction_field,
+                      hypotheses, &robot);
           goal = foresightGoal(hypotheses.front().poses, sc.dt, robot, standable, fc);
         } else {
           goal = foresightGoal(sc, robot, t, standable, fc);

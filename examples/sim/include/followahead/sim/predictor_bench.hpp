@@ -2,8 +2,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
+
+#include "followahead/human_predictor.hpp"
+#include "followahead/local_field.hpp"
+#include "followahead/map_prediction.hpp"
+#include "followahead/world.hpp"
 
 namespace followahead::sim {
 
@@ -50,6 +56,13 @@ std::vector<PredictorScore> benchmarkPredictors(const std::vector<BenchScene>& s
 std::string predictorTable(const std::vector<PredictorScore>& scores);
 
 struct ClosedLoopSpec;
+
+/// The prediction `lead` plans on, as Planner::plan makes it: constant velocity from `history` for `steps` of
+/// `dt` from `t` (returned), and the ways along free space over it (predictAlongFreeSpace) into `ways`. With
+/// `robot`, a standing person of unknown heading faces it (faceRobotIfHeadingUnknown). `field` is scratch.
+std::vector<TimedPose> predictWays(std::span<const HumanSample> history, int steps, double t, double dt,
+                                   const World& world, double clearance, LocalField& field,
+                                   std::vector<Hypothesis>& ways, const Pose2D* robot = nullptr);
 
 /// How far the person predictions the planner plans on are from where the person of the closed-loop suite's
 /// walks really is, a few seconds on: at every plan time (every 0.5 s once the tracker's window is full,
