@@ -305,7 +305,7 @@ TEST(BridgeRos2, ANamespacedRobotOnItsDomainWithTheShippedParameterFileAndNav2sF
   t.state = "/robot1/fa_bridge/state";
   auto peer = makePeer(rig.domain(), t);
   // The same robot on another domain: it must see nothing of this one.
-  auto stranger = makePeer(rig.domain() + 100, t);
+  auto stranger = makePeer(rig.strangerDomain(), t);
   Robot robot{*peer, true};
   robot.statics();
   rig.start({"--ros-args", "--params-file",

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <stdexcept>
 
 #include "../room_map.hpp"
 
@@ -116,6 +117,8 @@ Grid roomGrid(int cells, double resolution) {
 
 Rig::Rig(const std::string& name)
     : name_(name), dir_(NetnsEnvironment::dir() / name), domain_(g_next_domain++) {
+  // Room for strangerDomain() below domain 101, the last whose ports are all under 32768.
+  if (domain_ >= 50) throw std::runtime_error("more than 40 ROS 2 rigs in one test process");
   std::filesystem::create_directories(dir_ / "maps");
 }
 

@@ -150,6 +150,11 @@ class Rig {
   explicit Rig(const std::string& name);
   ~Rig();
   int domain() const { return domain_; }
+  /// A domain no other rig of this process uses. DDSI keeps domains apart by port alone (no domain id is
+  /// checked in discovery), so every domain here keeps its ports (7400 + 250 d + at most 75) below Linux's
+  /// ephemeral range (32768 up): a socket some DDS library bound to port 0 there can take another domain's
+  /// well-known port, and that domain's participants then discover ours.
+  int strangerDomain() const { return domain_ + 50; }
   fa_test::Server& server() { return *server_; }
   const std::filesystem::path& dir() const { return dir_; }
 
