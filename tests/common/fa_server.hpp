@@ -197,6 +197,8 @@ class FaServer {
       std::vector<char*> args;
       for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
       args.push_back(nullptr);
+      // As a shell starts it: without the test's own descriptors (its DDS sockets, other children's pipes).
+      ::close_range(3, ~0U, 0);
       ::execv(args[0], args.data());
       ::_exit(127);
     }
