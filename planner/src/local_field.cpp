@@ -37,18 +37,22 @@ void LocalField::compute(const World& world, const Eigen::Vector2d& from, const 
     const double y = min_y_ + (cy + 0.5) * res;
     for (int cx = 0; cx < width_; ++cx) {
       const double x = min_x_ + (cx + 0.5) * res;
-      double c = world.clearance(x, y);
-      double margin_cost = config.inside_margin_cost;
+      // As a costmap's inflation: a cell inside several obstacles' margins costs the dearest of them, so a
+      // squeeze between a wall and the person pays the person's price even where the wall is nearer.
+      const double to_map = world.clearance(x, y);
+      double c = to_map;
+      double margin_cost = 1.0;
+      if (to_map < outer) margin_cost = config.inside_margin_cost;
       if (config.disc_radius > 0.0) {
         const double to_disc =
             std::hypot(x - config.disc_centre.x(), y - config.disc_centre.y()) - config.disc_radius;
-        if (to_disc < c) {
-          c = to_disc;
-          if (config.disc_margin_cost > 0.0) margin_cost = config.disc_margin_cost;
-        }
+        c = std::min(c, to_disc);
+        if (to_disc < outer)
+          margin_cost = std::max(margin_cost, config.disc_margin_cost > 0.0 ? config.disc_margin_cost
+                                                                            : config.inside_margin_cost);
       }
       float cost = -1.0f;
-      if (c > 0.0 && c >= config.body_radius) cost = c >= outer ? 1.0f : static_cast<float>(margin_cost);
+      if (c > 0.0 && c >= config.body_radius) cost = static_cast<float>(margin_cost);
       cost_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(cx)] =
           cost;
     }

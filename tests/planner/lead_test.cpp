@@ -112,6 +112,35 @@ TEST(LocalField, ADearMarginRoundTheDiscIsEnteredOnlyAtTheEnd) {
   EXPECT_LT(dear, 0.5 * cheap);
 }
 
+TEST(LocalField, BesideAWallTheDearerMarginOfThePersonStillApplies) {
+  // A wall at x = 5 with two doors: the near one (y 4-5.8), where the person stands in its upper part, and a
+  // wide far one (y 7.5-9.5). Through the near door the robot passes nearer the door's edge than the person.
+  const OccupancyGrid walls = GridBuilder(10, 10, 0, 0)
+                                  .box(4.95, 0.0, 5.05, 4.0)
+                                  .box(4.95, 5.8, 5.05, 7.5)
+                                  .box(4.95, 9.5, 5.05, 10.0)
+                                  .build();
+  LocalField field;
+  LocalField::Config fc;
+  fc.body_radius = 0.25;
+  fc.margin = 0.4;
+  fc.disc_centre = {5.0, 5.3};
+  fc.disc_radius = 0.25;
+  const auto highest = [&](double person_cost) {
+    fc.disc_margin_cost = person_cost;
+    field.compute(walls, {4.0, 5.0}, walls.bounds(), fc);
+    std::vector<Eigen::Vector2d> path;
+    field.path(6.0, 5.0, path);
+    EXPECT_GE(path.size(), 3u);
+    double y = 0.0;
+    for (const auto& p : path) y = std::max(y, p.y());
+    return y;
+  };
+  EXPECT_LT(highest(4.0), 6.0) << "at the wall's price the near door is the short way";
+  // A costmap charges a cell the largest inflation of any obstacle: the person's, though the edge is nearer.
+  EXPECT_GT(highest(40.0), 7.5) << "at the person's price the far door";
+}
+
 TEST(LocalField, AnEnclosedPlaceIsUnreachable) {
   const OccupancyGrid boxed = GridBuilder(10, 10, 0, 0)
                                   .box(6.0, 4.0, 8.0, 4.2)

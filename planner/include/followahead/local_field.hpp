@@ -27,8 +27,9 @@ class LocalField {
     /// less disc_radius, counts as clearance where it is the smaller. disc_radius 0: none.
     Eigen::Vector2d disc_centre{0.0, 0.0};
     double disc_radius = 0.0;
-    /// Cost per metre inside the margin where the disc, not the map, is the nearer (0: inside_margin_cost):
-    /// a costmap's inflation round a person, crossed only when there is no other way.
+    /// Cost per metre inside the margin round the disc (0: inside_margin_cost): a costmap's inflation round a
+    /// person, crossed only when there is no other way. Where the margins of the disc and of the map overlap
+    /// the dearer applies, as a costmap takes the largest inflation of any obstacle.
     double disc_margin_cost = 0.0;
   };
 
