@@ -74,7 +74,7 @@ api::PlanRequest leadRequest() {
   o.formation_tail = true;
   o.person_radius = 0.4;        // not the default (0.25), so that a value ignored shows
   o.occlusion_penalty = 2.0;    // nor this (0)
-  o.person_margin_cost = 30.0;  // nor this (4)
+  o.person_margin_cost = 30.0;  // nor this (20)
   return r;
 }
 

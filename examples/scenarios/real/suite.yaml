@@ -17,9 +17,8 @@
 # paths over the map alone, through the person's body (the default's go round it: person_radius 0.25);
 # `lead_occlusion_penalty` values a step out of sight one below the floor (occlusion_penalty 1; the default's is
 # at the floor, as much as a step behind the person in sight: a candidate, not the default);
-# `lead_person_margin_cost` prices its paths inside the safety margin round the person at 20 per metre, as a
-# costmap's inflation round a person (person_margin_cost 20; the default's is 4, as next to a wall; stop 25's
-# candidate);
+# `lead_wall_margin` is the default until stop 26, its paths inside the safety margin round the person priced as
+# next to a wall (person_margin_cost 4; the default's is 20, as a costmap's inflation round a person);
 # `lead_no_pace` without the candidates that keep pace with the formation, `lead_formation` with the tail valued by
 # the time to reach the formation point (a candidate, not the default), `lead_point` without the person's spread,
 # `lead_clipped` at eq. 1's floor of -1;
@@ -39,7 +38,7 @@ nav_sees_person: true
 baseline: ahead
 default: lead
 methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_eq1, lead_blind, lead_occlusion_penalty,
-          lead_person_margin_cost, lead_no_pace, lead_formation, lead_point, lead_clipped, lead_zero, lead_rollout, lead_linear,
+          lead_wall_margin, lead_no_pace, lead_formation, lead_point, lead_clipped, lead_zero, lead_rollout, lead_linear,
           lead_no_map_prediction, lead_hold, lead_oracle, dp_oracle, dp_predicted]
 checks:
   min_share_in_band: 0.85      # the default's time at 1-2 m, pooled over the suite

@@ -65,7 +65,8 @@ std::vector<MethodSpec> methodTable() {
   // What the search tries and values: `lead_eq1` is the default before stop 19 (goals driven to once, eq. 1
   // itself at the predicted pose, paths over the map alone); `lead_blind` the default before stop 23 (paths
   // over the map alone, through the person's body); `lead_occlusion_penalty` values a step out of sight one
-  // below the floor (a candidate that did not become the default); `lead_no_pace` has no pacing candidates,
+  // below the floor (a candidate that did not become the default); `lead_wall_margin` the default before stop
+  // 26 (a path inside the person's margin at a wall's price, 4); `lead_no_pace` has no pacing candidates,
   // `lead_formation` values the tail by the time to reach the formation point (another candidate),
   // `lead_point` no spread of the person, `lead_clipped` eq. 1's own floor of -1.
   MethodSpec eq1 = lead("lead_eq1", PredictorKind::Cv);
@@ -86,9 +87,9 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec occlusion = lead("lead_occlusion_penalty", PredictorKind::Cv);
   occlusion.occlusion_penalty = 1.0;
   t.push_back(occlusion);
-  MethodSpec person_margin = lead("lead_person_margin_cost", PredictorKind::Cv);
-  person_margin.person_margin_cost = 20.0;
-  t.push_back(person_margin);
+  MethodSpec wall_margin = lead("lead_wall_margin", PredictorKind::Cv);
+  wall_margin.person_margin_cost = 4.0;
+  t.push_back(wall_margin);
   MethodSpec point = lead("lead_point", PredictorKind::Cv);
   point.spread = false;
   t.push_back(point);

@@ -79,10 +79,11 @@ struct SearchConfig {
   /// any step in sight. 0: 1 did not meet the rule for a new default (REPORT.md, `lead_occlusion_penalty`).
   double occlusion_penalty = 0.0;
   /// Cost per metre of the candidates' paths inside the safety margin round the person's body (outside it
-  /// and off the map's obstacles, 1). A costmap's inflation round a person is crossed only where there is no
-  /// other way; at 4, as next to a wall, a path squeezing past the person looks cheap to the search while
-  /// the robot's own stack takes the long way round, or turns on the spot as its way flips side (REPORT.md).
-  double person_margin_cost = 4.0;
+  /// and off the map's obstacles, 1; where it overlaps a wall's margin, the dearer). A costmap's inflation
+  /// round a person is crossed only where there is no other way; at 4, as next to a wall (the default until
+  /// stop 26, row `lead_wall_margin`), a path squeezing past the person looks cheap to the search while the
+  /// robot's own stack takes the long way round, or turns on the spot as its way flips side (REPORT.md).
+  double person_margin_cost = 20.0;
 
   void validate() const;
 

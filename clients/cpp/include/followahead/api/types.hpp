@@ -212,7 +212,7 @@ struct Info {
     bool formation_tail = false;
     double person_radius = 0.25;
     double occlusion_penalty = 0.0;
-    double person_margin_cost = 4.0;
+    double person_margin_cost = 20.0;
   } planner;
   struct Limits {
     int max_expansions = 0;
