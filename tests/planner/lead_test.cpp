@@ -81,24 +81,33 @@ TEST(LocalField, ADiscIsGoneRoundLikeAnObstacle) {
   EXPECT_NEAR(field.length(7.0, 5.0), 5.0, 0.2);
 }
 
+// A field round a person standing at `person` (body 0.25 m, margin 0.4 m, the robot's body 0.25 m) whose
+// margin costs `person_cost` per metre: the path from `from` to `to`.
+std::vector<Eigen::Vector2d> pathRoundPerson(const OccupancyGrid& grid, const Eigen::Vector2d& person,
+                                             double person_cost, const Eigen::Vector2d& from,
+                                             const Eigen::Vector2d& to) {
+  LocalField::Config fc;
+  fc.body_radius = 0.25;
+  fc.margin = 0.4;
+  fc.disc_centre = person;
+  fc.disc_radius = 0.25;
+  fc.disc_margin_cost = person_cost;
+  LocalField field;
+  field.compute(grid, from, grid.bounds(), fc);
+  std::vector<Eigen::Vector2d> path;
+  field.path(to.x(), to.y(), path);
+  EXPECT_GE(path.size(), 3u);
+  return path;
+}
+
 // Inside the margin round the person a path pays disc_margin_cost per metre, as in a costmap's inflation
 // round a person: to a goal inside that margin, behind the person, a dear margin keeps the path out of it
 // until the last stretch, where a cheap one lets it hug the body all the way round.
 TEST(LocalField, ADearMarginRoundTheDiscIsEnteredOnlyAtTheEnd) {
   const OccupancyGrid open = GridBuilder(10, 10, 0, 0).build();
   const Eigen::Vector2d person(5.0, 5.0);
-  LocalField field;
-  LocalField::Config fc;
-  fc.body_radius = 0.25;
-  fc.margin = 0.4;
-  fc.disc_centre = person;
-  fc.disc_radius = 0.25;
   const auto inside_margin = [&](double cost) {
-    fc.disc_margin_cost = cost;
-    field.compute(open, {2.0, 5.0}, open.bounds(), fc);
-    std::vector<Eigen::Vector2d> path;
-    field.path(5.6, 5.0, path);
-    EXPECT_GE(path.size(), 3u);
+    const auto path = pathRoundPerson(open, person, cost, {2.0, 5.0}, {5.6, 5.0});
     double metres = 0.0;
     for (std::size_t i = 1; i < path.size(); ++i) {
       const Eigen::Vector2d mid = 0.5 * (path[i - 1] + path[i]);
@@ -120,20 +129,10 @@ TEST(LocalField, BesideAWallTheDearerMarginOfThePersonStillApplies) {
                                   .box(4.95, 5.8, 5.05, 7.5)
                                   .box(4.95, 9.5, 5.05, 10.0)
                                   .build();
-  LocalField field;
-  LocalField::Config fc;
-  fc.body_radius = 0.25;
-  fc.margin = 0.4;
-  fc.disc_centre = {5.0, 5.3};
-  fc.disc_radius = 0.25;
   const auto highest = [&](double person_cost) {
-    fc.disc_margin_cost = person_cost;
-    field.compute(walls, {4.0, 5.0}, walls.bounds(), fc);
-    std::vector<Eigen::Vector2d> path;
-    field.path(6.0, 5.0, path);
-    EXPECT_GE(path.size(), 3u);
     double y = 0.0;
-    for (const auto& p : path) y = std::max(y, p.y());
+    for (const auto& p : pathRoundPerson(walls, {5.0, 5.3}, person_cost, {4.0, 5.0}, {6.0, 5.0}))
+      y = std::max(y, p.y());
     return y;
   };
   EXPECT_LT(highest(4.0), 6.0) << "at the wall's price the near door is the short way";
