@@ -2,6 +2,7 @@
 // baseline, the walks planned on maps, the metrics, and the closed-loop suite's definition.
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <set>
@@ -225,6 +226,76 @@ robot: {start: {x: 1.5, y: 0}}
   EXPECT_EQ(run.metrics.lost_keepable, 0);  // at 1 m/s a 0.65 m/s robot could not keep up
   EXPECT_EQ(run.metrics.loops, 1);
   EXPECT_GE(run.metrics.reversals, 10);  // 0.6 rad one way, then back, every 0.5 s from t = 4 s
+}
+
+namespace {
+
+// A run of `steps` scored steps, the first `in_band` of them at 1.5 m and the rest at 3 m.
+RunResult pairedRun(int steps, int in_band, double alpha, int lost_keepable) {
+  RunResult run;
+  run.steps.resize(static_cast<std::size_t>(steps) + 1);
+  for (int k = 1; k <= steps; ++k) {
+    StepRecord& s = run.steps[static_cast<std::size_t>(k)];
+    s.t = 0.5 * k;
+    s.distance = k <= in_band ? 1.5 : 3.0;
+    s.alpha_deg = alpha;
+    s.reward = s.distance < 2.0 ? 1.0 : -0.5;
+  }
+  run.metrics.steps = steps;
+  run.metrics.lost_keepable = lost_keepable;
+  return run;
+}
+
+// Four walks of two seeds; `better(w)`: how many more steps of ten method "a" has in the band than "b" on
+// walk w.
+ClosedLoopResult pairedResult(const std::function<int(int)>& better) {
+  ClosedLoopResult r;
+  for (int w = 0; w < 4; ++w) {
+    const std::string file = "walk" + std::to_string(w) + ".yaml";
+    r.family_of[file] = w < 3 ? "maps" : "tracks";
+    for (int seed = 0; seed < 2; ++seed) {
+      // The walks differ a lot (2 to 8 steps of 10 in the band) and the methods on a walk by better(w):
+      // resampled unpaired, the walks' own spread would widen the interval.
+      r.runs[file]["b"].push_back(pairedRun(10, 2 + 2 * w, 40.0, 1));
+      r.runs[file]["a"].push_back(pairedRun(10, 2 + 2 * w + better(w), 30.0, 0));
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST(SimPaired, TheSameRunsDifferByNothingWithNoSpread) {
+  const ClosedLoopResult r = pairedResult([](int) { return 0; });
+  const PairedDifferences d = pairedDifferences(r, "", "b", "b");
+  EXPECT_EQ(d.walks, 4);
+  EXPECT_EQ(d.runs, 8);
+  for (const PairedDifference* f :
+       {&d.share_in_band, &d.alpha_mean, &d.share_occluded, &d.lost_keepable, &d.reward_per_step}) {
+    EXPECT_EQ(f->value, 0.0);
+    EXPECT_EQ(f->low, 0.0);
+    EXPECT_EQ(f->high, 0.0);
+  }
+}
+
+TEST(SimPaired, AGainOnEveryWalkHasANarrowIntervalAndMixedOnesSpanZero) {
+  // Two more steps of ten in the band on every walk: +20 points whichever walks are drawn, paired.
+  const PairedDifferences same = pairedDifferences(pairedResult([](int) { return 2; }), "", "a", "b");
+  EXPECT_NEAR(same.share_in_band.value, 0.2, 1e-12);
+  EXPECT_NEAR(same.share_in_band.low, 0.2, 1e-12);
+  EXPECT_NEAR(same.share_in_band.high, 0.2, 1e-12);
+  EXPECT_NEAR(same.alpha_mean.value, -10.0, 1e-12);
+  EXPECT_NEAR(same.lost_keepable.value, -8.0, 1e-12);  // one event fewer on each of the 8 runs
+  EXPECT_NEAR(same.reward_per_step.value, 0.2 * 1.5, 1e-12);
+  // Better on two walks, worse by as much on the two others: nothing on the whole, and either sign possible.
+  const PairedDifferences mixed =
+      pairedDifferences(pairedResult([](int w) { return w % 2 ? -2 : 2; }), "", "a", "b");
+  EXPECT_NEAR(mixed.share_in_band.value, 0.0, 1e-12);
+  EXPECT_LT(mixed.share_in_band.low, 0.0);
+  EXPECT_GT(mixed.share_in_band.high, 0.0);
+  // A family takes its own walks only; an unknown method has none.
+  EXPECT_EQ(pairedDifferences(pairedResult([](int) { return 2; }), "tracks", "a", "b").walks, 1);
+  EXPECT_EQ(pairedDifferences(pairedResult([](int) { return 2; }), "", "c", "b").walks, 0);
 }
 
 TEST(SimRoute, APlannedWalkGoesRoundObstaclesKeepsItsClearanceAndWaits) {

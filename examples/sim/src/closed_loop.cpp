@@ -2,12 +2,14 @@
 #include "text.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <mutex>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -294,6 +296,79 @@ ClosedLoopTotals totals(const ClosedLoopResult& result, const std::string& famil
 
 namespace {
 
+// The sums the pooled figures are ratios of, per walk and method.
+struct WalkSums {
+  double steps = 0, in_band = 0, alpha = 0, occluded = 0, lost_keepable = 0, reward = 0;
+  WalkSums& operator+=(const WalkSums& o) {
+    steps += o.steps, in_band += o.in_band, alpha += o.alpha, occluded += o.occluded;
+    lost_keepable += o.lost_keepable, reward += o.reward;
+    return *this;
+  }
+};
+
+WalkSums sumsOf(const std::vector<RunResult>& runs, std::size_t n) {
+  ClosedLoopTotals t;
+  for (std::size_t i = 0; i < n; ++i) t.add(runs[i]);
+  return {static_cast<double>(t.steps),    static_cast<double>(t.in_band),       t.alpha_sum,
+          static_cast<double>(t.occluded), static_cast<double>(t.lost_keepable), t.reward_sum};
+}
+
+// The five figures of a - b, each a ratio of pooled sums as in the tables.
+std::array<double, 5> figures(const WalkSums& a, const WalkSums& b) {
+  const auto ratio = [](double x, double n) { return n > 0 ? x / n : 0.0; };
+  return {ratio(a.in_band, a.steps) - ratio(b.in_band, b.steps),
+          ratio(a.alpha, a.steps) - ratio(b.alpha, b.steps),
+          ratio(a.occluded, a.steps) - ratio(b.occluded, b.steps), a.lost_keepable - b.lost_keepable,
+          ratio(a.reward, a.steps) - ratio(b.reward, b.steps)};
+}
+
+}  // namespace
+
+PairedDifferences pairedDifferences(const ClosedLoopResult& result, const std::string& family,
+                                    const std::string& method, const std::string& reference, int resamples) {
+  PairedDifferences out;
+  std::vector<std::pair<WalkSums, WalkSums>> walks;
+  for (const auto& [file, by_method] : result.runs) {
+    if (!family.empty() && result.family_of.at(file) != family) continue;
+    const auto a = by_method.find(method), b = by_method.find(reference);
+    if (a == by_method.end() || b == by_method.end()) continue;
+    const std::size_t n = std::min(a->second.size(), b->second.size());
+    if (n == 0) continue;
+    walks.emplace_back(sumsOf(a->second, n), sumsOf(b->second, n));
+    out.runs += static_cast<int>(n);
+  }
+  out.walks = static_cast<int>(walks.size());
+  if (walks.empty()) return out;
+  PairedDifference* fields[5] = {&out.share_in_band, &out.alpha_mean, &out.share_occluded, &out.lost_keepable,
+                                 &out.reward_per_step};
+  WalkSums all_a, all_b;
+  for (const auto& [a, b] : walks) all_a += a, all_b += b;
+  const std::array<double, 5> value = figures(all_a, all_b);
+  std::array<std::vector<double>, 5> draws;
+  std::mt19937_64 rng(20231001);  // fixed: the same runs give the same intervals
+  std::uniform_int_distribution<std::size_t> pick(0, walks.size() - 1);
+  for (int r = 0; r < std::max(1, resamples); ++r) {
+    WalkSums a, b;
+    for (std::size_t i = 0; i < walks.size(); ++i) {
+      const auto& w = walks[pick(rng)];
+      a += w.first, b += w.second;
+    }
+    const std::array<double, 5> f = figures(a, b);
+    for (std::size_t k = 0; k < 5; ++k) draws[k].push_back(f[k]);
+  }
+  for (std::size_t k = 0; k < 5; ++k) {
+    std::vector<double>& d = draws[k];
+    std::sort(d.begin(), d.end());
+    const auto at = [&](double q) {
+      return d[std::min(d.size() - 1, static_cast<std::size_t>(q * static_cast<double>(d.size())))];
+    };
+    *fields[k] = {value[k], at(0.025), at(0.975)};
+  }
+  return out;
+}
+
+namespace {
+
 std::string row(const std::string& label, const ClosedLoopTotals& t) {
   std::ostringstream s;
   s << "| " << label << " | " << t.contacts << " | " << fmt("%.1f %%", 100.0 * t.sharePersonTouched()) << " ("
@@ -421,6 +496,34 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
   };
   for (const ClosedLoopFamily& fam : spec.families) table(fam.id, fam.title);
   table("", "The whole suite");
+  if (!def.empty()) {
+    // How far each row is from the default beyond the noise of which walks and seeds were drawn: a 0.4
+    // point difference in time at 1-2 m over three seeds says nothing unless its interval excludes 0.
+    const int kResamples = 2000;
+    md << "**Against the default, paired** (each row minus `" << def
+       << "` on the same walks and seeds; in brackets a 95 % interval from " << kResamples
+       << " resamples of the walks, each walk with all its seeds: a difference whose interval spans 0 is "
+          "one another draw of walks could reverse)\n\n"
+       << "| method | time at 1-2 m (points) | mean \\|alpha\\| (deg) | occluded (points) | keepable lost "
+          "events | reward/step, "
+       << c.maps_family << " | reward/step, " << c.tracks_family << " |\n|---|---|---|---|---|---|---|\n";
+    const auto cell = [](const PairedDifference& d, double scale, const char* f) {
+      return fmt(f, scale * d.value) + " [" + fmt(f, scale * d.low) + ", " + fmt(f, scale * d.high) + "]";
+    };
+    for (const std::string& m : spec.methods) {
+      if (m == def) continue;
+      const PairedDifferences all = pairedDifferences(result, "", m, def, kResamples);
+      if (all.walks == 0) continue;
+      const PairedDifferences maps = pairedDifferences(result, c.maps_family, m, def, kResamples);
+      const PairedDifferences tracks = pairedDifferences(result, c.tracks_family, m, def, kResamples);
+      md << "| " << (m == spec.baseline ? "baseline: `" + m + "`" : "`" + m + "`") << " | "
+         << cell(all.share_in_band, 100.0, "%+.1f") << " | " << cell(all.alpha_mean, 1.0, "%+.1f") << " | "
+         << cell(all.share_occluded, 100.0, "%+.1f") << " | " << cell(all.lost_keepable, 1.0, "%+.0f")
+         << " | " << (maps.walks ? cell(maps.reward_per_step, 1.0, "%+.3f") : std::string("-")) << " | "
+         << (tracks.walks ? cell(tracks.reward_per_step, 1.0, "%+.3f") : std::string("-")) << " |\n";
+    }
+    md << "\n";
+  }
   if (!result.bound.empty()) {
     md << "**What no planner could beat** (each walk's offline optimum: a robot that knows the person's "
           "whole walk and moves anywhere at "

@@ -129,6 +129,32 @@ FollowBoundTotals boundTotals(const ClosedLoopResult& result, const std::string&
 /// Totals of `method` over the family (every seed), or over the whole suite when `family` is empty.
 ClosedLoopTotals totals(const ClosedLoopResult& result, const std::string& family, const std::string& method);
 
+/// One figure of `method` minus the same figure of a reference over the same runs, and a 95 % interval of it
+/// from resampling the walks (each walk drawn with all its seeds, since a walk's seeds are alike): how much
+/// of a difference another draw of walks would keep.
+struct PairedDifference {
+  double value = 0.0;
+  double low = 0.0, high = 0.0;
+};
+
+/// The figures the rule for a new default reads (examples/results/analysis.md), as paired differences.
+struct PairedDifferences {
+  int walks = 0;
+  int runs = 0;                      ///< pairs: one walk and seed both methods ran
+  PairedDifference share_in_band;    ///< of the time (0..1)
+  PairedDifference alpha_mean;       ///< deg
+  PairedDifference share_occluded;   ///< of the time (0..1)
+  PairedDifference lost_keepable;    ///< events
+  PairedDifference reward_per_step;  ///< eq. 1
+};
+
+/// `method` minus `reference` over the family's walks (the whole suite when `family` is empty), pooled as
+/// the tables pool (time-weighted); the interval from `resamples` draws with a fixed seed, so that a report
+/// is reproducible. Walks that lack either method are left out; none left: all zero.
+PairedDifferences pairedDifferences(const ClosedLoopResult& result, const std::string& family,
+                                    const std::string& method, const std::string& reference,
+                                    int resamples = 2000);
+
 /// The report's closed-loop section: the checks (counting failures into `failed`), one table per family and
 /// one for the whole suite, every method and the baseline, then a per-walk table.
 std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResult& result, int& failed);
