@@ -268,6 +268,73 @@ TEST(BridgeCore, ALostPersonIsSoughtWhereTheServicePredictsThemThenHeld) {
   EXPECT_EQ(*out.hold, "person lost");
 }
 
+// Re-acquisition (BridgeConfig::reacquire_near): the service would have the robot wait where it lost the
+// person; the bridge sends it to where they were last seen instead, keeps it going there whatever the service
+// answers, and hands back to the service once there or once the person is seen again.
+TEST(BridgeCore, AnUnseenPersonIsLookedForWhereTheyWereLastSeenInsteadOfWaiting) {
+  BridgeConfig c;
+  c.reacquire_near = 0.3;
+  Harness h(c);
+  h.walk(0.0, 1.0);  // last seen at x = -0.5 at t = 1
+  ASSERT_TRUE(h.tick(1.0).goal);
+  // The service's goal `dx` from the robot at (rx, ry).
+  auto answerAt = [&](double now, double rx, double ry, double dx) {
+    h.odom(now, rx, ry);
+    return h.core.tick(now, [&](const client::PlanRequest& r) -> client::Result<client::PlanAnswer> {
+      ++h.calls;
+      auto a = answerFor(r);
+      a.goal = client::Pose{rx + dx, ry, 0.0};
+      return a;
+    });
+  };
+  for (double t = 1.1; t < 1.5 - 1e-9; t += 0.1) h.odom(t);
+  // Unseen 0.5 s is not yet occluded: the service's goal beside the robot goes out as it is.
+  auto out = answerAt(1.5, 0.0, 0.0, 0.2);
+  ASSERT_TRUE(out.goal);
+  EXPECT_DOUBLE_EQ(out.goal->pose.x, 0.2);
+  // Unseen 1 s, the service would wait: where they were last seen, facing it.
+  out = answerAt(2.0, 0.0, 0.0, 0.1);
+  ASSERT_TRUE(out.goal);
+  EXPECT_NEAR(out.goal->pose.x, -0.5, 1e-9);
+  EXPECT_NEAR(out.goal->pose.y, 0.0, 1e-9);
+  EXPECT_NEAR(std::abs(out.goal->pose.theta), std::numbers::pi, 1e-9);
+  EXPECT_NE(out.detail.find("where they were last seen"), std::string::npos) << out.detail;
+  // On the way (still riding the last prediction), a service goal elsewhere does not take the robot off it.
+  out = answerAt(2.5, -0.2, 0.3, 2.0);
+  ASSERT_TRUE(out.goal);
+  EXPECT_NEAR(out.goal->pose.x, -0.5, 1e-9);
+  EXPECT_NEAR(out.goal->pose.theta, std::atan2(-0.3, -0.3), 1e-9);
+  // There and still unseen: the service's goals again, even one beside the robot.
+  out = answerAt(3.0, -0.45, 0.05, 0.1);
+  ASSERT_TRUE(out.goal);
+  EXPECT_NEAR(out.goal->pose.x, -0.35, 1e-9);
+  EXPECT_EQ(out.detail.find("last seen"), std::string::npos) << out.detail;
+  // Seen again and lost again: looked for where they were seen last this time.
+  for (int i = 31; i <= 34; ++i) {
+    h.odom(0.1 * i, -0.45, 0.05);
+    h.person(0.1 * i, 1.0);
+  }
+  ASSERT_TRUE(answerAt(3.45, -0.45, 0.05, 2.0).goal);
+  for (double t = 3.6; t < 4.5 - 1e-9; t += 0.1) h.odom(t, -0.45, 0.05);
+  out = answerAt(4.5, -0.45, 0.05, 0.0);
+  ASSERT_TRUE(out.goal);
+  EXPECT_NEAR(out.goal->pose.x, 1.0, 1e-9);
+}
+
+TEST(BridgeCore, WithoutReacquisitionTheServicesWaitingGoalGoesOut) {
+  Harness h;  // reacquire_near 0: off
+  h.walk(0.0, 1.0);
+  ASSERT_TRUE(h.tick(1.0).goal);
+  for (double t = 1.1; t <= 2.0 + 1e-9; t += 0.1) h.odom(t);
+  auto out = h.core.tick(2.0, [&](const client::PlanRequest& r) -> client::Result<client::PlanAnswer> {
+    auto a = answerFor(r);
+    a.goal = client::Pose{0.16, 0.0, 0.0};
+    return a;
+  });
+  ASSERT_TRUE(out.goal);
+  EXPECT_DOUBLE_EQ(out.goal->pose.x, 0.16);
+}
+
 TEST(BridgeCore, RefusedPersonPosesAreHeldNotSought) {
   Harness h;
   h.walk(0.0, 1.0);

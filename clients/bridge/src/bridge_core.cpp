@@ -109,6 +109,8 @@ void BridgeConfig::validate() const {
   if (!(seek_time >= 0.0 && seek_time <= 25.0))
     throw std::invalid_argument(
         "BridgeConfig.seek_time must be in [0, 25] s (the service predicts 30 s at most)");
+  if (!(reacquire_near >= 0.0 && reacquire_near <= 5.0))
+    throw std::invalid_argument("BridgeConfig.reacquire_near must be in [0, 5] m (0: off)");
   if (!(goal_min_move >= 0.0) || !(goal_min_turn >= 0.0)) {
     throw std::invalid_argument("BridgeConfig.goal_min_move / goal_min_turn must be >= 0");
   }
@@ -140,6 +142,8 @@ void BridgeCore::lockOn(const std::string& id, bool pinned) {
   lost_since_.reset();
   last_prediction_.clear();
   last_sent_.reset();
+  reacquire_target_.reset();
+  reacquire_reached_ = false;
 }
 
 InputResult BridgeCore::selectTarget(const std::string& track_id, double now) {
@@ -641,6 +645,14 @@ BridgeCore::Begin BridgeCore::beginTick(double now) {
   pending_ = true;
   pending_from_history_ = !can_ride;
   pending_since_ = now;
+  pending_unseen_ = occluded && track;
+  pending_person_age_ = person_age;
+  if (!occluded) reacquire_target_.reset(), reacquire_reached_ = false;  // seen: nothing to look for
+  if (pending_unseen_) {
+    pending_robot_ = req.robot;
+    const auto& last = track->samples.back();
+    pending_last_seen_ = {last.x, last.y, 0.0};
+  }
   b.request = std::move(req);
   return b;
 }
@@ -684,8 +696,9 @@ TickOutput BridgeCore::finishTick(const client::Result<client::PlanAnswer>& answ
     setState(stateOf(Mode::Holding, "no goal"), out);
     return out;
   }
-  const client::Pose g = *answer->goal;
+  client::Pose g = *answer->goal;
   setState(stateOf(Mode::Following, ""), out);
+  if (config_.reacquire_near > 0.0 && pending_unseen_) reacquire(g, out);
   if (last_sent_) {
     const double moved = std::hypot(g.x - last_sent_->x, g.y - last_sent_->y);
     const double turned = std::abs(wrap(g.theta - last_sent_->theta));
@@ -697,6 +710,23 @@ TickOutput BridgeCore::finishTick(const client::Result<client::PlanAnswer>& answ
   last_sent_ = g;
   out.goal = Goal{++seq_, pending_since_, g, config_.map_frame};
   return out;
+}
+
+void BridgeCore::reacquire(client::Pose& goal, TickOutput& out) {
+  const client::Pose& r = pending_robot_;
+  const double near = config_.reacquire_near;
+  if (!reacquire_target_ && !reacquire_reached_ && std::hypot(goal.x - r.x, goal.y - r.y) < near)
+    reacquire_target_ = pending_last_seen_;
+  if (!reacquire_target_) return;
+  const client::Pose& t = *reacquire_target_;
+  if (std::hypot(t.x - r.x, t.y - r.y) < near) {
+    // There and still unseen: the service's goals again.
+    reacquire_target_.reset();
+    reacquire_reached_ = true;
+    return;
+  }
+  goal = {t.x, t.y, std::atan2(t.y - r.y, t.x - r.x)};
+  out.detail = "person unseen for " + fmt(pending_person_age_) + " s: going where they were last seen";
 }
 
 TickOutput BridgeCore::tick(double now, const PlanFunction& plan, const std::function<double()>& now_after,

@@ -49,6 +49,9 @@ std::vector<Setting> settingTable(BridgeSettings& s) {
       {"--seek-time", &c.seek_time,
        "s more planning from the last history once the person is lost (the robot seeks them); 0: hold at "
        "once"},
+      {"--reacquire-near", &c.reacquire_near,
+       "m; while the person is unseen, a service goal this close to the robot is replaced by where they were "
+       "last seen, until the robot is this close to it (0: off)"},
       {"--lock-release", &c.lock_release, "s lost before the lock on a person is released"},
       {"--start-distance", &c.start_distance, "m; start when the person is this close"},
       {"--goal-min-move", &c.goal_min_move, "m; smaller goal changes are not re-sent"},

@@ -34,6 +34,12 @@ struct BridgeConfig {
   double seek_time = 8.0;  ///< after the tolerance (or, without a prediction, person_timeout), plan this long
                            ///< more from the last history with the request's `now`: the service predicts
                            ///< where the person went and the robot goes to find them; 0 = hold at once
+  /// m: re-acquisition. While the person is unseen (longer than occlusion_after, riding or seeking), an
+  /// answer whose goal lies within this of the robot (the service would have it wait where it lost them) is
+  /// replaced by the person's last observed position, which then goes out as the goal until the robot is this
+  /// close to it or the person is seen again: from there the line of sight along their way comes back. 0:
+  /// off.
+  double reacquire_near = 0.0;
   double lock_release = 5.0;    ///< the followed person lost this long: release the lock, wait again
   double start_distance = 2.2;  ///< start following once the person is this close to the robot
   double goal_min_move = 0.15;  ///< a new goal is sent only if it moved more than this from the last one
@@ -241,6 +247,7 @@ class BridgeCore {
 
   void setState(State next, TickOutput& out);
   std::vector<client::TimedPose> shiftedPrediction(double now) const;
+  void reacquire(client::Pose& goal, TickOutput& out);
   const Track* lockedTrackData() const;
   void forgetOldTracks(double now);
   InputResult storePerson(const std::string& id, const client::HumanSample& s, double now, bool anonymous);
@@ -278,6 +285,14 @@ class BridgeCore {
   bool pending_ = false;
   bool pending_from_history_ = false;
   double pending_since_ = 0.0;
+  // Re-acquisition (BridgeConfig::reacquire_near): at the pending request, whether the person was unseen,
+  // the robot's position and where the person was last seen; the position being looked for, and whether it
+  // was reached (not looked for again until the person is seen).
+  bool pending_unseen_ = false;
+  double pending_person_age_ = 0.0;
+  client::Pose pending_robot_, pending_last_seen_;
+  std::optional<client::Pose> reacquire_target_;
+  bool reacquire_reached_ = false;
 };
 
 }  // namespace followahead::bridge
