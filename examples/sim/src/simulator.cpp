@@ -96,6 +96,9 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec clipped = lead("lead_clipped", PredictorKind::Cv);
   clipped.reward_floor = -1.0;
   t.push_back(clipped);
+  MethodSpec reacquire = lead("lead_reacquire", PredictorKind::Cv);
+  reacquire.reacquire = true;
+  t.push_back(reacquire);
   MethodSpec hold = lead("lead_hold", PredictorKind::Cv);
   hold.seek = false;
   t.push_back(hold);
@@ -379,6 +382,28 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   AheadBaseline ahead(std::atan2(robot.y - p0.y, robot.x - p0.x));
   bool handed_over = false, holding = true;
   Pose2D last_handed;
+  // fa-bridge's re-acquisition (BridgeCore::reacquire): the newest report's position while it is looked for,
+  // and whether it was reached since the person was last reported.
+  std::optional<Eigen::Vector2d> reacquire_target;
+  bool reacquire_reached = false;
+  const auto reacquire = [&](double unseen, const PlanRequest& req, Pose2D& goal) {
+    const double near = opt.bridge.reacquire_near;
+    if (unseen <= opt.bridge.reacquire_after + 1e-9 || req.history.empty()) {
+      reacquire_target.reset();
+      reacquire_reached = false;
+      return;
+    }
+    if (!reacquire_target && !reacquire_reached && std::hypot(goal.x - robot.x, goal.y - robot.y) < near)
+      reacquire_target = Eigen::Vector2d(req.history.back().x, req.history.back().y);
+    if (!reacquire_target) return;
+    const Eigen::Vector2d t = *reacquire_target;
+    if (std::hypot(t.x() - robot.x, t.y() - robot.y) < near) {
+      reacquire_target.reset();
+      reacquire_reached = true;
+      return;
+    }
+    goal = {t.x(), t.y(), std::atan2(t.y() - robot.y, t.x() - robot.x)};
+  };
 
   run.steps.resize(static_cast<std::size_t>(n) + 1);
   run.steps[0].t = 0.0;
@@ -443,6 +468,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
         if (result.status == PlanStatus::Ok) {
           goal = result.goal;
           have_goal = true;
+          if (method.reacquire) reacquire(unseen, request, goal);
         } else {
           hold("no goal: " + result.reason);
         }

@@ -56,6 +56,9 @@ struct MethodSpec {
   /// sight: from the last history, the request's `now` the robot's time, so the service predicts the person
   /// forward and the robot goes where they are likely to be instead of stopping where it lost them.
   bool seek = false;
+  /// The bridge re-acquires a person it lost: a planned goal beside the robot while they are unseen becomes
+  /// where they were last reported (BridgeSpec::reacquire_near; fa-bridge's --reacquire-near).
+  bool reacquire = false;
 
   /// True when the goal comes from a plan backend (the planner library or a server), not from the simulator.
   bool plans() const { return !stand && !ahead && !foresight; }
@@ -181,6 +184,11 @@ struct RunResult {
 struct BridgeSpec {
   double hold_after = 2.0;  ///< s without a detection: hold (fa-bridge: occlusion_after 0.5 + tolerance 1.5)
   double seek_for = 8.0;    ///< s after hold_after that a seeking method (MethodSpec::seek) still plans
+  /// Re-acquisition (MethodSpec::reacquire; fa-bridge's reacquire_near): unseen longer than reacquire_after
+  /// (fa-bridge's occlusion_after), a planned goal within reacquire_near of the robot becomes the newest
+  /// report's position until the robot is that close to it or the person is reported again.
+  double reacquire_after = 0.5;
+  double reacquire_near = 0.3;
   double goal_min_move = 0.15;  ///< m: a new goal is handed over only when it moved this much ...
   double goal_min_turn = 0.2;   ///< rad (11.5 deg) ... or turned this much from the last one handed over
 };
