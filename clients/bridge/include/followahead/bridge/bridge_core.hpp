@@ -30,7 +30,7 @@ struct BridgeConfig {
                                      ///< ride on, a person unseen this long means hold
   double odom_timeout = 0.5;         ///< odometry older than this: hold (and such stamps are refused)
   double occlusion_after = 0.5;      ///< unseen this long = occluded: plan on the last prediction, shifted
-  double occlusion_tolerance = 1.5;  ///< occluded longer than this: seek, then hold ("person lost")
+  double occlusion_tolerance = 1.5;  ///< unseen longer than this (from the newest pose): seek, then hold
   double seek_time = 8.0;  ///< after the tolerance (or, without a prediction, person_timeout), plan this long
                            ///< more from the last history with the request's `now`: the service predicts
                            ///< where the person went and the robot goes to find them; 0 = hold at once

@@ -182,8 +182,11 @@ struct RunResult {
 
 /// What fa-bridge does between the tracker and the planner, and between the planner and the base.
 struct BridgeSpec {
-  double hold_after = 2.0;  ///< s without a detection: hold (fa-bridge: occlusion_after 0.5 + tolerance 1.5)
-  double seek_for = 8.0;    ///< s after hold_after that a seeking method (MethodSpec::seek) still plans
+  /// s without a detection: hold (or seek). fa-bridge does so after its occlusion_tolerance, 1.5 s from the
+  /// newest pose; this model 0.5 s later, as REPORT.md's figures were made (a small difference on the tuning
+  /// seeds; to be aligned when the report's reading is next rewritten).
+  double hold_after = 2.0;
+  double seek_for = 8.0;  ///< s after hold_after that a seeking method (MethodSpec::seek) still plans
   /// Re-acquisition (MethodSpec::reacquire; fa-bridge's reacquire_near): unseen longer than reacquire_after
   /// (fa-bridge's occlusion_after), a planned goal within reacquire_near of the robot becomes the newest
   /// report's position until the robot is that close to it or the person is reported again.
