@@ -645,9 +645,12 @@ BridgeCore::Begin BridgeCore::beginTick(double now) {
   pending_ = true;
   pending_from_history_ = !can_ride;
   pending_since_ = now;
-  pending_unseen_ = occluded && track;
+  pending_unseen_ = occluded && track != nullptr;
   pending_person_age_ = person_age;
-  if (!occluded) reacquire_target_.reset(), reacquire_reached_ = false;  // seen: nothing to look for
+  if (!occluded) {  // seen: nothing to look for
+    reacquire_target_.reset();
+    reacquire_reached_ = false;
+  }
   if (pending_unseen_) {
     pending_robot_ = req.robot;
     const auto& last = track->samples.back();
