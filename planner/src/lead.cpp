@@ -62,7 +62,7 @@ class Lead {
 
   void run() {
     robot_ = tree_[0].robot;
-    bounded_ = std::isfinite(world_.bounds().max_x);
+    bounded_ = !world_.obstacleFree();
     if (c_.person_radius > 0.0) {
       // The person's body as the robot's costmap sees it, shrunk so that the robot (and the cell it starts
       // in) is outside it: a robot already touching the person plans over the map alone.
@@ -573,7 +573,7 @@ class Lead {
   double radius_;
   std::mt19937_64 rng_;
   Pose2D robot_;
-  bool bounded_ = false;
+  bool bounded_ = false;  ///< something may block: the checks are worth making
   bool field_ready_ = false;
   Eigen::Vector2d person_at_{0.0, 0.0};  ///< the person's body now (person_radius > 0)
   double disc_radius_ = 0.0;             ///< its radius in the paths; 0: not planned round

@@ -31,6 +31,11 @@ namespace {
 // in the tens of megabytes.
 constexpr int kMaxExpansions = 100000;
 
+// Other people: the room a disc leaves round the robot's footprint (more than a cell of Lead's local field,
+// whose start cell needs passable neighbours), and the smallest body worth planning round.
+constexpr double kPersonStartGap = 0.25;   // m
+constexpr double kMinPersonRadius = 0.05;  // m
+
 bool finitePose(const Pose2D& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
 }
@@ -488,6 +493,24 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
   }
   out.human_prediction.assign(person_.begin(), person_.begin() + config.max_depth + 1);
 
+  people_.clear();
+  for (std::size_t i = 0; i < request.people.size(); ++i) {
+    const PersonDisc& p = request.people[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !(std::isfinite(p.radius) && p.radius > 0.0)) {
+      return invalid("people[" + std::to_string(i) + "] has a non-finite number or a radius not above 0");
+    }
+    const double to_robot = std::hypot(p.x - request.robot.x, p.y - request.robot.y);
+    const TimedPose& now = out.human_prediction.front();
+    if (to_robot > kPeopleRange || std::hypot(p.x - now.x, p.y - now.y) < config.sight.person_radius)
+      continue;
+    // As Lead does with the followed person: a robot touching someone plans away from them, so the disc keeps
+    // room for the robot's footprint and for the first cell of the paths round it.
+    const double radius = std::min(p.radius, to_robot - config.robot_radius - kPersonStartGap);
+    if (radius >= kMinPersonRadius) people_.push_back({p.x, p.y, radius});
+  }
+  const PeopleWorld with_people(world, people_);
+  const World& planned = people_.empty() ? world : static_cast<const World&>(with_people);
+
   const std::size_t actions = config.action_turns.size();
   const std::size_t expansions = config.method == SearchMethod::Drl
                                      ? static_cast<std::size_t>(config.max_depth)
@@ -513,9 +536,9 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     out.reason = "robot pose is in collision";
   } else if (config.method == SearchMethod::Lead) {
     if (!lead_) lead_ = std::make_unique<detail::LeadScratch>();
-    detail::planLead(world, config, hypotheses_, lead_net ? net : nullptr, ws_, *lead_, out);
+    detail::planLead(planned, config, hypotheses_, lead_net ? net : nullptr, ws_, *lead_, out);
   } else {
-    Search search(world, config, needs_net ? qnet_.get() : nullptr, ws_, frontier_, frontier_key_, scratch_,
+    Search search(planned, config, needs_net ? qnet_.get() : nullptr, ws_, frontier_, frontier_key_, scratch_,
                   stop.max_expansions, out);
     search.run(stop);
   }

@@ -43,6 +43,53 @@ bool World::moveClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double
 
 double FreeSpace::clearance(double, double) const { return std::numeric_limits<double>::infinity(); }
 
+double PeopleWorld::toPeople(double x, double y) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (const PersonDisc& p : people_) {
+    const double dx = x - p.x, dy = y - p.y, d2 = dx * dx + dy * dy;
+    // The square root only for a disc that may be nearer than the best so far.
+    const double reach = best + p.radius;
+    if (d2 < reach * reach) best = std::min(best, std::sqrt(d2) - p.radius);
+  }
+  return best;
+}
+
+double PeopleWorld::clearance(double x, double y) const {
+  const double c = base_.clearance(x, y);
+  if (!(c > 0.0)) return c;
+  return std::max(0.0, std::min(c, toPeople(x, y)));
+}
+
+double PeopleWorld::exactClearance(double x, double y, double limit) const {
+  const double people = std::max(0.0, toPeople(x, y));
+  const double c = base_.exactClearance(x, y, std::min(limit, people));
+  return std::min(c, people);
+}
+
+double PeopleWorld::checkStep() const { return std::min(base_.checkStep(), 0.05); }
+
+bool PeopleWorld::peopleBlock(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const {
+  const Eigen::Vector2d a(robot.x, robot.y), b(person.x, person.y);
+  const Eigen::Vector2d ab = b - a;
+  const double length = ab.norm();
+  const double own = std::max(0.0, sight.person_radius);
+  if (!(length > own)) return false;  // the robot is at the person's body: nothing between
+  // The ray up to where the person's own body begins.
+  const Eigen::Vector2d end = a + ab * ((length - own) / length);
+  const Eigen::Vector2d d = end - a;
+  const double ll = d.squaredNorm();
+  for (const PersonDisc& p : people_) {
+    const Eigen::Vector2d c(p.x, p.y);
+    const double f = std::clamp((c - a).dot(d) / ll, 0.0, 1.0);
+    if ((a + f * d - c).squaredNorm() < p.radius * p.radius) return true;
+  }
+  return false;
+}
+
+bool PeopleWorld::lineOfSight(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const {
+  return base_.lineOfSight(robot, person, sight) && !peopleBlock(robot, person, sight);
+}
+
 WorldBounds FreeSpace::bounds() const {
   constexpr double inf = std::numeric_limits<double>::infinity();
   return WorldBounds{-inf, -inf, inf, inf};

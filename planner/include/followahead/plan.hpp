@@ -10,6 +10,7 @@
 #include "followahead/human_predictor.hpp"
 #include "followahead/pose.hpp"
 #include "followahead/search_tree.hpp"
+#include "followahead/world.hpp"
 
 namespace followahead {
 
@@ -23,7 +24,16 @@ struct PlanRequest {
   /// the newest sample is older than this and the person is predicted forward to it (at most
   /// kMaxHistoryAge seconds). Unset, or earlier than the newest sample: the newest sample's time.
   std::optional<double> now;
+  /// Other people the robot's sensors see now: planned round, and blocking the line of sight to the
+  /// followed person (PeopleWorld). The planner keeps those within kPeopleRange of the robot, drops any
+  /// within sight.person_radius of the followed person (the same person seen twice), and shrinks any that
+  /// the robot already touches so that it can move away.
+  std::vector<PersonDisc> people;
 };
+
+/// Metres from the robot beyond which PlanRequest::people are ignored: farther than a 3 s horizon reaches
+/// and than the tracker sees.
+constexpr double kPeopleRange = 10.0;
 
 /// Seconds the newest history sample may lie before PlanRequest::now.
 constexpr double kMaxHistoryAge = 30.0;

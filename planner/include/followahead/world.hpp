@@ -1,5 +1,7 @@
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "followahead/pose.hpp"
@@ -50,6 +52,9 @@ class World {
 
   virtual WorldBounds bounds() const = 0;
 
+  /// True when nothing anywhere can block a move or a line of sight (the planner then skips its checks).
+  virtual bool obstacleFree() const { return false; }
+
   /// True when a disc of `radius` at every point of the segment a -> b keeps off obstacles (and in the map).
   bool segmentClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius) const;
 
@@ -77,6 +82,45 @@ class FreeSpace final : public World {
   double clearanceError() const override { return 0.0; }
   bool lineOfSight(const Pose2D&, const Pose2D&, const SightConfig&) const override { return true; }
   WorldBounds bounds() const override;
+  bool obstacleFree() const override { return true; }
+};
+
+/// A person other than the followed one, as the robot's sensors see them now (map frame, metres).
+struct PersonDisc {
+  double x = 0.0;
+  double y = 0.0;
+  double radius = 0.25;
+};
+
+/// A world with people standing in it: `base` plus a disc per person, where they are now (as a costmap's
+/// obstacle layer marks them; their motion is not predicted). The discs block moves like walls and block the
+/// line of sight like a standing body, except within sight.person_radius of the followed person's centre
+/// (their own body, or someone walking at their shoulder). Holds references: `base` and `people` must outlive
+/// it. Cost: every clearance() adds a pass over the discs, so callers keep only the people that can matter.
+class PeopleWorld final : public World {
+ public:
+  PeopleWorld(const World& base, const std::vector<PersonDisc>& people) : base_(base), people_(people) {}
+  PeopleWorld(World&&, const std::vector<PersonDisc>&) = delete;  // it would outlive them
+  PeopleWorld(const World&, std::vector<PersonDisc>&&) = delete;
+
+  double clearance(double x, double y) const override;
+  double exactClearance(double x, double y, double limit) const override;
+  /// The base's step, at most 0.05 m: in free space the base has no step at all, and a disc must hold a
+  /// sample.
+  double checkStep() const override;
+  double clearanceError() const override { return base_.clearanceError(); }
+  bool lineOfSight(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const override;
+  WorldBounds bounds() const override { return base_.bounds(); }
+  bool obstacleFree() const override { return people_.empty() && base_.obstacleFree(); }
+
+  /// Distance from (x, y) to the nearest disc's edge (negative inside one); +infinity without people.
+  double toPeople(double x, double y) const;
+  /// True when the segment robot -> person passes through a disc, outside the last sight.person_radius of it.
+  bool peopleBlock(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const;
+
+ private:
+  const World& base_;
+  const std::vector<PersonDisc>& people_;
 };
 
 }  // namespace followahead
