@@ -134,6 +134,8 @@ paths:
                 externalValue: '../examples/requests/plan_free_space.json'
               house:
                 externalValue: '../examples/requests/plan_house.json'
+              people:
+                externalValue: '../examples/requests/plan_people.json'
       responses:
         '200':
           description: planned (status ok) or no collision-free move exists (status no_goal, goal null)

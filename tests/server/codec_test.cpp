@@ -39,6 +39,7 @@ api::PlanRequest fullRequest() {
   r.history = {{10.0, 0.0, 0.0, std::nullopt}, {10.5, 0.3, 0.1, 0.2}};
   r.prediction = {{10.5, 0.3, 0.1, 0.2}, {11.0, 0.6, 0.2, 0.2}};
   r.map_id = "house_2.v1";
+  r.people = {{3.0, -1.0, std::nullopt}, {4.5, 0.5, 0.4}};
   api::PlanOptions& o = r.options;
   o.method = "mcts";
   o.expansions = 250;
@@ -92,6 +93,10 @@ TEST(Codec, APlanRequestTheClientWritesIsTheQueryTheServerPlans) {
   ASSERT_EQ(q.request.prediction.size(), 2u);
   EXPECT_DOUBLE_EQ(q.request.prediction[1].t, 11.0);
   EXPECT_EQ(q.map_id, std::optional<std::string>("house_2.v1"));
+  ASSERT_EQ(q.request.people.size(), 2u);
+  EXPECT_DOUBLE_EQ(q.request.people[0].radius, 0.25) << "unset: the default body";
+  EXPECT_DOUBLE_EQ(q.request.people[1].x, 4.5);
+  EXPECT_DOUBLE_EQ(q.request.people[1].radius, 0.4);
   EXPECT_EQ(q.config.method, SearchMethod::Mcts);
   EXPECT_EQ(q.expansions, 250);
   EXPECT_DOUBLE_EQ(*q.deadline_ms, 40.5);
@@ -205,6 +210,17 @@ TEST(Codec, TheApisRulesAreOnePlaceForBothSides) {
   r = fullRequest();
   r.map_id = "../etc";
   EXPECT_TRUE(hasPointer(api::checkPlanRequest(r), "/map/id"));
+  r = fullRequest();
+  r.people[1].y = std::nan("");
+  EXPECT_TRUE(hasPointer(api::checkPlanRequest(r), "/people/1"));
+  r = fullRequest();
+  r.people[0].x = -3e6;
+  EXPECT_TRUE(hasPointer(api::checkPlanRequest(r), "/people/0"));
+  for (double bad : {0.0, -0.1, 2.5}) {
+    r = fullRequest();
+    r.people[1].radius = bad;
+    EXPECT_TRUE(hasPointer(api::checkPlanRequest(r), "/people/1/radius")) << bad;
+  }
   // The server gives the same rules as 422 problems with the same pointer.
   r = fullRequest();
   r.history[1].t = 10.0;

@@ -568,6 +568,46 @@ TEST_F(ServerTest, TheDefaultMethodIsLeadAndLeadsThePerson) {
   EXPECT_NE(r->body.find("/now"), std::string::npos) << r->body;
 }
 
+// Someone standing where the formation would be: over real HTTP on the real house map, the goal keeps the
+// robot's footprint off them. Bad people are 400 (schema) or 422 (finite, range) with the field's pointer.
+TEST_F(ServerTest, OtherPeopleArePlannedRoundAndBadOnesNamed) {
+  auto& s = start();
+  auto c = s.client();
+  json req = request("plan_people.json");
+  const json stander = req["people"][0];
+  req.erase("people");
+  auto r = post(c, req);
+  ASSERT_EQ(r->status, 200) << r->body.substr(0, 400);
+  const json alone = json::parse(r->body);
+  ASSERT_EQ(alone["status"], "ok") << alone["reason"];
+  auto from_stander = [&](const json& answer) {
+    return std::hypot(answer["goal"]["x"].get<double>() - stander["x"].get<double>(),
+                      answer["goal"]["y"].get<double>() - stander["y"].get<double>());
+  };
+  ASSERT_LT(from_stander(alone), 0.3) << "the example puts them where the goal is without them";
+  r = post(c, request("plan_people.json"));
+  ASSERT_EQ(r->status, 200) << r->body.substr(0, 400);
+  const json among = json::parse(r->body);
+  expectValid("plan-response.schema.json", among);
+  ASSERT_EQ(among["status"], "ok") << among["reason"];
+  const double robot_radius = json::parse(c.Get("/v1/info")->body)["planner"]["robot_radius"].get<double>();
+  EXPECT_GE(from_stander(among), stander["radius"].get<double>() + robot_radius);
+
+  json bad = request("plan_people.json");
+  bad["people"][1]["radius"] = 0;
+  expectProblem(post(c, bad), 400, "/people/1/radius");
+  bad = request("plan_people.json");
+  bad["people"][0].erase("y");
+  expectProblem(post(c, bad), 400, "/people/0");
+  bad = request("plan_people.json");
+  bad["people"][1]["x"] = 5e6;
+  expectProblem(post(c, bad), 422, "/people/1");
+  bad = request("plan_people.json");
+  bad["people"] = json::array();
+  for (int i = 0; i < 201; ++i) bad["people"].push_back({{"x", 20.0}, {"y", 0.0}});
+  expectProblem(post(c, bad), 400, "/people");
+}
+
 // Without --weights the server loads the bundled models/qnet-default.json (from branch train).
 TEST_F(ServerTest, DefaultWeightsAreTheBundledFile) {
   const fs::path bundled = fs::path(FA_SOURCE_DIR) / "models/qnet-default.json";

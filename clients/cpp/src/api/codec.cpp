@@ -237,6 +237,15 @@ ojson toJson(const PlanRequest& r) {
   ojson j = {{"robot", poseJson(r.robot)}, {"human", std::move(human)}};
   if (r.map_id) j["map"] = {{"id", *r.map_id}};
   if (r.now) j["now"] = *r.now;
+  if (!r.people.empty()) {
+    ojson people = ojson::array();
+    for (const auto& q : r.people) {
+      ojson o = {{"x", q.x}, {"y", q.y}};
+      if (q.radius) o["radius"] = *q.radius;
+      people.push_back(std::move(o));
+    }
+    j["people"] = std::move(people);
+  }
   ojson o = ojson::object();
   const PlanOptions& p = r.options;
   if (p.method) o["method"] = *p.method;
@@ -295,6 +304,18 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
   }
   if (const json* map = in.object(doc, "map", "", false)) r.map_id = in.string(*map, "id", "/map");
   r.now = in.optNumber(doc, "now", "");
+  if (const json* people = in.array(doc, "people", "", false)) {
+    r.people.reserve(people->size());
+    for (std::size_t i = 0; i < people->size(); ++i) {
+      const std::string p = Reader::at("/people", i);
+      const json& q = (*people)[i];
+      if (!q.is_object()) {
+        in.fail(p, "must be a person {x, y, radius?}");
+        continue;
+      }
+      r.people.push_back({in.number(q, "x", p), in.number(q, "y", p), in.optNumber(q, "radius", p)});
+    }
+  }
   if (const json* o = in.object(doc, "options", "", false)) {
     const std::string p = "/options";
     PlanOptions& opt = r.options;
@@ -332,6 +353,7 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
 // fuzzing). Positions beyond 1000 km and samples closer than 1 ms apart are refused.
 constexpr double kMaxCoordinate = 1e6;  // metres
 constexpr double kMinSampleGap = 1e-3;  // seconds
+constexpr double kMaxPersonRadius = 2.0;  // metres: a group, at most, not a wall
 
 std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
   std::vector<FieldError> errors;
@@ -370,6 +392,17 @@ std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
     if (far(s.x, s.y)) errors.push_back({p, "positions must be within 1e6 m of the map origin"});
   }
   if (r.now && !std::isfinite(*r.now)) errors.push_back({"/now", "number is not finite"});
+  for (std::size_t i = 0; i < r.people.size(); ++i) {
+    const Person& q = r.people[i];
+    const std::string p = "/people/" + std::to_string(i);
+    if (!std::isfinite(q.x) || !std::isfinite(q.y)) {
+      errors.push_back({p, "number is not finite"});
+    } else if (far(q.x, q.y)) {
+      errors.push_back({p, "positions must be within 1e6 m of the map origin"});
+    }
+    if (q.radius && !(std::isfinite(*q.radius) && *q.radius > 0.0 && *q.radius <= kMaxPersonRadius))
+      errors.push_back({p + "/radius", "must be above 0 and at most 2 m"});
+  }
   if (r.prediction.empty() && r.history.size() < 2)
     errors.push_back(
         {"/human/history", "at least 2 samples are needed to predict the person (or give human.prediction)"});

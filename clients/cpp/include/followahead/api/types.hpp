@@ -33,6 +33,13 @@ struct HumanSample {
   std::optional<double> theta;
 };
 
+/// A person other than the followed one, where the robot's sensors see them now. `radius` unset: 0.25 m.
+struct Person {
+  double x = 0.0;
+  double y = 0.0;
+  std::optional<double> radius;
+};
+
 /// Every field optional: an unset field is left out of the request and the server's default applies.
 struct PlanOptions {
   std::optional<std::string>
@@ -72,6 +79,8 @@ struct PlanRequest {
   std::optional<std::string> map_id;  ///< absent = free space
   /// Time of `robot` on the history's clock: a person not seen since is predicted forward to it.
   std::optional<double> now;
+  /// Other people in view: planned round and blocking the line of sight to the followed person.
+  std::vector<Person> people;
   PlanOptions options;
 };
 
