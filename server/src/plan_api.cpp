@@ -69,7 +69,8 @@ std::optional<Problem> planQueryFrom(const api::PlanRequest& r, int max_expansio
   out.request.prediction.reserve(r.prediction.size());
   for (const auto& s : r.prediction) out.request.prediction.push_back({s.t, s.x, s.y, s.theta});
   out.request.people.reserve(r.people.size());
-  for (const auto& q : r.people) out.request.people.push_back({q.x, q.y, q.radius.value_or(PersonDisc{}.radius)});
+  for (const auto& q : r.people)
+    out.request.people.push_back({q.x, q.y, q.radius.value_or(PersonDisc{}.radius)});
   out.map_id = r.map_id;
   if (r.now) {
     if (!r.history.empty() && *r.now > r.history.back().t + kMaxHistoryAge)

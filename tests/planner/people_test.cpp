@@ -50,7 +50,8 @@ TEST(PeopleWorld, ABodyBetweenBlocksTheSightButOneAtThePersonsShoulderDoesNot) {
   };
   EXPECT_FALSE(sees(free, {{2.0, 0.1, 0.25}}));
   EXPECT_TRUE(sees(free, {{2.0, 0.4, 0.25}})) << "beside the ray";
-  EXPECT_TRUE(sees(free, {{3.9, 0.3, 0.25}})) << "at the person's shoulder the ray has reached their own body";
+  EXPECT_TRUE(sees(free, {{3.9, 0.3, 0.25}}))
+      << "at the person's shoulder the ray has reached their own body";
   EXPECT_TRUE(sees(free, {{-1.0, 0.0, 0.25}})) << "behind the robot";
   // And a wall still blocks, people or not.
   const OccupancyGrid wall = GridBuilder(10, 10, -5, -5).box(1.9, -5, 2.1, 5).build();
@@ -123,9 +124,9 @@ TEST(PlanPeople, ABadPersonIsAnInvalidRequestAndFarOrDuplicatePeopleAreIgnored) 
   const SearchConfig config = leadConfig();
   PlanRequest req = walkRequest({-1.0, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.5);
   const PlanResult alone = planner.plan(req, FreeSpace{}, config, budget(300));
-  for (const PersonDisc bad : {PersonDisc{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.3},
-                               PersonDisc{1.0, 0.0, 0.0}, PersonDisc{1.0, 0.0, -0.2},
-                               PersonDisc{1.0, std::numeric_limits<double>::infinity(), 0.3}}) {
+  for (const PersonDisc bad :
+       {PersonDisc{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.3}, PersonDisc{1.0, 0.0, 0.0},
+        PersonDisc{1.0, 0.0, -0.2}, PersonDisc{1.0, std::numeric_limits<double>::infinity(), 0.3}}) {
     req.people = {{5.0, 5.0, 0.3}, bad};
     const PlanResult r = planner.plan(req, FreeSpace{}, config, budget(300));
     EXPECT_EQ(r.status, PlanStatus::InvalidRequest);

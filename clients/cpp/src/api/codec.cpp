@@ -351,8 +351,8 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
 // Finite is not enough: a robot at x = 1e300 or two samples 5e-324 s apart make the planner's distances and
 // speeds overflow to infinity, and the 200 answer then carries nulls that break the response schema (found by
 // fuzzing). Positions beyond 1000 km and samples closer than 1 ms apart are refused.
-constexpr double kMaxCoordinate = 1e6;  // metres
-constexpr double kMinSampleGap = 1e-3;  // seconds
+constexpr double kMaxCoordinate = 1e6;    // metres
+constexpr double kMinSampleGap = 1e-3;    // seconds
 constexpr double kMaxPersonRadius = 2.0;  // metres: a group, at most, not a wall
 
 std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
