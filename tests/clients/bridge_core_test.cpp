@@ -570,6 +570,32 @@ TEST(BridgeCore, APoseArrayFollowsTheLockedPersonThroughACrossing) {
   EXPECT_NEAR(h.core.others()[0].last.y, TwoWalkers::b(5.0).y, 1e-12) << "B is kept per tick for the request";
 }
 
+// The others in view go with each plan as its `people`, where they were last seen; someone not seen for
+// longer than people_max_age does not, and people_max_age 0 sends none.
+TEST(BridgeCore, OtherPeopleInViewGoWithEachPlan) {
+  auto run = [](double max_age) {
+    BridgeConfig c;
+    c.people_max_age = max_age;
+    Harness h(c);
+    for (int i = 0; i <= 20; ++i) {
+      const double t = 0.1 * i;
+      h.odom(t);
+      h.core.addPeople(TwoWalkers::at(t), t);
+      if (i <= 5) h.person(t, 3.0, -2.0, "c");  // a third person, last seen at t = 0.5
+    }
+    h.tick(2.0);
+    EXPECT_TRUE(h.last_request.has_value());
+    return h.last_request ? h.last_request->people : std::vector<api::Person>{};
+  };
+  const std::vector<api::Person> people = run(0.5);
+  ASSERT_EQ(people.size(), 1u) << "B only: A is followed, C unseen for 1.5 s";
+  EXPECT_DOUBLE_EQ(people[0].x, TwoWalkers::b(2.0).x);
+  EXPECT_DOUBLE_EQ(people[0].y, TwoWalkers::b(2.0).y);
+  EXPECT_FALSE(people[0].radius) << "the service's default body";
+  EXPECT_EQ(run(2.0).size(), 2u) << "C too, within 2 s";
+  EXPECT_TRUE(run(0.0).empty());
+}
+
 TEST(BridgeCore, APoseArrayWithoutTheFollowedPersonIsOcclusion) {
   Harness h(holdAtOnce());
   for (int i = 0; i <= 10; ++i) {
@@ -873,6 +899,9 @@ TEST(BridgeCore, ConfigValidation) {
   c.upload_map = true;  // needs a map id
   EXPECT_THROW(BridgeCore{c}, std::invalid_argument);
   c.map_id = "not a valid id";
+  EXPECT_THROW(BridgeCore{c}, std::invalid_argument);
+  c = {};
+  c.people_max_age = -0.1;
   EXPECT_THROW(BridgeCore{c}, std::invalid_argument);
   EXPECT_NO_THROW(BridgeCore{BridgeConfig{}});
 }

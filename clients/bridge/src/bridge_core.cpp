@@ -111,6 +111,8 @@ void BridgeConfig::validate() const {
         "BridgeConfig.seek_time must be in [0, 25] s (the service predicts 30 s at most)");
   if (!(reacquire_near >= 0.0 && reacquire_near <= 5.0))
     throw std::invalid_argument("BridgeConfig.reacquire_near must be in [0, 5] m (0: off)");
+  if (!(people_max_age >= 0.0 && people_max_age <= 10.0))
+    throw std::invalid_argument("BridgeConfig.people_max_age must be in [0, 10] s (0: none sent)");
   if (!(goal_min_move >= 0.0) || !(goal_min_turn >= 0.0)) {
     throw std::invalid_argument("BridgeConfig.goal_min_move / goal_min_turn must be >= 0");
   }
@@ -605,6 +607,13 @@ BridgeCore::Begin BridgeCore::beginTick(double now) {
   req.map_id = config_.map_id;
   req.options = config_.options;
   if (track) req.history.assign(track->samples.begin(), track->samples.end());
+  if (config_.people_max_age > 0.0) {
+    for (const auto& [id, other] : tracks_) {
+      if ((locked_ && id == *locked_) || &other == track) continue;
+      const auto& last = other.samples.back();
+      if (now - last.t <= config_.people_max_age) req.people.push_back({last.x, last.y, std::nullopt});
+    }
+  }
 
   const bool occluded = person_age > config_.occlusion_after;
   const bool have_prediction = last_prediction_.size() >= 2;

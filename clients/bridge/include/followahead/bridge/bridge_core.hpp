@@ -40,6 +40,10 @@ struct BridgeConfig {
   /// close to it or the person is seen again: from there the line of sight along their way comes back. 0:
   /// off.
   double reacquire_near = 0.0;
+  /// s: the other people (every track but the followed one) seen this recently go out with each plan as its
+  /// `people`, where they were last seen: the service plans round them and knows they hide the person. 0:
+  /// none are sent.
+  double people_max_age = 0.5;
   double lock_release = 5.0;    ///< the followed person lost this long: release the lock, wait again
   double start_distance = 2.2;  ///< start following once the person is this close to the robot
   double goal_min_move = 0.15;  ///< a new goal is sent only if it moved more than this from the last one
