@@ -92,4 +92,46 @@ TEST(SimServerMode, TheRealServerScoresWhatTheLibraryScores) {
   fs::remove_all(dir);
 }
 
+// Among other people: the bridge model sends them with each plan (`lead`) or not (`lead_no_people`), and
+// through the server they must reach the planner as they do in-process.
+TEST(SimServerMode, ThePeopleInViewReachTheServersPlanner) {
+  if (std::string(FA_SERVER_BIN).empty()) GTEST_SKIP() << "built without fa-server";
+  const fs::path weights = fs::path(FA_SOURCE_DIR) / "models/qnet-default.json";
+  const fs::path dir = fs::temp_directory_path() / ("fa-sim-server-people-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  FaServer server(weights, dir / "maps");
+  auto qnet = std::make_shared<const QNet>(io::readWeightsFile(weights));
+  auto lead_qnet =
+      std::make_shared<const QNet>(io::readWeightsFile(fs::path(FA_SOURCE_DIR) / "models/qnet-lead.json"));
+  Scenario sc =
+      loadScenario(fs::path(FA_SOURCE_DIR) / "examples/scenarios/real/track_students001_209_crowd.yaml");
+  ASSERT_FALSE(sc.crowd.empty());
+  sc.duration = 20.0;
+  auto world = loadWorld(sc);
+  std::vector<RunResult> local_runs;
+  for (const char* name : {"lead", "lead_no_people"}) {
+    SCOPED_TRACE(name);
+    MethodSpec m;
+    ASSERT_TRUE(findMethod(name, m));
+    LocalBackend local(qnet, world, lead_qnet);
+    HttpBackend remote(server.url(), "", nullptr);
+    const RunResult a = simulate(sc, *world, &local, m, SimOptions{});
+    const RunResult b = simulate(sc, *world, &remote, m, SimOptions{});
+    ASSERT_EQ(b.metrics.steps, a.metrics.steps);
+    for (std::size_t i = 1; i < a.steps.size(); ++i) {
+      ASSERT_EQ(b.steps[i].has_goal, a.steps[i].has_goal) << "step " << i;
+      EXPECT_NEAR(b.steps[i].goal.x, a.steps[i].goal.x, 1e-3) << "step " << i;
+      EXPECT_NEAR(b.steps[i].goal.y, a.steps[i].goal.y, 1e-3) << "step " << i;
+    }
+    local_runs.push_back(a);
+  }
+  // The people changed the plans: somewhere the two methods' goals differ.
+  double most = 0.0;
+  for (std::size_t i = 1; i < local_runs[0].steps.size(); ++i)
+    most = std::max(most, std::hypot(local_runs[0].steps[i].goal.x - local_runs[1].steps[i].goal.x,
+                                     local_runs[0].steps[i].goal.y - local_runs[1].steps[i].goal.y));
+  EXPECT_GT(most, 0.1);
+  fs::remove_all(dir);
+}
+
 }  // namespace

@@ -265,6 +265,78 @@ TEST(SimScenario, ReplayedTrackIsRigidlyPlaced) {
   }
 }
 
+// The others of a replayed track's scene move with it: the same rigid motion and clock, so every distance
+// between the walker and someone else at the same moment is the recorded one, and each is there only while
+// tracked.
+TEST(SimScenario, TheCrowdMovesWithTheReplayedWalker) {
+  const fs::path csv = fs::path(FA_DATA_DIR) / "trajectories/zara01.csv";
+  ASSERT_TRUE(fs::exists(csv)) << csv;
+  const PersonTrajectory a = trajectoryFromTrack(csv, 76, 0, 60, Pose2D{0, 0, 0});
+  const std::vector<CrowdWalker> ca = crowdFromTrack(csv, 76, 0, 60, Pose2D{0, 0, 0});
+  const std::vector<CrowdWalker> cb = crowdFromTrack(csv, 76, 0, 60, Pose2D{5.0, -2.0, 1.0});
+  const PersonTrajectory b = trajectoryFromTrack(csv, 76, 0, 60, Pose2D{5.0, -2.0, 1.0});
+  ASSERT_GT(ca.size(), 3u) << "zara01 has people round track 76";
+  ASSERT_EQ(ca.size(), cb.size());
+  int compared = 0;
+  for (std::size_t i = 0; i < ca.size(); ++i) {
+    EXPECT_NE(ca[i].id, 76);
+    EXPECT_GE(ca[i].samples.front().t, -1e-9);
+    EXPECT_LE(ca[i].samples.back().t, a.duration() + 1e-9);
+    double x = 0, y = 0;
+    EXPECT_FALSE(ca[i].at(ca[i].samples.front().t - 0.1, x, y)) << "not there before their first sample";
+    EXPECT_FALSE(ca[i].at(ca[i].samples.back().t + 0.1, x, y)) << "nor after their last";
+    for (double t = ca[i].samples.front().t; t <= ca[i].samples.back().t; t += 1.7) {
+      double xa = 0, ya = 0, xb = 0, yb = 0;
+      ASSERT_TRUE(ca[i].at(t, xa, ya));
+      ASSERT_TRUE(cb[i].at(t, xb, yb));
+      const TimedPose pa = a.poseAt(t), pb = b.poseAt(t);
+      EXPECT_NEAR(std::hypot(xa - pa.x, ya - pa.y), std::hypot(xb - pb.x, yb - pb.y), 1e-9);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 10);
+  // The key turns the crowd on; without it a track is replayed alone.
+  const std::string text = "map: free\nperson:\n  path:\n    track: \"" + csv.string() +
+                           "\"\n    id: 76\n    to: 60\n    place: {x: 0, y: 0, theta_deg: 0}\n";
+  EXPECT_TRUE(parse(text + "robot:\n  start: {x: 1.5, y: 0, theta_deg: 0}\n").crowd.empty());
+  EXPECT_EQ(parse(text + "    crowd: true\nrobot:\n  start: {x: 1.5, y: 0, theta_deg: 0}\n").crowd.size(),
+            ca.size());
+}
+
+// kStraight with the robot standing at x = 3.05: someone standing at x = 2.0 hides the person walking up to
+// them while the person is farther than their body (x < 1.7), and someone crossing the robot's spot walks
+// into it (a touch the robot did not drive into).
+TEST(SimScoring, OthersHideThePersonAndTheirTouchesAreCounted) {
+  Scenario sc = parse(kStraight);
+  FreeSpace world;
+  const MethodSpec stand = method("stand");
+  const RunResult alone = simulate(sc, world, nullptr, stand, SimOptions{});
+  EXPECT_EQ(alone.metrics.share_occluded, 0.0);
+  EXPECT_FALSE(alone.metrics.crowd);
+  CrowdWalker stander{1, {{0.0, 2.0, 0.05, 0.0}, {11.0, 2.0, 0.05, 0.0}}};
+  CrowdWalker crosser{2, {{2.0, 3.05, -3.0, 0.0}, {8.0, 3.05, 3.0, 0.0}}};  // 1 m/s across, at y = 0 at t = 5
+  sc.crowd = {stander, crosser};
+  const RunResult among = simulate(sc, world, nullptr, stand, SimOptions{});
+  EXPECT_TRUE(among.metrics.crowd);
+  int hidden = 0;
+  for (std::size_t k = 1; k < among.steps.size(); ++k) {
+    const double xp = among.steps[k].person.x;
+    // Out of sight while the stander's disc (0.25 m) cuts the ray, short of the person's own 0.3 m.
+    if (xp < 2.0 - 0.3 - 0.3) {
+      EXPECT_TRUE(among.steps[k].occluded) << "t=" << among.steps[k].t;
+    }
+    if (xp > 2.0 + 0.3) {
+      EXPECT_FALSE(among.steps[k].occluded) << "t=" << among.steps[k].t;
+    }
+    hidden += among.steps[k].occluded;
+  }
+  EXPECT_GT(hidden, 3);
+  EXPECT_EQ(among.metrics.others_touches, 1);
+  EXPECT_EQ(among.metrics.others_driven_into, 0) << "the robot stood still";
+  // At 1 m/s the crosser's centre is within 0.3 + 0.25 m of the robot's for 1.1 s.
+  EXPECT_NEAR(among.metrics.others_touch_time, 1.1, 0.06);
+}
+
 TEST(SimScenario, FormationReachTimeIsTheStraightLineBound) {
   const auto walk = [](const std::string& robot) {
     return parse(

@@ -26,6 +26,8 @@
 # seeking of a lost person, which every lead row has as fa-bridge does by default, and `lead_hold` not;
 # `lead_reacquire` adds fa-bridge's re-acquisition, --reacquire-near 0.3: a goal beside the robot while the person
 # is unseen becomes where they were last seen, a candidate of stop 27);
+# `lead_no_people` does not send the other people the tracker sees (fa-bridge --people-max-age 0): it differs
+# from `lead` only on the crowd family, since stop 28;
 # `lead_oracle`, a diagnostic (lead given the person's true future), to show what the prediction costs;
 # `dp_oracle`, another (no planner: the grid optimum over the person's true next 8 s, its pose 1.5 s ahead handed to
 # the navigation stack; it does not look for sight lines), to show what perfect foresight buys through a nav stack;
@@ -41,7 +43,7 @@ baseline: ahead
 default: lead
 methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_eq1, lead_blind, lead_occlusion_penalty,
           lead_wall_margin, lead_no_pace, lead_formation, lead_point, lead_clipped, lead_zero, lead_rollout, lead_linear,
-          lead_no_map_prediction, lead_hold, lead_reacquire, lead_oracle, dp_oracle, dp_predicted]
+          lead_no_map_prediction, lead_hold, lead_reacquire, lead_no_people, lead_oracle, dp_oracle, dp_predicted]
 checks:
   min_share_in_band: 0.85      # the default's time at 1-2 m, pooled over the suite
   max_alpha_mean_deg: 20.0     # the default's mean |alpha|, pooled over the suite
@@ -70,3 +72,12 @@ families:
   - id: tracks
     title: "Real pedestrian tracks: 12 ETH/UCY walkers replayed in free space"
     scenarios: [track_eth_171.yaml, track_hotel_106.yaml, track_hotel_107.yaml, track_students001_165.yaml, track_students001_209.yaml, track_students003_232.yaml, track_students003_233.yaml, track_uni_examples_25.yaml, track_zara01_76.yaml, track_zara01_9.yaml, track_zara02_130.yaml, track_zara02_76.yaml]
+  # Since stop 28: the same 12 walkers among everyone else of their scene (every other track of the CSV in the same
+  # window, moved with the walker). The others hide the person from the robot and its tracker, the navigation stack
+  # stops short of them, the tracker reports them to the bridge (in range and sight, noisy, 10 % dropped), and they
+  # walk on as recorded: they do not make way for the robot. Outside the whole suite and its checks, which were
+  # decided on the two families above.
+  - id: crowd
+    title: "Real pedestrian tracks among other people: the 12 walkers with everyone else of their scene"
+    in_suite: false
+    scenarios: [track_eth_171_crowd.yaml, track_hotel_106_crowd.yaml, track_hotel_107_crowd.yaml, track_students001_165_crowd.yaml, track_students001_209_crowd.yaml, track_students003_232_crowd.yaml, track_students003_233_crowd.yaml, track_uni_examples_25_crowd.yaml, track_zara01_76_crowd.yaml, track_zara01_9_crowd.yaml, track_zara02_130_crowd.yaml, track_zara02_76_crowd.yaml]

@@ -96,6 +96,7 @@ ClosedLoopSpec readClosedLoopSpec(const fs::path& file) {
     fam.id = g["id"].as<std::string>();
     fam.title = g["title"].as<std::string>(fam.id);
     fam.scenarios = stringList(g["scenarios"], f + ": families." + fam.id + ".scenarios");
+    fam.in_suite = g["in_suite"].as<bool>(true);
     if (fam.scenarios.empty()) throw std::runtime_error(f + ": families." + fam.id + ": no scenarios");
     spec.families.push_back(fam);
   }
@@ -111,6 +112,10 @@ void ClosedLoopTotals::add(const RunResult& run) {
   contact_ticks += m.contact_ticks;
   person_touches += m.person_touches;
   person_touch_time += m.person_touch_time;
+  crowd_runs += m.crowd;
+  others_touches += m.others_touches;
+  others_driven_into += m.others_driven_into;
+  others_touch_time += m.others_touch_time;
   if (!run.steps.empty()) seconds += run.steps.back().t;
   for (std::size_t k = 1; k < run.steps.size(); ++k) {
     const StepRecord& s = run.steps[k];
@@ -203,6 +208,8 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
       checkAgainstWorld(e.scenario, *e.world);
       e.costmap = std::make_shared<NavCostmap>(*e.world, e.scenario.robot.radius, defaults.nav);
       out.family_of[file] = fam.id;
+      if (!fam.in_suite && (out.outside_suite.empty() || out.outside_suite.back() != fam.id))
+        out.outside_suite.push_back(fam.id);
       out.formation_blocked[file] = formationBlocked(e.scenario, *e.world);
       entries.push_back(std::move(e));
     }
@@ -275,10 +282,17 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
   return out;
 }
 
+bool inFamily(const ClosedLoopResult& result, const std::string& file, const std::string& family) {
+  const std::string& of = result.family_of.at(file);
+  if (!family.empty()) return of == family;
+  return std::find(result.outside_suite.begin(), result.outside_suite.end(), of) ==
+         result.outside_suite.end();
+}
+
 FollowBoundTotals boundTotals(const ClosedLoopResult& result, const std::string& family) {
   FollowBoundTotals t;
   for (const auto& [file, bound] : result.bound)
-    if (family.empty() || result.family_of.at(file) == family) t.add(bound);
+    if (inFamily(result, file, family)) t.add(bound);
   return t;
 }
 
@@ -286,7 +300,7 @@ ClosedLoopTotals totals(const ClosedLoopResult& result, const std::string& famil
                         const std::string& method) {
   ClosedLoopTotals t;
   for (const auto& [file, by_method] : result.runs) {
-    if (!family.empty() && result.family_of.at(file) != family) continue;
+    if (!inFamily(result, file, family)) continue;
     const auto it = by_method.find(method);
     if (it == by_method.end()) continue;
     for (const RunResult& r : it->second) t.add(r);
@@ -329,7 +343,7 @@ PairedDifferences pairedDifferences(const ClosedLoopResult& result, const std::s
   PairedDifferences out;
   std::vector<std::pair<WalkSums, WalkSums>> walks;
   for (const auto& [file, by_method] : result.runs) {
-    if (!family.empty() && result.family_of.at(file) != family) continue;
+    if (!inFamily(result, file, family)) continue;
     const auto a = by_method.find(method), b = by_method.find(reference);
     if (a == by_method.end() || b == by_method.end()) continue;
     const std::size_t n = std::min(a->second.size(), b->second.size());
@@ -369,25 +383,31 @@ PairedDifferences pairedDifferences(const ClosedLoopResult& result, const std::s
 
 namespace {
 
-std::string row(const std::string& label, const ClosedLoopTotals& t) {
+std::string row(const std::string& label, const ClosedLoopTotals& t, bool others) {
   std::ostringstream s;
   s << "| " << label << " | " << t.contacts << " | " << fmt("%.1f %%", 100.0 * t.sharePersonTouched()) << " ("
-    << t.person_touches << ") | " << fmt("%.1f %%", 100.0 * t.shareInBand()) << " | "
-    << fmt("%.1f", t.alphaMean()) << " | " << fmt("%.1f %%", 100.0 * t.shareOccluded()) << " | " << t.lost
-    << " (" << t.lost_keepable << ") | " << fmt("%.3f", t.rewardPerStep()) << " | " << t.no_goal << " / "
-    << t.holds << " | " << t.reversals << " | " << t.loops << " | " << fmt("%.2f", t.jerk()) << " | "
+    << t.person_touches << ") | ";
+  if (others)
+    s << fmt("%.1f %%", 100.0 * t.shareOthersTouched()) << " (" << t.others_touches << " / "
+      << t.others_driven_into << ") | ";
+  s << fmt("%.1f %%", 100.0 * t.shareInBand()) << " | " << fmt("%.1f", t.alphaMean()) << " | "
+    << fmt("%.1f %%", 100.0 * t.shareOccluded()) << " | " << t.lost << " (" << t.lost_keepable << ") | "
+    << fmt("%.3f", t.rewardPerStep()) << " | " << t.no_goal << " / " << t.holds << " | " << t.reversals
+    << " | " << t.loops << " | " << fmt("%.2f", t.jerk()) << " | "
     << (t.plan_ms.empty() ? std::string("-")
                           : fmt("%.2f", t.planMsQuantile(0.5)) + " / " + fmt("%.2f", t.planMsQuantile(0.95)))
     << " |\n";
   return s.str();
 }
 
-const char* kHeader =
-    "| method | contacts | touching the person (entries) | time at 1-2 m | mean \\|alpha\\| (deg) | occluded "
-    "| lost (keepable) | reward/step "
-    "| "
-    "no-goal answers / holds | reversals | loops | jerk (m/s³, RMS) | plan ms p50 / p95 |\n"
-    "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+std::string header(bool others) {
+  return std::string("| method | contacts | touching the person (entries) | ") +
+         (others ? "touching others (entries / driven into) | " : "") +
+         "time at 1-2 m | mean \\|alpha\\| (deg) | occluded | lost (keepable) | reward/step | no-goal "
+         "answers / "
+         "holds | reversals | loops | jerk (m/s³, RMS) | plan ms p50 / p95 |\n" +
+         (others ? "|---" : "") + "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+}
 
 }  // namespace
 
@@ -485,17 +505,22 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
   }
   md << checks.str() << "\n";
   auto table = [&](const std::string& family, const std::string& title) {
-    md << "**" << title << "**\n\n" << kHeader;
+    bool others = false;  // a column for touching the others where there are any
+    for (const std::string& m : spec.methods) others |= totals(result, family, m).crowd_runs > 0;
+    md << "**" << title << "**\n\n" << header(others);
     for (const std::string& m : spec.methods) {
       std::string label =
           m == spec.baseline ? "baseline: `" + m + "` (1.5 m ahead + nav stack)" : "`" + m + "`";
       if (m == def) label += " (default)";
-      md << row(label, totals(result, family, m));
+      md << row(label, totals(result, family, m), others);
     }
     md << "\n";
   };
-  for (const ClosedLoopFamily& fam : spec.families) table(fam.id, fam.title);
+  for (const ClosedLoopFamily& fam : spec.families)
+    if (fam.in_suite) table(fam.id, fam.title);
   table("", "The whole suite");
+  for (const ClosedLoopFamily& fam : spec.families)
+    if (!fam.in_suite) table(fam.id, fam.title + " (outside the whole suite and its checks)");
   if (!def.empty()) {
     // How far each row is from the default beyond the noise of which walks and seeds were drawn: a 0.4
     // point difference in time at 1-2 m over three seeds says nothing unless its interval excludes 0.
@@ -603,7 +628,7 @@ std::string closedLoopCsv(const ClosedLoopResult& result) {
   std::ostringstream out;
   out << "family," << metricsCsvHeader()
       << ",reward_mean,contact_ticks,person_touches,person_touch_s,lost,lost_keepable,holds,reversals,loops,"
-         "jerk_rms\n";
+         "jerk_rms,others_touches,others_driven_into,others_touch_s\n";
   for (const auto& [file, by_method] : result.runs) {
     for (const auto& [method, runs] : by_method) {
       for (const RunResult& r : runs) {
@@ -611,7 +636,8 @@ std::string closedLoopCsv(const ClosedLoopResult& result) {
         out << result.family_of.at(file) << "," << metricsCsvRow(r) << "," << fmt("%.4f", m.reward_mean)
             << "," << m.contact_ticks << "," << m.person_touches << "," << fmt("%.2f", m.person_touch_time)
             << "," << m.lost << "," << m.lost_keepable << "," << m.holds << "," << m.reversals << ","
-            << m.loops << "," << fmt("%.3f", m.jerk_rms) << "\n";
+            << m.loops << "," << fmt("%.3f", m.jerk_rms) << "," << m.others_touches << ","
+            << m.others_driven_into << "," << fmt("%.2f", m.others_touch_time) << "\n";
       }
     }
   }

@@ -81,6 +81,7 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
   r.robot = {request.robot.x, request.robot.y, request.robot.theta};
   for (const HumanSample& s : request.history) r.history.push_back({s.t, s.x, s.y, s.theta});
   for (const TimedPose& p : request.prediction) r.prediction.push_back({p.t, p.x, p.y, p.theta});
+  for (const PersonDisc& p : request.people) r.people.push_back({p.x, p.y, p.radius});
   if (use_map && !impl_->map_id.empty()) r.map_id = impl_->map_id;
   client::PlanOptions& o = r.options;
   o.method = toString(config.method);

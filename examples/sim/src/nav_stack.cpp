@@ -235,6 +235,10 @@ void NavStack::seePerson(const PersonObstacle& person) {
   if (costmap_->config().sees_person) person_ = person;
 }
 
+void NavStack::seeOthers(const std::vector<PersonObstacle>& others) {
+  if (costmap_->config().sees_person) others_ = others;
+}
+
 void NavStack::cancel() {
   active_ = false;
   path_.clear();
@@ -334,10 +338,14 @@ UnicycleCommand NavStack::command(const Pose2D& robot, const UnicycleCommand& cu
   out.omega = std::clamp(out.omega, -cfg.max_turn_rate, cfg.max_turn_rate);
   // Collision check: project the command ahead; where the footprint would touch, do not drive on (turning is
   // still allowed, so that the robot can face its path again). A robot already touching is not stopped by it.
+  const auto off = [&](double x, double y, const PersonObstacle& p) {
+    return (Eigen::Vector2d(x, y) - p.at).norm() >= costmap_->robotRadius() + p.radius + 0.02;
+  };
   const auto clear = [&](double x, double y) {
-    return costmap_->footprintClear(x, y) &&
-           (!person_ ||
-            (Eigen::Vector2d(x, y) - person_->at).norm() >= costmap_->robotRadius() + person_->radius + 0.02);
+    if (!costmap_->footprintClear(x, y) || (person_ && !off(x, y, *person_))) return false;
+    for (const PersonObstacle& o : others_)
+      if (!off(x, y, o)) return false;
+    return true;
   };
   if (out.v > 0.0 && clear(robot.x, robot.y)) {
     Pose2D p = robot;

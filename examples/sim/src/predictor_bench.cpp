@@ -171,6 +171,7 @@ std::vector<WalkPredictionScore> scoreWalkPredictions(const ClosedLoopSpec& spec
   std::vector<Hypothesis> ways;
   std::vector<HumanSample> history;
   for (const ClosedLoopFamily& fam : spec.families) {
+    if (!fam.in_suite) continue;  // the crowd family's walkers are the tracks family's
     std::vector<WalkPredictionScore> rows(names.size());
     for (std::size_t i = 0; i < names.size(); ++i)
       rows[i] = {fam.id, names[i], 0, std::vector<double>(at_steps.size())};

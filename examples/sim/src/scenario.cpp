@@ -266,14 +266,28 @@ std::vector<int> pickTracks(const fs::path& csv, int count, double min_duration,
   return ids;
 }
 
-PersonTrajectory trajectoryFromTrack(const fs::path& csv, int track_id, double from, double to,
-                                     const Pose2D& place) {
-  auto tracks = readTracks(csv);
+namespace {
+
+// A track cut to its window, and the rigid motion and clock shift that put its start at `place`.
+struct PlacedTrack {
+  std::vector<TimedPose> samples;  // in the file's frame and clock
+  double rot = 0.0, ts = 0.0, xs = 0.0, ys = 0.0;
+  Pose2D place;
+  double window_end = 0.0;  // file clock; +inf without `to`
+  TimedPose moved(const TimedPose& p) const {
+    const double c = std::cos(rot), sn = std::sin(rot), dx = p.x - xs, dy = p.y - ys;
+    return TimedPose{p.t - ts, place.x + c * dx - sn * dy, place.y + sn * dx + c * dy, 0.0};
+  }
+};
+
+PlacedTrack placeTrack(const std::map<int, std::vector<TimedPose>>& tracks, const fs::path& csv, int track_id,
+                       double from, double to, const Pose2D& place) {
   auto it = tracks.find(track_id);
   if (it == tracks.end())
     throw std::invalid_argument("track id " + std::to_string(track_id) + " not in " + csv.string());
   const double t0 = it->second.front().t;
-  std::vector<TimedPose> s;
+  PlacedTrack out;
+  std::vector<TimedPose>& s = out.samples;
   for (const TimedPose& p : it->second)
     if (p.t - t0 >= from - 1e-9 && (to < 0 || p.t - t0 <= to + 1e-9)) s.push_back(p);
   if (s.size() < 5)
@@ -282,13 +296,50 @@ PersonTrajectory trajectoryFromTrack(const fs::path& csv, int track_id, double f
   std::size_t j = 1;
   while (j + 1 < s.size() && s[j].t - s[0].t < 1.2) ++j;
   const double dir = std::atan2(s[j].y - s[0].y, s[j].x - s[0].x);
-  const double rot = place.theta - dir;
-  const double c = std::cos(rot), sn = std::sin(rot);
-  const double ts = s[0].t, xs = s[0].x, ys = s[0].y;
-  for (TimedPose& p : s) {
-    const double dx = p.x - xs, dy = p.y - ys;
-    p = TimedPose{p.t - ts, place.x + c * dx - sn * dy, place.y + sn * dx + c * dy, 0.0};
+  out.rot = place.theta - dir;
+  out.ts = s[0].t;
+  out.xs = s[0].x;
+  out.ys = s[0].y;
+  out.place = place;
+  out.window_end = s.back().t;
+  return out;
+}
+
+}  // namespace
+
+bool CrowdWalker::at(double t, double& x, double& y) const {
+  if (samples.size() < 2 || t < samples.front().t || t > samples.back().t) return false;
+  auto b = std::upper_bound(samples.begin(), samples.end(), t,
+                            [](double v, const TimedPose& p) { return v < p.t; });
+  if (b == samples.end()) b = samples.end() - 1;
+  const auto a = b == samples.begin() ? b : b - 1;
+  const double span = b->t - a->t, f = span > 0 ? std::clamp((t - a->t) / span, 0.0, 1.0) : 0.0;
+  x = a->x + f * (b->x - a->x);
+  y = a->y + f * (b->y - a->y);
+  return true;
+}
+
+std::vector<CrowdWalker> crowdFromTrack(const fs::path& csv, int track_id, double from, double to,
+                                        const Pose2D& place) {
+  const auto tracks = readTracks(csv);
+  const PlacedTrack placed = placeTrack(tracks, csv, track_id, from, to, place);
+  std::vector<CrowdWalker> out;
+  for (const auto& [id, samples] : tracks) {
+    if (id == track_id) continue;
+    CrowdWalker w;
+    w.id = id;
+    for (const TimedPose& p : samples)
+      if (p.t >= placed.ts - 1e-9 && p.t <= placed.window_end + 1e-9) w.samples.push_back(placed.moved(p));
+    if (w.samples.size() >= 2) out.push_back(std::move(w));
   }
+  return out;
+}
+
+PersonTrajectory trajectoryFromTrack(const fs::path& csv, int track_id, double from, double to,
+                                     const Pose2D& place) {
+  const PlacedTrack placed = placeTrack(readTracks(csv), csv, track_id, from, to, place);
+  std::vector<TimedPose> s;
+  for (const TimedPose& p : placed.samples) s.push_back(placed.moved(p));
   // Heading from the central-difference velocity; kept while the person stands (< 0.05 m/s).
   double heading = place.theta;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -574,9 +625,11 @@ Scenario parseScenario(const std::string& text, const fs::path& file, const fs::
       if (!p.has("place")) p.fail("place", "is required: where the track's start is put ({x, y, theta_deg})");
       Fields pl(p.get("place"), "person.path.place", fname);
       const Pose2D place = readPose(pl);
+      const bool crowd = p.flag("crowd", false);
       p.finish();
       try {
         sc.person = trajectoryFromTrack(csv, id, from, to, place);
+        if (crowd) sc.crowd = crowdFromTrack(csv, id, from, to, place);
       } catch (const std::invalid_argument& e) {
         p.fail("id", e.what());
       }

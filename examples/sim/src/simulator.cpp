@@ -99,6 +99,9 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec reacquire = lead("lead_reacquire", PredictorKind::Cv);
   reacquire.reacquire = true;
   t.push_back(reacquire);
+  MethodSpec no_people = lead("lead_no_people", PredictorKind::Cv);
+  no_people.people = false;
+  t.push_back(no_people);
   MethodSpec hold = lead("lead_hold", PredictorKind::Cv);
   hold.seek = false;
   t.push_back(hold);
@@ -222,6 +225,9 @@ RunMetrics computeMetrics(const std::vector<StepRecord>& steps, int collisions, 
 namespace {
 
 Pose2D toPose(const TimedPose& p) { return Pose2D{p.x, p.y, p.theta}; }
+
+// m/s: a touch of someone else counts as driven into when the robot closed on them faster than this.
+constexpr double kDrivenIntoSpeed = 0.1;
 
 void score(StepRecord& s, const World& world) {
   const RewardTerms r = followAheadRewardTerms(s.robot, s.person);
@@ -373,11 +379,37 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   double person_touch_time = 0.0;
   bool touching_person = false;
 
+  // The other people of the scene: `truth` is the world with their bodies where they are at the time last
+  // set by crowdAt (the tracker's sight and the scores use it); without a crowd it is the world itself.
+  std::vector<PersonDisc> crowd_now;
+  const PeopleWorld with_crowd(world, crowd_now);
+  const World& truth = sc.crowd.empty() ? world : static_cast<const World&>(with_crowd);
+  const auto crowdAt = [&](double time) {
+    crowd_now.clear();
+    double x = 0.0, y = 0.0;
+    for (const CrowdWalker& w : sc.crowd)
+      if (w.at(time, x, y)) crowd_now.push_back({x, y, sc.person_radius});
+  };
+  const auto observe = [&](Tracker& tr, double time) {
+    if (!sc.crowd.empty()) crowdAt(time);
+    tr.observe(time, robot, sc.person, truth);
+  };
+  // What the tracker reports of the others with each plan: in its range and sight of the map, noisy, some
+  // dropped, from random numbers of their own (so that the followed person's reports are the same as without
+  // a crowd).
+  std::mt19937_64 crowd_rng(opt.seed * 6364136223846793005ull + 1442695040888963407ull);
+  std::normal_distribution<double> crowd_noise(0.0, 1.0);
+  std::uniform_real_distribution<double> crowd_drop(0.0, 1.0);
+  int others_touches = 0, others_driven_into = 0;
+  double others_touch_time = 0.0;
+  bool touching_others = false;
+  std::vector<PersonObstacle> others_seen;  // the navigation stack's view of them
+
   // The tracker has been watching since a window before the start, the robot at its start pose.
   Tracker tracker(sc.observation, opt.seed);
   const double rate = sc.observation.rate;
   long report = static_cast<long>(std::ceil(-sc.observation.window * rate - 1e-9));
-  for (; report <= 0; ++report) tracker.observe(static_cast<double>(report) / rate, robot, sc.person, world);
+  for (; report <= 0; ++report) observe(tracker, static_cast<double>(report) / rate);
   const TimedPose p0 = sc.person.poseAt(0.0);
   AheadBaseline ahead(std::atan2(robot.y - p0.y, robot.x - p0.x));
   bool handed_over = false, holding = true;
@@ -409,7 +441,8 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   run.steps[0].t = 0.0;
   run.steps[0].robot = robot;
   run.steps[0].person = toPose(p0);
-  score(run.steps[0], world);
+  if (!sc.crowd.empty()) crowdAt(0.0);
+  score(run.steps[0], truth);
   run.robot_trace.push_back({0.0, robot.x, robot.y, robot.theta});
   run.speed_trace.push_back(0.0);
 
@@ -426,6 +459,17 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
       request.robot = robot;
       request.now = t;
       request.prediction.clear();
+      request.people.clear();
+      if (!sc.crowd.empty() && method.people) {
+        crowdAt(t);
+        const ObservationSpec& ob = sc.observation;
+        for (const PersonDisc& d : crowd_now) {
+          const double nx = crowd_noise(crowd_rng), ny = crowd_noise(crowd_rng), u = crowd_drop(crowd_rng);
+          if (u < ob.drop_rate || std::hypot(d.x - robot.x, d.y - robot.y) > ob.range) continue;
+          if (ob.needs_sight && !world.lineOfSight(robot, {d.x, d.y, 0.0}, SightConfig{})) continue;
+          request.people.push_back({d.x + ob.noise_std * nx, d.y + ob.noise_std * ny, sc.person_radius});
+        }
+      }
       tracker.history(t, request.history);
       bool have_goal = false;
       Pose2D goal;
@@ -513,12 +557,18 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
     }
     bool hit = false;
     TimedPose person_now = sc.person.poseAt(t);  // at the tick's start; the nav stack may see them
+    if (!sc.crowd.empty()) crowdAt(t);
     for (int i = 0; i < ticks; ++i) {
       const double tt = t + (i + 1) * h;
       UnicycleCommand c;
       if (!method.stand) {
         if (drive == DriveMode::NavStack) {
           nav->seePerson({{person_now.x, person_now.y}, sc.person_radius});
+          if (!sc.crowd.empty()) {
+            others_seen.clear();
+            for (const PersonDisc& d : crowd_now) others_seen.push_back({{d.x, d.y}, d.radius});
+            nav->seeOthers(others_seen);
+          }
           cmd = nav->command(robot, cmd, h);
           c = cmd;
         } else if (!path.empty()) {
@@ -550,22 +600,45 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
       if (on_person && !touching_person) ++person_touches;
       if (on_person) person_touch_time += h;
       touching_person = on_person;
+      if (!sc.crowd.empty()) {
+        crowdAt(tt);
+        bool on_other = false, driven_into = false;
+        const double v = blocked ? 0.0 : c.v;
+        for (const PersonDisc& d : crowd_now) {
+          const double dx = d.x - robot.x, dy = d.y - robot.y, dist = std::hypot(dx, dy);
+          if (dist >= sc.robot.radius + d.radius) continue;
+          on_other = true;
+          // The robot's own speed towards them: a touch it drove into, not one they walked into.
+          driven_into |= dist > 1e-9 && v * (std::cos(robot.theta) * dx + std::sin(robot.theta) * dy) / dist >
+                                            kDrivenIntoSpeed;
+        }
+        if (on_other && !touching_others) ++others_touches;
+        if (on_other && !touching_others && driven_into) ++others_driven_into;
+        if (on_other) others_touch_time += h;
+        touching_others = on_other;
+      }
       run.robot_trace.push_back({tt, robot.x, robot.y, robot.theta});
       run.speed_trace.push_back(blocked ? 0.0 : c.v);
       for (; static_cast<double>(report) / rate <= tt + 1e-9; ++report)
-        tracker.observe(static_cast<double>(report) / rate, robot, sc.person, world);
+        observe(tracker, static_cast<double>(report) / rate);
+      if (!sc.crowd.empty()) crowdAt(tt);  // the navigation stack's view at the next tick's start
     }
     StepRecord& next_step = run.steps[static_cast<std::size_t>(k) + 1];
     next_step.t = (k + 1) * sc.dt;
     next_step.robot = robot;
     next_step.person = toPose(sc.person.poseAt(next_step.t));
     next_step.in_collision = hit;
-    score(next_step, world);
+    if (!sc.crowd.empty()) crowdAt(next_step.t);
+    score(next_step, truth);
   }
   run.metrics = computeMetrics(run.steps, collisions, collision_time);
   run.metrics.contact_ticks = contact_ticks;
   run.metrics.person_touches = person_touches;
   run.metrics.person_touch_time = person_touch_time;
+  run.metrics.crowd = !sc.crowd.empty();
+  run.metrics.others_touches = others_touches;
+  run.metrics.others_driven_into = others_driven_into;
+  run.metrics.others_touch_time = others_touch_time;
   finishMetrics(run, sc, top_speed, h);
   return run;
 }

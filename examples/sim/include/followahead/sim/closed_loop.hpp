@@ -17,6 +17,9 @@ struct ClosedLoopFamily {
   std::string id;
   std::string title;
   std::vector<std::string> scenarios;  ///< files relative to the suite file's folder
+  /// false (`in_suite: false`): its own table only, outside "the whole suite", its checks and the paired
+  /// table, so that those stay what the issue's checks were decided on (the crowd family).
+  bool in_suite = true;
 };
 
 /// The thresholds of the suite's checks, written in the suite file before any result is seen (issue #14).
@@ -82,6 +85,10 @@ struct ClosedLoopTotals {
   int contact_ticks = 0;
   int person_touches = 0;
   double person_touch_time = 0.0;  ///< s
+  int crowd_runs = 0;              ///< runs among other people (Scenario::crowd)
+  int others_touches = 0;
+  int others_driven_into = 0;
+  double others_touch_time = 0.0;  ///< s
   double seconds = 0.0;            ///< s scored
   long in_band = 0;
   double alpha_sum = 0.0;
@@ -101,6 +108,7 @@ struct ClosedLoopTotals {
   double shareInBand() const { return steps ? static_cast<double>(in_band) / steps : 0.0; }
   double alphaMean() const { return steps ? alpha_sum / steps : 0.0; }
   double sharePersonTouched() const { return seconds > 0 ? person_touch_time / seconds : 0.0; }
+  double shareOthersTouched() const { return seconds > 0 ? others_touch_time / seconds : 0.0; }
   double shareOccluded() const { return steps ? static_cast<double>(occluded) / steps : 0.0; }
   double rewardPerStep() const { return steps ? reward_sum / steps : 0.0; }
   double jerk() const { return steps ? jerk_weighted / steps : 0.0; }
@@ -115,6 +123,7 @@ struct ClosedLoopResult {
   /// obstacles hide the person from a robot that stays in formation.
   std::map<std::string, double> formation_blocked;
   std::map<std::string, std::string> family_of;  ///< scenario file -> family id
+  std::vector<std::string> outside_suite;        ///< ids of the families with in_suite false
   /// Per scenario file: what no planner could beat there (followBound at the suite's top speed).
   std::map<std::string, FollowBound> bound;
   double seconds = 0.0;  ///< wall time of the suite
@@ -125,6 +134,10 @@ ClosedLoopResult runClosedLoop(const ClosedLoopSpec& spec, const BackendFactory&
 
 /// The walks' bounds pooled over the family, or over the whole suite when `family` is empty.
 FollowBoundTotals boundTotals(const ClosedLoopResult& result, const std::string& family);
+
+/// True when the scenario file belongs to `family`; with an empty `family`, to the whole suite (every family
+/// but those outside it).
+bool inFamily(const ClosedLoopResult& result, const std::string& file, const std::string& family);
 
 /// Totals of `method` over the family (every seed), or over the whole suite when `family` is empty.
 ClosedLoopTotals totals(const ClosedLoopResult& result, const std::string& family, const std::string& method);

@@ -127,6 +127,9 @@ class NavStack {
 
   /// Where the person is now (NavStackConfig::sees_person; ignored without it).
   void seePerson(const PersonObstacle& person);
+  /// Where everyone else is now (NavStackConfig::sees_person; ignored without it). The stack stops short of
+  /// them as it does of the person; its global path is not planned round them (they walk on).
+  void seeOthers(const std::vector<PersonObstacle>& others);
 
  private:
   std::shared_ptr<const NavCostmap> costmap_;
@@ -137,6 +140,7 @@ class NavStack {
   bool active_ = false;
   bool at_goal_ = false;
   std::optional<PersonObstacle> person_;
+  std::vector<PersonObstacle> others_;
   double since_plan_ = 0.0;  ///< s since the path was planned
 };
 

@@ -84,8 +84,9 @@ struct WalkPredictionOptions {
   int first_seed = 0;
 };
 
-/// Throws what readClosedLoopSpec / loadScenario throw, and std::invalid_argument for lead times that are
-/// not positive multiples of 0.5 s.
+/// Per family in the suite (ClosedLoopFamily::in_suite; the crowd family walks the tracks family's walkers)
+/// and predictor. Throws what readClosedLoopSpec / loadScenario throw, and std::invalid_argument for lead
+/// times that are not positive multiples of 0.5 s.
 std::vector<WalkPredictionScore> scoreWalkPredictions(const ClosedLoopSpec& spec,
                                                       const WalkPredictionOptions& options);
 

@@ -85,6 +85,21 @@ PersonTrajectory trajectoryFromRoute(const World& world, const std::vector<Route
 PersonTrajectory trajectoryFromTrack(const std::filesystem::path& csv, int track_id, double from, double to,
                                      const Pose2D& place);
 
+/// Someone else walking through the scene (a replayed ETH/UCY track): there only from their first sample to
+/// their last, on the run's clock. Immutable; thread-safe.
+struct CrowdWalker {
+  int id = 0;                      ///< the track's id in its CSV
+  std::vector<TimedPose> samples;  ///< strictly increasing in t, at least two (theta unused)
+  /// Where they are at time t (linear interpolation); false before their first sample or after their last.
+  bool at(double t, double& x, double& y) const;
+};
+
+/// The other tracks of the CSV that trajectoryFromTrack(csv, track_id, from, to, place) replays: every track
+/// with at least two samples within the same window, moved by the same rigid motion and put on the same
+/// clock. Throws std::invalid_argument as trajectoryFromTrack does.
+std::vector<CrowdWalker> crowdFromTrack(const std::filesystem::path& csv, int track_id, double from,
+                                        double to, const Pose2D& place);
+
 /// Every track of an ETH/UCY CSV (`track_id,t,x,y`) by id, samples in file order (theta 0). Throws
 /// std::invalid_argument naming the file and line of a bad row.
 std::map<int, std::vector<TimedPose>> readTracks(const std::filesystem::path& csv);
@@ -168,6 +183,10 @@ struct Scenario {
   RobotSpec robot;
   ObservationSpec observation;
   PersonTrajectory person;
+  /// The other people of a replayed track's scene (`person.path.crowd: true`), each a disc of person_radius:
+  /// they hide the person from the robot and its tracker, its navigation stack stops short of them, and
+  /// they walk on as recorded (they do not make way for the robot; a touch is counted, not prevented).
+  std::vector<CrowdWalker> crowd;
   double person_radius = 0.25;    ///< m; the person's path must keep this clearance from obstacles
   double duration = 0.0;          ///< s simulated (default: the person's path, plus 2 s)
   double dt = 0.5;                ///< s between plans (the paper's delta t)

@@ -59,6 +59,9 @@ struct MethodSpec {
   /// The bridge re-acquires a person it lost: a planned goal beside the robot while they are unseen becomes
   /// where they were last reported (BridgeSpec::reacquire_near; fa-bridge's --reacquire-near).
   bool reacquire = false;
+  /// The bridge sends the other people its tracker reports with each plan (fa-bridge's people_max_age); off:
+  /// the planner knows only the map and the followed person (`lead_no_people`).
+  bool people = true;
 
   /// True when the goal comes from a plan backend (the planner library or a server), not from the simulator.
   bool plans() const { return !stand && !ahead && !foresight; }
@@ -151,6 +154,14 @@ struct RunMetrics {
   /// but the planner keeps the robot off the person.
   int person_touches = 0;
   double person_touch_time = 0.0;
+  /// The same for the other people of the scene (Scenario::crowd): entries into, and seconds of, the
+  /// footprint overlapping anyone else's disc. They walk on as recorded, so some touches no robot can avoid.
+  bool crowd = false;  ///< the scene had other people (Scenario::crowd)
+  int others_touches = 0;
+  /// Of those entries, the ones the robot drove into: its own velocity closed on someone it began to touch
+  /// faster than 0.1 m/s (the others do not make way, so they walk into a waiting robot too).
+  int others_driven_into = 0;
+  double others_touch_time = 0.0;
   double share_occluded = 0.0;
   /// Entries into "lost": the person farther than 4 m, or out of sight for more than 2 s.
   int lost = 0;
