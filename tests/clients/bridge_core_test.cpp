@@ -570,8 +570,8 @@ TEST(BridgeCore, APoseArrayFollowsTheLockedPersonThroughACrossing) {
   EXPECT_NEAR(h.core.others()[0].last.y, TwoWalkers::b(5.0).y, 1e-12) << "B is kept per tick for the request";
 }
 
-// The others in view go with each plan as its `people`, where they were last seen; someone not seen for
-// longer than people_max_age does not, and people_max_age 0 sends none.
+// With people_max_age, the others in view go with each plan as its `people`, where they were last seen;
+// someone not seen for longer than it does not, and 0 (the default) sends none.
 TEST(BridgeCore, OtherPeopleInViewGoWithEachPlan) {
   auto run = [](double max_age) {
     BridgeConfig c;
@@ -594,6 +594,7 @@ TEST(BridgeCore, OtherPeopleInViewGoWithEachPlan) {
   EXPECT_FALSE(people[0].radius) << "the service's default body";
   EXPECT_EQ(run(2.0).size(), 2u) << "C too, within 2 s";
   EXPECT_TRUE(run(0.0).empty());
+  EXPECT_EQ(BridgeConfig{}.people_max_age, 0.0) << "off by default (it failed its rule in the crowd family)";
 }
 
 TEST(BridgeCore, APoseArrayWithoutTheFollowedPersonIsOcclusion) {

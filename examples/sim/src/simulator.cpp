@@ -99,9 +99,9 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec reacquire = lead("lead_reacquire", PredictorKind::Cv);
   reacquire.reacquire = true;
   t.push_back(reacquire);
-  MethodSpec no_people = lead("lead_no_people", PredictorKind::Cv);
-  no_people.people = false;
-  t.push_back(no_people);
+  MethodSpec people = lead("lead_people", PredictorKind::Cv);
+  people.people = true;
+  t.push_back(people);
   MethodSpec hold = lead("lead_hold", PredictorKind::Cv);
   hold.seek = false;
   t.push_back(hold);

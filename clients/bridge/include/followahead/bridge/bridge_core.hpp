@@ -41,9 +41,10 @@ struct BridgeConfig {
   /// off.
   double reacquire_near = 0.0;
   /// s: the other people (every track but the followed one) seen this recently go out with each plan as its
-  /// `people`, where they were last seen: the service plans round them and knows they hide the person. 0:
-  /// none are sent.
-  double people_max_age = 0.5;
+  /// `people`, where they were last seen: the service plans round them and knows they hide the person. 0 (the
+  /// default): none are sent. At 0.5 s it touched others less in the closed-loop crowd family but lost more
+  /// than 2 points of time at 1-2 m, failing its rule (REPORT.md, `lead_people`).
+  double people_max_age = 0.0;
   double lock_release = 5.0;    ///< the followed person lost this long: release the lock, wait again
   double start_distance = 2.2;  ///< start following once the person is this close to the robot
   double goal_min_move = 0.15;  ///< a new goal is sent only if it moved more than this from the last one

@@ -59,9 +59,10 @@ struct MethodSpec {
   /// The bridge re-acquires a person it lost: a planned goal beside the robot while they are unseen becomes
   /// where they were last reported (BridgeSpec::reacquire_near; fa-bridge's --reacquire-near).
   bool reacquire = false;
-  /// The bridge sends the other people its tracker reports with each plan (fa-bridge's people_max_age); off:
-  /// the planner knows only the map and the followed person (`lead_no_people`).
-  bool people = true;
+  /// The bridge sends the other people its tracker reports with each plan (fa-bridge's --people-max-age 0.5,
+  /// `lead_people`, a candidate of stop 28 that is not the default); off, as fa-bridge is by default: the
+  /// planner knows only the map and the followed person.
+  bool people = false;
 
   /// True when the goal comes from a plan backend (the planner library or a server), not from the simulator.
   bool plans() const { return !stand && !ahead && !foresight; }
