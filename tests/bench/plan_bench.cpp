@@ -1,5 +1,6 @@
 // One plan on a real map (aws_small_house) at 100, 364 (the whole depth-6 tree) and 2000 expansions (depth
 // 8). Counters: nodes per plan, ns of one core per node created. Run: build/tests/bench/fa_bench_plan
+#include <algorithm>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -247,6 +248,84 @@ BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse_blind, std::string("warehouse
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world_blind, std::string("tb3"), LeadVariant::Blind)
     ->Unit(benchmark::kMicrosecond);
+
+// Lead among other people (fa-sim's crowd family, `lead_people`): on each of the 12 tracks every 2.5 s, the
+// person observed as above, the robot 1.5 m ahead, and everyone else of the scene within 8 m of the robot
+// (the tracker's range) as the request's people; planned in free space. `_no_people` plans the same states
+// without them, in the same run.
+struct CrowdStates {
+  std::vector<PlanRequest> requests;
+  double people = 0.0;  // per state, mean
+};
+
+const CrowdStates& crowdStates() {
+  static const CrowdStates states = [] {
+    CrowdStates st;
+    const std::filesystem::path dir = FA_SOURCE_DIR "/examples/scenarios/real";
+    std::mt19937_64 rng(1);
+    std::normal_distribution<double> noise(0.0, 0.05);
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+      if (entry.path().filename().string().find("_crowd.yaml") != std::string::npos)
+        files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
+    std::size_t people = 0;
+    for (const auto& file : files) {
+      const sim::Scenario sc = sim::loadScenario(file);
+      for (double t = 3.0; t < sc.person.duration(); t += 2.5) {
+        const TimedPose p = sc.person.poseAt(t);
+        PlanRequest req;
+        req.robot = {p.x + 1.5 * std::cos(p.theta), p.y + 1.5 * std::sin(p.theta), p.theta};
+        for (int i = 30; i >= 0; --i) {
+          const TimedPose q = sc.person.poseAt(t - 0.1 * i);
+          req.history.push_back({t - 0.1 * i, q.x + noise(rng), q.y + noise(rng), std::nullopt});
+        }
+        req.now = t;
+        double x = 0.0, y = 0.0;
+        for (const sim::CrowdWalker& w : sc.crowd)
+          if (w.at(t, x, y) && std::hypot(x - req.robot.x, y - req.robot.y) <= 8.0)
+            req.people.push_back({x + noise(rng), y + noise(rng), 0.25});
+        people += req.people.size();
+        st.requests.push_back(std::move(req));
+      }
+    }
+    st.people = st.requests.empty() ? 0.0 : static_cast<double>(people) / st.requests.size();
+    return st;
+  }();
+  return states;
+}
+
+void BM_PlanLeadCrowd(benchmark::State& state, bool people) {
+  static const auto net =
+      std::make_shared<const QNet>(io::readWeightsFile(FA_SOURCE_DIR "/models/qnet-lead.json"));
+  const CrowdStates& st = crowdStates();
+  if (st.requests.empty()) {
+    state.SkipWithError("no crowd walks");
+    return;
+  }
+  std::vector<PlanRequest> requests = st.requests;
+  if (!people)
+    for (PlanRequest& r : requests) r.people.clear();
+  SearchConfig config = SearchConfig::lead();
+  config.robot_radius = 0.25;
+  config.safety_margin = 0.15;
+  StopCondition stop;
+  Planner planner(nullptr, net);
+  PlanResult result;
+  const FreeSpace world;
+  for (const PlanRequest& r : requests) planner.plan(r, world, config, stop, result);  // warm
+  std::size_t i = 0;
+  for (auto _ : state) {
+    planner.plan(requests[i], world, config, stop, result);
+    benchmark::DoNotOptimize(result.goal);
+    i = (i + 1) % requests.size();
+  }
+  state.counters["states"] = static_cast<double>(requests.size());
+  state.counters["people"] = people ? st.people : 0.0;
+}
+
+BENCHMARK_CAPTURE(BM_PlanLeadCrowd, crowd_tracks, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PlanLeadCrowd, crowd_tracks_no_people, false)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_PlanMctsDrl_64x64)->Apply(budgets);
 BENCHMARK(BM_PlanMctsDrl_16)->Apply(budgets);
