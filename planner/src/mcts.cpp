@@ -35,6 +35,7 @@ constexpr int kMaxExpansions = 100000;
 // whose start cell needs passable neighbours), and the smallest body worth planning round.
 constexpr double kPersonStartGap = 0.25;   // m
 constexpr double kMinPersonRadius = 0.05;  // m
+constexpr double kWalkingSpeed = 0.2;      // m/s: faster people are predicted (Lead)
 
 bool finitePose(const Pose2D& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
@@ -494,9 +495,11 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
   out.human_prediction.assign(person_.begin(), person_.begin() + config.max_depth + 1);
 
   people_.clear();
+  moving_.clear();
   for (std::size_t i = 0; i < request.people.size(); ++i) {
     const PersonDisc& p = request.people[i];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !(std::isfinite(p.radius) && p.radius > 0.0)) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !(std::isfinite(p.radius) && p.radius > 0.0) ||
+        !std::isfinite(p.vx) || !std::isfinite(p.vy)) {
       return invalid("people[" + std::to_string(i) + "] has a non-finite number or a radius not above 0");
     }
     const double to_robot = std::hypot(p.x - request.robot.x, p.y - request.robot.y);
@@ -505,6 +508,12 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
       continue;
     // As Lead does with the followed person: a robot touching someone plans away from them, so the disc keeps
     // room for the robot's footprint and for the first cell of the paths round it.
+    // Lead predicts a walking person along their velocity, step by step; for the others, and for anyone
+    // standing, the disc stays where they are.
+    if (config.method == SearchMethod::Lead && std::hypot(p.vx, p.vy) > kWalkingSpeed) {
+      moving_.push_back(p);
+      continue;
+    }
     const double radius = std::min(p.radius, to_robot - config.robot_radius - kPersonStartGap);
     if (radius >= kMinPersonRadius) people_.push_back({p.x, p.y, radius});
   }
@@ -536,7 +545,7 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     out.reason = "robot pose is in collision";
   } else if (config.method == SearchMethod::Lead) {
     if (!lead_) lead_ = std::make_unique<detail::LeadScratch>();
-    detail::planLead(planned, config, hypotheses_, lead_net ? net : nullptr, ws_, *lead_, out);
+    detail::planLead(planned, config, hypotheses_, moving_, lead_net ? net : nullptr, ws_, *lead_, out);
   } else {
     Search search(planned, config, needs_net ? qnet_.get() : nullptr, ws_, frontier_, frontier_key_, scratch_,
                   stop.max_expansions, out);

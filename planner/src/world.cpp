@@ -69,6 +69,11 @@ double PeopleWorld::exactClearance(double x, double y, double limit) const {
 double PeopleWorld::checkStep() const { return std::min(base_.checkStep(), 0.05); }
 
 bool PeopleWorld::peopleBlock(const Pose2D& robot, const Pose2D& person, const SightConfig& sight) const {
+  return bodiesBlock(people_, 0.0, robot, person, sight);
+}
+
+bool bodiesBlock(const std::vector<PersonDisc>& people, double t, const Pose2D& robot, const Pose2D& person,
+                 const SightConfig& sight) {
   const Eigen::Vector2d a(robot.x, robot.y), b(person.x, person.y);
   const Eigen::Vector2d ab = b - a;
   const double length = ab.norm();
@@ -78,8 +83,8 @@ bool PeopleWorld::peopleBlock(const Pose2D& robot, const Pose2D& person, const S
   const Eigen::Vector2d end = a + ab * ((length - own) / length);
   const Eigen::Vector2d d = end - a;
   const double ll = d.squaredNorm();
-  for (const PersonDisc& p : people_) {
-    const Eigen::Vector2d c(p.x, p.y);
+  for (const PersonDisc& p : people) {
+    const Eigen::Vector2d c(p.x + t * p.vx, p.y + t * p.vy);
     const double f = std::clamp((c - a).dot(d) / ll, 0.0, 1.0);
     if ((a + f * d - c).squaredNorm() < p.radius * p.radius) return true;
   }

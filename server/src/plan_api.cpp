@@ -70,7 +70,8 @@ std::optional<Problem> planQueryFrom(const api::PlanRequest& r, int max_expansio
   for (const auto& s : r.prediction) out.request.prediction.push_back({s.t, s.x, s.y, s.theta});
   out.request.people.reserve(r.people.size());
   for (const auto& q : r.people)
-    out.request.people.push_back({q.x, q.y, q.radius.value_or(PersonDisc{}.radius)});
+    out.request.people.push_back(
+        {q.x, q.y, q.radius.value_or(PersonDisc{}.radius), q.vx.value_or(0.0), q.vy.value_or(0.0)});
   out.map_id = r.map_id;
   if (r.now) {
     if (!r.history.empty() && *r.now > r.history.back().t + kMaxHistoryAge)

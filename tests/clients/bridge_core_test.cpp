@@ -592,7 +592,17 @@ TEST(BridgeCore, OtherPeopleInViewGoWithEachPlan) {
   EXPECT_DOUBLE_EQ(people[0].x, TwoWalkers::b(2.0).x);
   EXPECT_DOUBLE_EQ(people[0].y, TwoWalkers::b(2.0).y);
   EXPECT_FALSE(people[0].radius) << "the service's default body";
-  EXPECT_EQ(run(2.0).size(), 2u) << "C too, within 2 s";
+  // B walks -y at 0.5 m/s: the displacement over the last second says so.
+  ASSERT_TRUE(people[0].vx && people[0].vy);
+  EXPECT_NEAR(*people[0].vx, 0.0, 1e-9);
+  EXPECT_NEAR(*people[0].vy, -0.5, 1e-9);
+  const std::vector<api::Person> within = run(2.0);
+  ASSERT_EQ(within.size(), 2u) << "C too, within 2 s";
+  for (const api::Person& p : within)
+    if (p.x == 3.0) {
+      ASSERT_TRUE(p.vx && p.vy);
+      EXPECT_EQ(*p.vx, 0.0) << "C stood for 0.5 s";
+    }
   EXPECT_TRUE(run(0.0).empty());
   EXPECT_EQ(BridgeConfig{}.people_max_age, 0.0) << "off by default (it failed its rule in the crowd family)";
 }

@@ -104,6 +104,37 @@ TEST(PlanPeople, ABodyBetweenHidesThePersonAndTheAnswerLooksPastIt) {
   EXPECT_GT(planner.plan(req, FreeSpace{}, paper, budget(100)).stats.occlusions, 0);
 }
 
+// Someone walking gets out of the way by themselves: Lead predicts them along their velocity. A walker
+// crossing the formation point now, at 1.5 m/s, has left it long before the robot gets there, so the goal
+// stays where it is without them; the same person standing there pushes it away. And one walking into the
+// line of sight hides the person on the steps when they are in it, not now.
+TEST(PlanPeople, LeadPredictsSomeoneWalkingAlongTheirVelocity) {
+  Planner planner(steeringNet());
+  const SearchConfig config = leadConfig();
+  PlanRequest req = walkRequest({-1.0, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.5);
+  const PlanResult alone = planner.plan(req, FreeSpace{}, config, budget(300));
+  ASSERT_EQ(alone.status, PlanStatus::Ok) << alone.reason;
+  PersonDisc crosser{alone.goal.x, alone.goal.y, 0.3, 0.0, 1.5};
+  req.people = {crosser};
+  const PlanResult walking = planner.plan(req, FreeSpace{}, config, budget(300));
+  ASSERT_EQ(walking.status, PlanStatus::Ok) << walking.reason;
+  EXPECT_LT(std::hypot(walking.goal.x - alone.goal.x, walking.goal.y - alone.goal.y), 0.35);
+  crosser.vy = 0.0;
+  req.people = {crosser};
+  const PlanResult standing = planner.plan(req, FreeSpace{}, config, budget(300));
+  EXPECT_GE(std::hypot(standing.goal.x - crosser.x, standing.goal.y - crosser.y), 0.55);
+
+  // The person stands 3 m east of the robot; someone 1.5 m south of the line walks north at 1 m/s: in the
+  // line from about 1.2 s to 1.8 s.
+  PlanRequest still = walkRequest({0.0, 0.0, 0.0}, 3.0, 0.0, 0.0, 0.0);
+  still.people = {{1.5, -1.5, 0.3, 0.0, 1.0}};
+  const PlanResult r = planner.plan(still, FreeSpace{}, config, budget(300));
+  ASSERT_EQ(r.status, PlanStatus::Ok) << r.reason;
+  EXPECT_GT(r.stats.occlusions, 0);
+  still.people = {{1.5, -1.5, 0.3, 0.0, 0.0}};  // standing there, they hide nothing
+  EXPECT_EQ(planner.plan(still, FreeSpace{}, config, budget(300)).stats.occlusions, 0);
+}
+
 TEST(PlanPeople, SomeoneTouchingTheRobotStillLeavesItAWayOut) {
   Planner planner(steeringNet());
   const SearchConfig config = leadConfig();
@@ -126,7 +157,8 @@ TEST(PlanPeople, ABadPersonIsAnInvalidRequestAndFarOrDuplicatePeopleAreIgnored) 
   const PlanResult alone = planner.plan(req, FreeSpace{}, config, budget(300));
   for (const PersonDisc bad :
        {PersonDisc{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.3}, PersonDisc{1.0, 0.0, 0.0},
-        PersonDisc{1.0, 0.0, -0.2}, PersonDisc{1.0, std::numeric_limits<double>::infinity(), 0.3}}) {
+        PersonDisc{1.0, 0.0, -0.2}, PersonDisc{1.0, std::numeric_limits<double>::infinity(), 0.3},
+        PersonDisc{1.0, 0.0, 0.3, std::numeric_limits<double>::quiet_NaN(), 0.0}}) {
     req.people = {{5.0, 5.0, 0.3}, bad};
     const PlanResult r = planner.plan(req, FreeSpace{}, config, budget(300));
     EXPECT_EQ(r.status, PlanStatus::InvalidRequest);

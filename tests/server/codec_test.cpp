@@ -39,7 +39,7 @@ api::PlanRequest fullRequest() {
   r.history = {{10.0, 0.0, 0.0, std::nullopt}, {10.5, 0.3, 0.1, 0.2}};
   r.prediction = {{10.5, 0.3, 0.1, 0.2}, {11.0, 0.6, 0.2, 0.2}};
   r.map_id = "house_2.v1";
-  r.people = {{3.0, -1.0, std::nullopt}, {4.5, 0.5, 0.4}};
+  r.people = {{3.0, -1.0, std::nullopt, std::nullopt, std::nullopt}, {4.5, 0.5, 0.4, 1.0, -0.5}};
   api::PlanOptions& o = r.options;
   o.method = "mcts";
   o.expansions = 250;
@@ -97,6 +97,9 @@ TEST(Codec, APlanRequestTheClientWritesIsTheQueryTheServerPlans) {
   EXPECT_DOUBLE_EQ(q.request.people[0].radius, 0.25) << "unset: the default body";
   EXPECT_DOUBLE_EQ(q.request.people[1].x, 4.5);
   EXPECT_DOUBLE_EQ(q.request.people[1].radius, 0.4);
+  EXPECT_DOUBLE_EQ(q.request.people[1].vx, 1.0);
+  EXPECT_DOUBLE_EQ(q.request.people[1].vy, -0.5);
+  EXPECT_DOUBLE_EQ(q.request.people[0].vx, 0.0) << "no velocity: standing";
   EXPECT_EQ(q.config.method, SearchMethod::Mcts);
   EXPECT_EQ(q.expansions, 250);
   EXPECT_DOUBLE_EQ(*q.deadline_ms, 40.5);
@@ -221,6 +224,12 @@ TEST(Codec, TheApisRulesAreOnePlaceForBothSides) {
     r.people[1].radius = bad;
     EXPECT_TRUE(hasPointer(api::checkPlanRequest(r), "/people/1/radius")) << bad;
   }
+  r = fullRequest();
+  r.people[1].vy.reset();
+  EXPECT_TRUE(hasPointer(api::checkPlanRequest(r), "/people/1")) << "a velocity is both components";
+  r = fullRequest();
+  r.people[1].vx = std::nan("");
+  EXPECT_TRUE(hasPointer(api::checkPlanRequest(r), "/people/1/vx"));
   // The server gives the same rules as 422 problems with the same pointer.
   r = fullRequest();
   r.history[1].t = 10.0;

@@ -600,6 +600,12 @@ TEST_F(ServerTest, OtherPeopleArePlannedRoundAndBadOnesNamed) {
   bad["people"][0].erase("y");
   expectProblem(post(c, bad), 400, "/people/0");
   bad = request("plan_people.json");
+  bad["people"][1].erase("vy");  // a velocity is both components
+  expectProblem(post(c, bad), 400, "/people/1");
+  bad = request("plan_people.json");
+  bad["people"][1]["vx"] = 12.0;
+  expectProblem(post(c, bad), 400, "/people/1/vx");
+  bad = request("plan_people.json");
   bad["people"][1]["x"] = 5e6;
   expectProblem(post(c, bad), 422, "/people/1");
   bad = request("plan_people.json");

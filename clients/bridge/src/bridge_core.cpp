@@ -611,7 +611,19 @@ BridgeCore::Begin BridgeCore::beginTick(double now) {
     for (const auto& [id, other] : tracks_) {
       if ((locked_ && id == *locked_) || &other == track) continue;
       const auto& last = other.samples.back();
-      if (now - last.t <= config_.people_max_age) req.people.push_back({last.x, last.y, std::nullopt});
+      if (now - last.t > config_.people_max_age) continue;
+      client::Person p{last.x, last.y, std::nullopt, std::nullopt, std::nullopt};
+      // Their velocity, as the service predicts a walker: the displacement since the oldest sample of the
+      // last second, when that spans at least 0.4 s (shorter, the tracker's noise is most of it).
+      for (const auto& s : other.samples) {
+        if (last.t - s.t > 1.0 + 1e-9) continue;
+        if (last.t - s.t >= 0.4 - 1e-9) {
+          p.vx = (last.x - s.x) / (last.t - s.t);
+          p.vy = (last.y - s.y) / (last.t - s.t);
+        }
+        break;
+      }
+      req.people.push_back(p);
     }
   }
 

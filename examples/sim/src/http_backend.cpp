@@ -81,7 +81,14 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
   r.robot = {request.robot.x, request.robot.y, request.robot.theta};
   for (const HumanSample& s : request.history) r.history.push_back({s.t, s.x, s.y, s.theta});
   for (const TimedPose& p : request.prediction) r.prediction.push_back({p.t, p.x, p.y, p.theta});
-  for (const PersonDisc& p : request.people) r.people.push_back({p.x, p.y, p.radius});
+  for (const PersonDisc& p : request.people) {
+    api::Person q{p.x, p.y, p.radius, std::nullopt, std::nullopt};
+    if (p.vx != 0.0 || p.vy != 0.0) {
+      q.vx = p.vx;
+      q.vy = p.vy;
+    }
+    r.people.push_back(q);
+  }
   if (use_map && !impl_->map_id.empty()) r.map_id = impl_->map_id;
   client::PlanOptions& o = r.options;
   o.method = toString(config.method);

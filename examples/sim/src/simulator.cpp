@@ -102,6 +102,9 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec people = lead("lead_people", PredictorKind::Cv);
   people.people = true;
   t.push_back(people);
+  MethodSpec walking = lead("lead_people_walking", PredictorKind::Cv);
+  walking.people = walking.people_velocity = true;
+  t.push_back(walking);
   MethodSpec hold = lead("lead_hold", PredictorKind::Cv);
   hold.seek = false;
   t.push_back(hold);
@@ -228,6 +231,8 @@ Pose2D toPose(const TimedPose& p) { return Pose2D{p.x, p.y, p.theta}; }
 
 // m/s: a touch of someone else counts as driven into when the robot closed on them faster than this.
 constexpr double kDrivenIntoSpeed = 0.1;
+// s: the tracker estimates someone's velocity from their displacement over this long.
+constexpr double kVelocityWindow = 0.5;
 
 void score(StepRecord& s, const World& world) {
   const RewardTerms r = followAheadRewardTerms(s.robot, s.person);
@@ -399,6 +404,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   // a crowd).
   std::mt19937_64 crowd_rng(opt.seed * 6364136223846793005ull + 1442695040888963407ull);
   std::normal_distribution<double> crowd_noise(0.0, 1.0);
+  std::mt19937_64 crowd_velocity_rng(opt.seed * 2862933555777941757ull + 3037000493ull);
   std::uniform_real_distribution<double> crowd_drop(0.0, 1.0);
   int others_touches = 0, others_driven_into = 0;
   double others_touch_time = 0.0;
@@ -461,13 +467,24 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
       request.prediction.clear();
       request.people.clear();
       if (!sc.crowd.empty() && method.people) {
-        crowdAt(t);
         const ObservationSpec& ob = sc.observation;
-        for (const PersonDisc& d : crowd_now) {
+        double x = 0.0, y = 0.0, x0 = 0.0, y0 = 0.0;
+        for (const CrowdWalker& w : sc.crowd) {
+          if (!w.at(t, x, y)) continue;
           const double nx = crowd_noise(crowd_rng), ny = crowd_noise(crowd_rng), u = crowd_drop(crowd_rng);
-          if (u < ob.drop_rate || std::hypot(d.x - robot.x, d.y - robot.y) > ob.range) continue;
-          if (ob.needs_sight && !world.lineOfSight(robot, {d.x, d.y, 0.0}, SightConfig{})) continue;
-          request.people.push_back({d.x + ob.noise_std * nx, d.y + ob.noise_std * ny, sc.person_radius});
+          // A tracker's velocity: the displacement over the last 0.5 s, with the noise of two reports.
+          double vx = 0.0, vy = 0.0;
+          if (method.people_velocity) {
+            const double sigma = std::sqrt(2.0) * ob.noise_std / kVelocityWindow;
+            const double ex = crowd_noise(crowd_velocity_rng), ey = crowd_noise(crowd_velocity_rng);
+            if (w.at(t - kVelocityWindow, x0, y0)) {
+              vx = (x - x0) / kVelocityWindow + sigma * ex;
+              vy = (y - y0) / kVelocityWindow + sigma * ey;
+            }
+          }
+          if (u < ob.drop_rate || std::hypot(x - robot.x, y - robot.y) > ob.range) continue;
+          if (ob.needs_sight && !world.lineOfSight(robot, {x, y, 0.0}, SightConfig{})) continue;
+          request.people.push_back({x + ob.noise_std * nx, y + ob.noise_std * ny, sc.person_radius, vx, vy});
         }
       }
       tracker.history(t, request.history);

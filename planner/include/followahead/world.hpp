@@ -90,7 +90,14 @@ struct PersonDisc {
   double x = 0.0;
   double y = 0.0;
   double radius = 0.25;
+  double vx = 0.0;  ///< m/s; Lead predicts a walking person (PlanRequest::people), PeopleWorld ignores it
+  double vy = 0.0;
 };
+
+/// True when the segment robot -> person passes through one of `people`'s discs, each at its position plus
+/// `t` seconds of its velocity, outside the last sight.person_radius of the segment (the person's own body).
+bool bodiesBlock(const std::vector<PersonDisc>& people, double t, const Pose2D& robot, const Pose2D& person,
+                 const SightConfig& sight);
 
 /// A world with people standing in it: `base` plus a disc per person, where they are now (as a costmap's
 /// obstacle layer marks them; their motion is not predicted). The discs block moves like walls and block the

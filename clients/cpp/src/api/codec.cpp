@@ -242,6 +242,8 @@ ojson toJson(const PlanRequest& r) {
     for (const auto& q : r.people) {
       ojson o = {{"x", q.x}, {"y", q.y}};
       if (q.radius) o["radius"] = *q.radius;
+      if (q.vx) o["vx"] = *q.vx;
+      if (q.vy) o["vy"] = *q.vy;
       people.push_back(std::move(o));
     }
     j["people"] = std::move(people);
@@ -313,7 +315,8 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
         in.fail(p, "must be a person {x, y, radius?}");
         continue;
       }
-      r.people.push_back({in.number(q, "x", p), in.number(q, "y", p), in.optNumber(q, "radius", p)});
+      r.people.push_back({in.number(q, "x", p), in.number(q, "y", p), in.optNumber(q, "radius", p),
+                          in.optNumber(q, "vx", p), in.optNumber(q, "vy", p)});
     }
   }
   if (const json* o = in.object(doc, "options", "", false)) {
@@ -354,6 +357,7 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
 constexpr double kMaxCoordinate = 1e6;    // metres
 constexpr double kMinSampleGap = 1e-3;    // seconds
 constexpr double kMaxPersonRadius = 2.0;  // metres: a group, at most, not a wall
+constexpr double kMaxPersonSpeed = 10.0;  // m/s: a runner, at most
 
 std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
   std::vector<FieldError> errors;
@@ -402,6 +406,11 @@ std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
     }
     if (q.radius && !(std::isfinite(*q.radius) && *q.radius > 0.0 && *q.radius <= kMaxPersonRadius))
       errors.push_back({p + "/radius", "must be above 0 and at most 2 m"});
+    if (q.vx.has_value() != q.vy.has_value())
+      errors.push_back({p, "vx and vy come together (a velocity), or neither"});
+    for (const auto& [v, name] : {std::pair{q.vx, "/vx"}, {q.vy, "/vy"}})
+      if (v && !(std::isfinite(*v) && std::fabs(*v) <= kMaxPersonSpeed))
+        errors.push_back({p + name, "must be a finite speed of at most 10 m/s"});
   }
   if (r.prediction.empty() && r.history.size() < 2)
     errors.push_back(

@@ -41,9 +41,10 @@ struct BridgeConfig {
   /// off.
   double reacquire_near = 0.0;
   /// s: the other people (every track but the followed one) seen this recently go out with each plan as its
-  /// `people`, where they were last seen: the service plans round them and knows they hide the person. 0 (the
-  /// default): none are sent. At 0.5 s it touched others less in the closed-loop crowd family but lost more
-  /// than 2 points of time at 1-2 m, failing its rule (REPORT.md, `lead_people`).
+  /// `people`, where they were last seen, with their velocity over the last second: the service plans round
+  /// them, predicts the walkers and knows they hide the person. 0 (the default): none are sent. At 0.5 s it
+  /// touched others far less in the closed-loop crowd family but lost more than 2 points of time at 1-2 m on
+  /// unseen seeds, failing its rule (REPORT.md, `lead_people_walking`).
   double people_max_age = 0.0;
   double lock_release = 5.0;    ///< the followed person lost this long: release the lock, wait again
   double start_distance = 2.2;  ///< start following once the person is this close to the robot

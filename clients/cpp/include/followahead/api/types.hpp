@@ -34,10 +34,13 @@ struct HumanSample {
 };
 
 /// A person other than the followed one, where the robot's sensors see them now. `radius` unset: 0.25 m.
+/// `vx`, `vy` (m/s, both or neither): how they walk; lead then predicts them along it.
 struct Person {
   double x = 0.0;
   double y = 0.0;
   std::optional<double> radius;
+  std::optional<double> vx;
+  std::optional<double> vy;
 };
 
 /// Every field optional: an unset field is left out of the request and the server's default applies.

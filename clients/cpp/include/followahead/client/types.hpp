@@ -11,6 +11,7 @@ using api::MapInfo;
 using api::MapRef;
 using api::NodeStatus;
 using api::OccupancyGridMap;
+using api::Person;
 using api::PlanAnswer;
 using api::PlanOptions;
 using api::PlanRequest;

@@ -63,6 +63,9 @@ struct MethodSpec {
   /// `lead_people`, a candidate of stop 28 that is not the default); off, as fa-bridge is by default: the
   /// planner knows only the map and the followed person.
   bool people = false;
+  /// With `people`: their velocities too (from the tracker's displacement over 0.5 s, with its noise), so
+  /// that Lead predicts the walkers instead of planning round where they are now (`lead_people_walking`).
+  bool people_velocity = false;
 
   /// True when the goal comes from a plan backend (the planner library or a server), not from the simulator.
   bool plans() const { return !stand && !ahead && !foresight; }
