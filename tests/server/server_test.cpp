@@ -601,7 +601,7 @@ TEST_F(ServerTest, OtherPeopleArePlannedRoundAndBadOnesNamed) {
   expectProblem(post(c, bad), 400, "/people/0");
   bad = request("plan_people.json");
   bad["people"][1].erase("vy");  // a velocity is both components
-  expectProblem(post(c, bad), 400, "/people/1");
+  expectProblem(post(c, bad), 422, "/people/1");
   bad = request("plan_people.json");
   bad["people"][1]["vx"] = 12.0;
   expectProblem(post(c, bad), 400, "/people/1/vx");
