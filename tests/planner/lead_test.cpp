@@ -16,13 +16,6 @@
 namespace followahead {
 namespace {
 
-SearchConfig leadConfig() {
-  SearchConfig c = SearchConfig::lead();
-  c.robot_radius = 0.25;
-  c.safety_margin = 0.15;
-  return c;
-}
-
 // A constant-velocity prediction from (x, y) along `heading` at `speed`, `steps` steps of 0.5 s.
 std::vector<TimedPose> straightPrediction(double x, double y, double heading, double speed, int steps) {
   std::vector<TimedPose> p;

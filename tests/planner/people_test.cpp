@@ -10,13 +10,6 @@
 namespace followahead {
 namespace {
 
-SearchConfig leadConfig() {
-  SearchConfig c = SearchConfig::lead();
-  c.robot_radius = 0.25;
-  c.safety_margin = 0.15;
-  return c;
-}
-
 TEST(PeopleWorld, ADiscIsAnObstacleWhereverTheBaseIsFree) {
   const FreeSpace free;
   const std::vector<PersonDisc> people{{2.0, 0.0, 0.3}, {-3.0, 1.0, 0.25}};

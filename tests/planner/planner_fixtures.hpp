@@ -88,6 +88,14 @@ inline StopCondition budget(int expansions,
   return stop;
 }
 
+// Lead as the closed-loop suite has it plan: the suite's footprint and margin.
+inline SearchConfig leadConfig() {
+  SearchConfig c = SearchConfig::lead();
+  c.robot_radius = 0.25;
+  c.safety_margin = 0.15;
+  return c;
+}
+
 inline PlanRequest walkRequest(Pose2D robot, double px = 0.0, double py = 0.0, double heading = 0.0,
                                double speed = 0.6) {
   PlanRequest req;
