@@ -339,6 +339,9 @@ std::string validateHistory(std::span<const HumanSample> history) {
         (s.theta && !std::isfinite(*s.theta))) {
       return "sample " + std::to_string(i) + " has a non-finite number";
     }
+    if (std::fabs(s.t) > kMaxTime) {
+      return "sample " + std::to_string(i) + ": time beyond 1e12 s";
+    }
     if (i > 0 && !(s.t > history[i - 1].t)) {
       return "sample " + std::to_string(i) + ": time must be strictly increasing";
     }

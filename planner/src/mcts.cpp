@@ -469,8 +469,8 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
       return invalid("history: " + error);
     }
     const double newest = request.history.back().t;
-    if (request.now && !std::isfinite(*request.now)) {
-      return invalid("now is not a finite number");
+    if (request.now && !(std::isfinite(*request.now) && std::fabs(*request.now) <= kMaxTime)) {
+      return invalid("now is not a finite number within 1e12 s");
     }
     const double t_from = request.now ? std::max(*request.now, newest) : newest;
     if (t_from - newest > kMaxHistoryAge) {

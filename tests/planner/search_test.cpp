@@ -450,6 +450,12 @@ TEST(Planner, InvalidRequestsAreAnswered) {
 
   req = walkRequest({std::nan(""), 0, 0});
   EXPECT_EQ(planner.plan(req, world, config, {}).status, PlanStatus::InvalidRequest);
+  // A sample at 1e308 s made the line fit overflow to NaN positions (found by fuzzing).
+  req = walkRequest({1.5, 0, 0});
+  req.history.back().t = 1e308;
+  r = planner.plan(req, world, config, {});
+  EXPECT_EQ(r.status, PlanStatus::InvalidRequest);
+  EXPECT_NE(r.reason.find("1e12"), std::string::npos) << r.reason;
 
   req = walkRequest({1.5, 0, 0});
   SearchConfig five = config;

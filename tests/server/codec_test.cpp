@@ -208,6 +208,12 @@ TEST(Codec, TheApisRulesAreOnePlaceForBothSides) {
   r.history.pop_back();
   EXPECT_TRUE(hasPointer(api::checkPlanRequest(r), "/human/history"));
   r = fullRequest();
+  r.history[1].t = 1e308;  // found by fuzzing: the line fit overflowed to NaN positions
+  EXPECT_TRUE(hasPointer(api::checkPlanRequest(r), "/human/history/1/t"));
+  r = fullRequest();
+  r.now = -2e12;
+  EXPECT_TRUE(hasPointer(api::checkPlanRequest(r), "/now"));
+  r = fullRequest();
   r.history[0].x = 2e6;
   EXPECT_TRUE(hasPointer(api::checkPlanRequest(r), "/human/history/0"));
   r = fullRequest();

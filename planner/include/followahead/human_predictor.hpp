@@ -38,8 +38,13 @@ struct PredictorConfig {
   void validate() const;  ///< throws std::invalid_argument
 };
 
+/// Seconds from the clock's origin beyond which a time is refused: Unix time in 2026 is 1.8e9 s, and a sample
+/// at 1e308 s makes the line fit's column norms overflow (found by fuzzing).
+constexpr double kMaxTime = 1e12;
+
 /// Returns an empty string when `history` is usable by the predictor, else what is wrong with it
-/// (fewer than 2 samples, non-finite numbers, time not strictly increasing). Thread-safe.
+/// (fewer than 2 samples, non-finite numbers, a time beyond kMaxTime, time not strictly increasing).
+/// Thread-safe.
 std::string validateHistory(std::span<const HumanSample> history);
 
 /// What a prediction knows beyond its poses.

@@ -354,8 +354,11 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
 // Finite is not enough: a robot at x = 1e300 or two samples 5e-324 s apart make the planner's distances and
 // speeds overflow to infinity, and the 200 answer then carries nulls that break the response schema (found by
 // fuzzing). Positions beyond 1000 km and samples closer than 1 ms apart are refused.
-constexpr double kMaxCoordinate = 1e6;    // metres
-constexpr double kMinSampleGap = 1e-3;    // seconds
+constexpr double kMaxCoordinate = 1e6;  // metres
+constexpr double kMinSampleGap = 1e-3;  // seconds
+// Seconds: Unix time is 1.8e9 s; a sample at 1e308 s made the planner's line fit overflow to NaN positions
+// in a 200 answer (found by fuzzing). The planner refuses the same (followahead::kMaxTime).
+constexpr double kMaxTime = 1e12;
 constexpr double kMaxPersonRadius = 2.0;  // metres: a group, at most, not a wall
 constexpr double kMaxPersonSpeed = 10.0;  // m/s: a runner, at most
 
@@ -377,7 +380,9 @@ std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
       errors.push_back({p, "number is not finite"});
       continue;
     }
-    if (i > 0 && !(s.t > r.history[i - 1].t)) {
+    if (std::fabs(s.t) > kMaxTime) {
+      errors.push_back({p + "/t", "times must be within 1e12 s of the clock's origin"});
+    } else if (i > 0 && !(s.t > r.history[i - 1].t)) {
       errors.push_back({p + "/t", "history must be strictly increasing in t"});
     } else if (i > 0 && !(s.t - r.history[i - 1].t >= kMinSampleGap)) {
       errors.push_back({p + "/t", "samples must be at least 1 ms apart"});
@@ -391,11 +396,15 @@ std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
       errors.push_back({p, "number is not finite"});
       continue;
     }
-    if (i > 0 && !(s.t > r.prediction[i - 1].t))
+    if (std::fabs(s.t) > kMaxTime)
+      errors.push_back({p + "/t", "times must be within 1e12 s of the clock's origin"});
+    else if (i > 0 && !(s.t > r.prediction[i - 1].t))
       errors.push_back({p + "/t", "prediction must be strictly increasing in t"});
     if (far(s.x, s.y)) errors.push_back({p, "positions must be within 1e6 m of the map origin"});
   }
   if (r.now && !std::isfinite(*r.now)) errors.push_back({"/now", "number is not finite"});
+  if (r.now && std::isfinite(*r.now) && std::fabs(*r.now) > kMaxTime)
+    errors.push_back({"/now", "times must be within 1e12 s of the clock's origin"});
   for (std::size_t i = 0; i < r.people.size(); ++i) {
     const Person& q = r.people[i];
     const std::string p = "/people/" + std::to_string(i);
