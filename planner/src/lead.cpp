@@ -190,7 +190,7 @@ class Lead {
   }
 
  private:
-  // Whether the robot's footprint at `r` overlaps someone walking, `at` seconds from now.
+  // Whether the robot at `r`, with its safety margin, overlaps someone walking, `at` seconds from now.
   bool touchesWalker(const Pose2D& r, double at) const {
     for (const PersonDisc& p : walking_) {
       const double reach = radius_ + p.radius;  // with the safety margin: their way may bend

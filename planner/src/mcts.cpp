@@ -506,14 +506,14 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     const TimedPose& now = out.human_prediction.front();
     if (to_robot > kPeopleRange || std::hypot(p.x - now.x, p.y - now.y) < config.sight.person_radius)
       continue;
-    // As Lead does with the followed person: a robot touching someone plans away from them, so the disc keeps
-    // room for the robot's footprint and for the first cell of the paths round it.
     // Lead predicts a walking person along their velocity, step by step; for the others, and for anyone
     // standing, the disc stays where they are.
     if (config.method == SearchMethod::Lead && std::hypot(p.vx, p.vy) > kWalkingSpeed) {
       moving_.push_back(p);
       continue;
     }
+    // As Lead does with the followed person: a robot touching someone plans away from them, so the disc keeps
+    // room for the robot's footprint and for the first cell of the paths round it.
     const double radius = std::min(p.radius, to_robot - config.robot_radius - kPersonStartGap);
     if (radius >= kMinPersonRadius) people_.push_back({p.x, p.y, radius});
   }
