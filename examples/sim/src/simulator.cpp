@@ -389,7 +389,10 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   std::vector<PersonDisc> crowd_now;
   const PeopleWorld with_crowd(world, crowd_now);
   const World& truth = sc.crowd.empty() ? world : static_cast<const World&>(with_crowd);
+  double crowd_time = std::numeric_limits<double>::quiet_NaN();  // the time crowd_now is for
   const auto crowdAt = [&](double time) {
+    if (time == crowd_time) return;  // the ticks, the reports and the scores often ask for the same moment
+    crowd_time = time;
     crowd_now.clear();
     double x = 0.0, y = 0.0;
     for (const CrowdWalker& w : sc.crowd)
