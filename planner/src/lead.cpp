@@ -21,9 +21,9 @@ constexpr double kTurnFree = 0.5;  // m: goals closer than this keep the robot's
 // the local field, whose start cell needs passable neighbours), and the smallest body worth planning round.
 constexpr double kDiscStartGap = 0.25;  // m
 constexpr double kMinDisc = 0.05;       // m
-// A step on someone walking is worth this much less than the floor: less than any step in sight or out of it
+// A step on someone else is worth this much less than the floor: less than any step in sight or out of it
 // at the default occlusion_penalty 0, so the search waits or goes round rather than through them.
-constexpr double kWalkerPenalty = 1.0;
+constexpr double kBodyPenalty = 1.0;
 
 // The formation tail: weight of the time to reach the formation point where obstacles are near the person
 // (against 1 in open space), and the clearance round the person that counts as open space beyond the lead.
@@ -50,12 +50,12 @@ double interceptTime(const Eigen::Vector2d& offset, const Eigen::Vector2d& veloc
 class Lead {
  public:
   Lead(const World& world, const SearchConfig& config, const std::vector<Hypothesis>& person,
-       const std::vector<PersonDisc>& walking, const QNet* qnet, QNet::Workspace& ws, LeadScratch& scratch,
+       const std::vector<PersonDisc>& bodies, const QNet* qnet, QNet::Workspace& ws, LeadScratch& scratch,
        PlanResult& out)
       : world_(world),
         c_(config),
         person_(person),
-        walking_(walking),
+        bodies_(bodies),
         qnet_(qnet),
         ws_(ws),
         s_(scratch),
@@ -109,10 +109,13 @@ class Lead {
           const Pose2D& r = s_.robot_at[k];
           const double at = static_cast<double>(k) * c_.time_step;
           const bool seen = world_.lineOfSight(r, person, c_.sight) &&
-                            (walking_.empty() || !bodiesBlock(walking_, at, r, person, c_.sight));
-          const double reward = touchesWalker(r, at) ? c_.reward_floor - kWalkerPenalty
-                                : seen               ? expectedReward(r, person, k)
-                                                     : c_.reward_floor - c_.occlusion_penalty;
+                            (bodies_.empty() || !bodiesBlock(bodies_, at, r, person, c_.sight));
+          // The goal too: the robot may not reach it within the horizon, but its navigation stack will go on
+          // to it, so a goal on someone (where they will be by then) is a step on them.
+          const bool on_someone = touchesSomeone(r, at) || (k == K && touchesSomeone(s_.goals[i], at));
+          const double reward = on_someone ? c_.reward_floor - kBodyPenalty
+                                : seen     ? expectedReward(r, person, k)
+                                           : c_.reward_floor - c_.occlusion_penalty;
           sum += discount * reward;
           if (k == K) sum += discount * tail(r, person, h);
           const std::size_t j = i * K + (k - 1);
@@ -190,9 +193,9 @@ class Lead {
   }
 
  private:
-  // Whether the robot at `r`, with its safety margin, overlaps someone walking, `at` seconds from now.
-  bool touchesWalker(const Pose2D& r, double at) const {
-    for (const PersonDisc& p : walking_) {
+  // Whether the robot at `r`, with its safety margin, overlaps someone else, `at` seconds from now.
+  bool touchesSomeone(const Pose2D& r, double at) const {
+    for (const PersonDisc& p : bodies_) {
       const double reach = radius_ + p.radius;  // with the safety margin: their way may bend
       const double dx = r.x - (p.x + at * p.vx), dy = r.y - (p.y + at * p.vy);
       if (dx * dx + dy * dy < reach * reach) return true;
@@ -583,7 +586,7 @@ class Lead {
   const World& world_;
   const SearchConfig& c_;
   const std::vector<Hypothesis>& person_;
-  const std::vector<PersonDisc>& walking_;
+  const std::vector<PersonDisc>& bodies_;
   const QNet* qnet_;
   QNet::Workspace& ws_;
   LeadScratch& s_;
@@ -607,9 +610,9 @@ class Lead {
 }  // namespace
 
 void planLead(const World& world, const SearchConfig& config, const std::vector<Hypothesis>& person,
-              const std::vector<PersonDisc>& walking, const QNet* qnet, QNet::Workspace& ws,
+              const std::vector<PersonDisc>& bodies, const QNet* qnet, QNet::Workspace& ws,
               LeadScratch& scratch, PlanResult& out) {
-  Lead(world, config, person, walking, qnet, ws, scratch, out).run();
+  Lead(world, config, person, bodies, qnet, ws, scratch, out).run();
 }
 
 }  // namespace followahead::detail

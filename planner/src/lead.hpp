@@ -34,12 +34,12 @@ struct LeadScratch {
 
 /// Plans with Lead into `out`, whose root node and human_prediction (depths 0..max_depth) are set. `person`
 /// holds the ways the person may go (at most 3, weights summing to 1), each at time_step intervals from now
-/// and longer than max_depth (the formation "ahead along the path" looks beyond the horizon). `walking`:
-/// other people walking at their velocity (not in `world`); a step where the robot would touch one is worth
-/// the floor less one, and one between the robot and the person hides them. `qnet` may be null unless
-/// config.leaf is Net.
+/// and longer than max_depth (the formation "ahead along the path" looks beyond the horizon). `bodies`:
+/// the other people, moving at their velocity (0: standing) and not in `world`; a step where the robot would
+/// touch one is worth the floor less one, and one between the robot and the person hides them. `qnet` may be
+/// null unless config.leaf is Net.
 void planLead(const World& world, const SearchConfig& config, const std::vector<Hypothesis>& person,
-              const std::vector<PersonDisc>& walking, const QNet* qnet, QNet::Workspace& ws,
+              const std::vector<PersonDisc>& bodies, const QNet* qnet, QNet::Workspace& ws,
               LeadScratch& scratch, PlanResult& out);
 
 }  // namespace followahead::detail

@@ -31,11 +31,10 @@ namespace {
 // in the tens of megabytes.
 constexpr int kMaxExpansions = 100000;
 
-// Other people: the room a disc leaves round the robot's footprint (more than a cell of Lead's local field,
-// whose start cell needs passable neighbours), and the smallest body worth planning round.
+// Other people in the tree methods' PeopleWorld: the room a disc leaves round the robot's footprint (so that
+// the first moves away from them are free), and the smallest body worth planning round.
 constexpr double kPersonStartGap = 0.25;   // m
 constexpr double kMinPersonRadius = 0.05;  // m
-constexpr double kWalkingSpeed = 0.2;      // m/s: faster people are predicted (Lead)
 
 bool finitePose(const Pose2D& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
@@ -495,7 +494,7 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
   out.human_prediction.assign(person_.begin(), person_.begin() + config.max_depth + 1);
 
   people_.clear();
-  moving_.clear();
+  bodies_.clear();
   for (std::size_t i = 0; i < request.people.size(); ++i) {
     const PersonDisc& p = request.people[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !(std::isfinite(p.radius) && p.radius > 0.0) ||
@@ -506,14 +505,15 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     const TimedPose& now = out.human_prediction.front();
     if (to_robot > kPeopleRange || std::hypot(p.x - now.x, p.y - now.y) < config.sight.person_radius)
       continue;
-    // Lead predicts a walking person along their velocity, step by step; for the others, and for anyone
-    // standing, the disc stays where they are.
-    if (config.method == SearchMethod::Lead && std::hypot(p.vx, p.vy) > kWalkingSpeed) {
-      moving_.push_back(p);
+    // Lead moves everyone along their velocity (standing: none), step by step, and prices a step on them
+    // rather than walling them in: a wall where someone stood half a second ago cut the robot off from the
+    // person it follows (a third of lead's keepable lost events in the crowd family, REPORT.md).
+    if (config.method == SearchMethod::Lead) {
+      bodies_.push_back(p);
       continue;
     }
-    // As Lead does with the followed person: a robot touching someone plans away from them, so the disc keeps
-    // room for the robot's footprint and for the first cell of the paths round it.
+    // A robot touching someone plans away from them: the disc keeps room for the robot's footprint and its
+    // first moves.
     const double radius = std::min(p.radius, to_robot - config.robot_radius - kPersonStartGap);
     if (radius >= kMinPersonRadius) people_.push_back({p.x, p.y, radius});
   }
@@ -545,7 +545,7 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     out.reason = "robot pose is in collision";
   } else if (config.method == SearchMethod::Lead) {
     if (!lead_) lead_ = std::make_unique<detail::LeadScratch>();
-    detail::planLead(planned, config, hypotheses_, moving_, lead_net ? net : nullptr, ws_, *lead_, out);
+    detail::planLead(planned, config, hypotheses_, bodies_, lead_net ? net : nullptr, ws_, *lead_, out);
   } else {
     Search search(planned, config, needs_net ? qnet_.get() : nullptr, ws_, frontier_, frontier_key_, scratch_,
                   stop.max_expansions, out);

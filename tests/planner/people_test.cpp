@@ -51,17 +51,28 @@ TEST(PeopleWorld, ABodyBetweenBlocksTheSightButOneAtThePersonsShoulderDoesNot) {
   EXPECT_FALSE(sees(wall, {}));
 }
 
+// Plans `req` alone, then with someone standing on the goal it got alone.
+struct StanderOnTheGoal {
+  PlanResult alone, among;
+  PersonDisc stander;
+};
+StanderOnTheGoal planWithStanderOnTheGoal(PlanRequest req, const SearchConfig& config) {
+  Planner planner(steeringNet());
+  StanderOnTheGoal out;
+  out.alone = planner.plan(req, FreeSpace{}, config, budget(300));
+  out.stander = {out.alone.goal.x, out.alone.goal.y, 0.3};
+  req.people = {out.stander};
+  out.among = planner.plan(req, FreeSpace{}, config, budget(300));
+  return out;
+}
+
 // The robot 1 m behind a walker heading east: the formation in front of the walker is where Lead goes, unless
 // someone stands there.
 TEST(PlanPeople, LeadKeepsItsGoalOffSomeoneStandingInTheFormation) {
-  Planner planner(steeringNet());
   const SearchConfig config = leadConfig();
-  PlanRequest req = walkRequest({-1.0, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.5);
-  const PlanResult alone = planner.plan(req, FreeSpace{}, config, budget(300));
+  const auto [alone, r, stander] =
+      planWithStanderOnTheGoal(walkRequest({-1.0, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.5), config);
   ASSERT_EQ(alone.status, PlanStatus::Ok) << alone.reason;
-  const PersonDisc stander{alone.goal.x, alone.goal.y, 0.3};
-  req.people = {stander};
-  const PlanResult r = planner.plan(req, FreeSpace{}, config, budget(300));
   ASSERT_EQ(r.status, PlanStatus::Ok) << r.reason;
   EXPECT_GE(std::hypot(r.goal.x - stander.x, r.goal.y - stander.y), stander.radius + config.robot_radius)
       << "goal " << r.goal.x << ", " << r.goal.y;
@@ -70,6 +81,21 @@ TEST(PlanPeople, LeadKeepsItsGoalOffSomeoneStandingInTheFormation) {
     EXPECT_GE(std::hypot(p.x - stander.x, p.y - stander.y), stander.radius + config.robot_radius - 1e-6)
         << p.x << ", " << p.y;
   EXPECT_GT(r.goal.x, 0.5) << "still in front of the walker";
+}
+
+// The robot 1.4 m behind a walker: the goal in front of them is farther than the robot gets within the
+// horizon, but its navigation stack drives on to it, so someone standing there still pushes it away.
+TEST(PlanPeople, LeadKeepsAGoalBeyondItsHorizonOffSomeoneStanding) {
+  const SearchConfig config = leadConfig();
+  const auto [alone, r, stander] =
+      planWithStanderOnTheGoal(walkRequest({-1.4, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.6), config);
+  ASSERT_EQ(alone.status, PlanStatus::Ok) << alone.reason;
+  const double reach = stander.radius + config.robot_radius + config.safety_margin;
+  ASSERT_GT(std::hypot(alone.path.back().x - stander.x, alone.path.back().y - stander.y), reach)
+      << "the case is a goal the horizon does not reach";
+  ASSERT_EQ(r.status, PlanStatus::Ok) << r.reason;
+  EXPECT_GE(std::hypot(r.goal.x - stander.x, r.goal.y - stander.y), stander.radius + config.robot_radius)
+      << "goal " << r.goal.x << ", " << r.goal.y;
 }
 
 // Someone standing between the robot and the person hides them: the steps behind that body are occluded, and

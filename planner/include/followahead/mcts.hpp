@@ -44,8 +44,8 @@ class Planner {
   QNet::Workspace ws_;
   std::vector<TimedPose> person_;              ///< the person's prediction, longer than the tree for Lead
   std::vector<Hypothesis> hypotheses_;         ///< Lead: the ways the person may go
-  std::vector<PersonDisc> people_;             ///< the request's people that can matter, standing
-  std::vector<PersonDisc> moving_;             ///< Lead: those walking, predicted along their velocity
+  std::vector<PersonDisc> people_;             ///< the request's people that can matter, as discs in the map
+  std::vector<PersonDisc> bodies_;             ///< Lead: those people, moved along their velocity instead
   LocalField person_field_;                    ///< Lead: their scratch space
   std::unique_ptr<detail::LeadScratch> lead_;  ///< Lead's buffers, made on its first plan
   std::vector<std::int32_t> frontier_;

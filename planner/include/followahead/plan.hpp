@@ -24,10 +24,12 @@ struct PlanRequest {
   /// the newest sample is older than this and the person is predicted forward to it (at most
   /// kMaxHistoryAge seconds). Unset, or earlier than the newest sample: the newest sample's time.
   std::optional<double> now;
-  /// Other people the robot's sensors see now: planned round, and blocking the line of sight to the
-  /// followed person (PeopleWorld). The planner keeps those within kPeopleRange of the robot, drops any
-  /// within sight.person_radius of the followed person (the same person seen twice), and shrinks any that
-  /// the robot already touches so that it can move away.
+  /// Other people the robot's sensors see now, with their velocity if known: planned round, and blocking
+  /// the line of sight to the followed person. Lead moves them along their velocity and prices a step on
+  /// them; the tree methods plan in a PeopleWorld, where they are walls where they are now. The planner keeps
+  /// those within kPeopleRange of the robot, drops any within sight.person_radius of the followed person (the
+  /// same person seen twice), and shrinks a PeopleWorld disc the robot already touches so that it can move
+  /// away.
   std::vector<PersonDisc> people;
 };
 

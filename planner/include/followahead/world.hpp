@@ -90,7 +90,7 @@ struct PersonDisc {
   double x = 0.0;
   double y = 0.0;
   double radius = 0.25;
-  double vx = 0.0;  ///< m/s; Lead predicts a walking person (PlanRequest::people), PeopleWorld ignores it
+  double vx = 0.0;  ///< m/s; Lead moves the person along it (PlanRequest::people), PeopleWorld ignores it
   double vy = 0.0;
 };
 
