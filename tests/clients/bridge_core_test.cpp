@@ -570,8 +570,9 @@ TEST(BridgeCore, APoseArrayFollowsTheLockedPersonThroughACrossing) {
   EXPECT_NEAR(h.core.others()[0].last.y, TwoWalkers::b(5.0).y, 1e-12) << "B is kept per tick for the request";
 }
 
-// With people_max_age, the others in view go with each plan as its `people`, where they were last seen;
-// someone not seen for longer than it does not, and 0 (the default) sends none.
+// With people_max_age (0.5 s by default), the others in view go with each plan as its `people`, where they
+// were last seen, with their velocity over the last 0.5 s; someone not seen for longer than it does not, and
+// 0 sends none.
 TEST(BridgeCore, OtherPeopleInViewGoWithEachPlan) {
   auto run = [](double max_age) {
     BridgeConfig c;
@@ -592,7 +593,7 @@ TEST(BridgeCore, OtherPeopleInViewGoWithEachPlan) {
   EXPECT_DOUBLE_EQ(people[0].x, TwoWalkers::b(2.0).x);
   EXPECT_DOUBLE_EQ(people[0].y, TwoWalkers::b(2.0).y);
   EXPECT_FALSE(people[0].radius) << "the service's default body";
-  // B walks -y at 0.5 m/s: the displacement over the last second says so.
+  // B walks -y at 0.5 m/s: the displacement over the last 0.5 s says so.
   ASSERT_TRUE(people[0].vx && people[0].vy);
   EXPECT_NEAR(*people[0].vx, 0.0, 1e-9);
   EXPECT_NEAR(*people[0].vy, -0.5, 1e-9);
@@ -604,7 +605,7 @@ TEST(BridgeCore, OtherPeopleInViewGoWithEachPlan) {
       EXPECT_EQ(*p.vx, 0.0) << "C stood for 0.5 s";
     }
   EXPECT_TRUE(run(0.0).empty());
-  EXPECT_EQ(BridgeConfig{}.people_max_age, 0.0) << "off by default (it failed its rule in the crowd family)";
+  EXPECT_EQ(BridgeConfig{}.people_max_age, 0.5) << "on by default (it met its rule in the crowd family)";
 }
 
 TEST(BridgeCore, APoseArrayWithoutTheFollowedPersonIsOcclusion) {

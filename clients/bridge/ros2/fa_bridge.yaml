@@ -33,7 +33,7 @@
     occlusion_tolerance: 1.5         # s ... for this long, then seek ...
     seek_time: 8.0                   # s planning from the last history at the robot's time, then "holding: person lost"
     reacquire_near: 0.0              # m; while unseen, a goal this close to the robot becomes where the person was last seen (0: off)
-    people_max_age: 0.0              # s; other people seen this recently go with each plan, to be planned round (0: none)
+    people_max_age: 0.5              # s; other people seen this recently go with each plan, to be planned round (0: none)
     lock_release: 5.0                # s lost before the lock on a person is released (not a picked target)
     start_distance: 2.2              # m; start following once the person is this close
     goal_min_move: 0.15              # m; a new goal is sent only if it moved more than this ...

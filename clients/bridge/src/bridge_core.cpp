@@ -613,11 +613,12 @@ BridgeCore::Begin BridgeCore::beginTick(double now) {
       const auto& last = other.samples.back();
       if (now - last.t > config_.people_max_age) continue;
       client::Person p{last.x, last.y, std::nullopt, std::nullopt, std::nullopt};
-      // Their velocity, as the service predicts a walker: the displacement since the oldest sample of the
-      // last second, when that spans at least 0.4 s (shorter, the tracker's noise is most of it).
+      // Their velocity, as the service moves them: the displacement since the oldest sample of the last
+      // 0.5 s, when that spans at least 0.3 s (shorter, the tracker's noise is most of it). 0.5 s is what the
+      // closed-loop crowd family measured (fa-sim's bridge model): a longer window lags behind a turn.
       for (const auto& s : other.samples) {
-        if (last.t - s.t > 1.0 + 1e-9) continue;
-        if (last.t - s.t >= 0.4 - 1e-9) {
+        if (last.t - s.t > 0.5 + 1e-9) continue;
+        if (last.t - s.t >= 0.3 - 1e-9) {
           p.vx = (last.x - s.x) / (last.t - s.t);
           p.vy = (last.y - s.y) / (last.t - s.t);
         }

@@ -53,7 +53,7 @@ std::vector<Setting> settingTable(BridgeSettings& s) {
        "m; while the person is unseen, a service goal this close to the robot is replaced by where they were "
        "last seen, until the robot is this close to it (0: off)"},
       {"--people-max-age", &c.people_max_age,
-       "s; other people seen this recently are sent with each plan, to be planned round (0: none)"},
+       "s; other people seen this recently are sent with each plan, with their velocity (0: none)"},
       {"--lock-release", &c.lock_release, "s lost before the lock on a person is released"},
       {"--start-distance", &c.start_distance, "m; start when the person is this close"},
       {"--goal-min-move", &c.goal_min_move, "m; smaller goal changes are not re-sent"},

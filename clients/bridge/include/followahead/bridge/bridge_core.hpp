@@ -41,11 +41,11 @@ struct BridgeConfig {
   /// off.
   double reacquire_near = 0.0;
   /// s: the other people (every track but the followed one) seen this recently go out with each plan as its
-  /// `people`, where they were last seen, with their velocity over the last second: the service plans round
-  /// them, predicts the walkers and knows they hide the person. 0 (the default): none are sent. At 0.5 s it
-  /// touched others far less in the closed-loop crowd family but lost more than 2 points of time at 1-2 m on
-  /// unseen seeds, failing its rule (REPORT.md, `lead_people_walking`).
-  double people_max_age = 0.0;
+  /// `people`, where they were last seen, with their velocity over the last 0.5 s: the service plans round
+  /// them, moves them along it and knows they hide the person. 0: none are sent. The default since stop 29:
+  /// in the closed-loop crowd family it touched others a quarter to a third less and lost the person about
+  /// half as often, within its rule (REPORT.md, `lead` against `lead_no_people`).
+  double people_max_age = 0.5;
   double lock_release = 5.0;    ///< the followed person lost this long: release the lock, wait again
   double start_distance = 2.2;  ///< start following once the person is this close to the robot
   double goal_min_move = 0.15;  ///< a new goal is sent only if it moved more than this from the last one
