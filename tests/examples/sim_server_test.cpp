@@ -92,7 +92,7 @@ TEST(SimServerMode, TheRealServerScoresWhatTheLibraryScores) {
   fs::remove_all(dir);
 }
 
-// Among other people: the bridge model sends them with each plan (`lead_people`) or not (`lead`), and
+// Among other people: the bridge model sends them with each plan (`lead`) or not (`lead_no_people`), and
 // through the server they must reach the planner as they do in-process.
 TEST(SimServerMode, ThePeopleInViewReachTheServersPlanner) {
   if (std::string(FA_SERVER_BIN).empty()) GTEST_SKIP() << "built without fa-server";
@@ -109,7 +109,7 @@ TEST(SimServerMode, ThePeopleInViewReachTheServersPlanner) {
   sc.duration = 20.0;
   auto world = loadWorld(sc);
   std::vector<RunResult> local_runs;
-  for (const char* name : {"lead_people", "lead"}) {
+  for (const char* name : {"lead", "lead_no_people"}) {
     SCOPED_TRACE(name);
     MethodSpec m;
     ASSERT_TRUE(findMethod(name, m));

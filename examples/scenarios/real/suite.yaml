@@ -26,9 +26,9 @@
 # seeking of a lost person, which every lead row has as fa-bridge does by default, and `lead_hold` not;
 # `lead_reacquire` adds fa-bridge's re-acquisition, --reacquire-near 0.3: a goal beside the robot while the person
 # is unseen becomes where they were last seen, a candidate of stop 27);
-# `lead_people` sends the other people the tracker sees with each plan (fa-bridge --people-max-age 0.5; off by
-# default): it differs from `lead` only on the crowd family, a candidate of stop 28; `lead_people_walking` sends
-# their velocities too, and lead predicts the walkers along them (another candidate of stop 28);
+# every lead row is sent the other people the tracker sees with each plan, with their velocities, as fa-bridge
+# does by default since stop 29 (--people-max-age 0.5): `lead_no_people` is sent no one (the default until stop
+# 28) and `lead_people_still` no velocities; the three differ only on the crowd family;
 # `lead_oracle`, a diagnostic (lead given the person's true future), to show what the prediction costs;
 # `dp_oracle`, another (no planner: the grid optimum over the person's true next 8 s, its pose 1.5 s ahead handed to
 # the navigation stack; it does not look for sight lines), to show what perfect foresight buys through a nav stack;
@@ -44,7 +44,7 @@ baseline: ahead
 default: lead
 methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_eq1, lead_blind, lead_occlusion_penalty,
           lead_wall_margin, lead_no_pace, lead_formation, lead_point, lead_clipped, lead_zero, lead_rollout, lead_linear,
-          lead_no_map_prediction, lead_hold, lead_reacquire, lead_people, lead_people_walking, lead_oracle, dp_oracle, dp_predicted]
+          lead_no_map_prediction, lead_hold, lead_reacquire, lead_no_people, lead_people_still, lead_oracle, dp_oracle, dp_predicted]
 checks:
   min_share_in_band: 0.85      # the default's time at 1-2 m, pooled over the suite
   max_alpha_mean_deg: 20.0     # the default's mean |alpha|, pooled over the suite

@@ -44,10 +44,14 @@ std::vector<MethodSpec> methodTable() {
   t.push_back(ahead);
   // Lead (ours) and its ablations: the leaf value, the predictor, the map-aware prediction, the bridge's
   // seeking. Every Lead row seeks a lost person as fa-bridge does by default (BridgeConfig::seek_time);
-  // `lead_hold` holds at once, as the bridge did before and as it still does for the other rows.
+  // `lead_hold` holds at once, as the bridge did before and as it still does for the other rows. Every Lead
+  // row is also sent the other people in view with their velocities, as fa-bridge does by default since stop
+  // 29 (BridgeConfig::people_max_age); `lead_no_people` is sent no one (the default until stop 28) and
+  // `lead_people_still` no velocities (everyone as if standing).
   auto lead = [](const char* name, PredictorKind predictor) {
     MethodSpec m = row(name, SearchMethod::Lead, predictor);
     m.seek = true;
+    m.people = m.people_velocity = true;
     return m;
   };
   t.push_back(lead("lead", PredictorKind::Cv));
@@ -99,12 +103,12 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec reacquire = lead("lead_reacquire", PredictorKind::Cv);
   reacquire.reacquire = true;
   t.push_back(reacquire);
-  MethodSpec people = lead("lead_people", PredictorKind::Cv);
-  people.people = true;
-  t.push_back(people);
-  MethodSpec walking = lead("lead_people_walking", PredictorKind::Cv);
-  walking.people = walking.people_velocity = true;
-  t.push_back(walking);
+  MethodSpec no_people = lead("lead_no_people", PredictorKind::Cv);
+  no_people.people = no_people.people_velocity = false;
+  t.push_back(no_people);
+  MethodSpec still = lead("lead_people_still", PredictorKind::Cv);
+  still.people_velocity = false;
+  t.push_back(still);
   MethodSpec hold = lead("lead_hold", PredictorKind::Cv);
   hold.seek = false;
   t.push_back(hold);

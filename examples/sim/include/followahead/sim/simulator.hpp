@@ -59,12 +59,12 @@ struct MethodSpec {
   /// The bridge re-acquires a person it lost: a planned goal beside the robot while they are unseen becomes
   /// where they were last reported (BridgeSpec::reacquire_near; fa-bridge's --reacquire-near).
   bool reacquire = false;
-  /// The bridge sends the other people its tracker reports with each plan (fa-bridge's --people-max-age 0.5,
-  /// `lead_people`, a candidate of stop 28 that is not the default); off, as fa-bridge is by default: the
+  /// The bridge sends the other people its tracker reports with each plan, as fa-bridge does by default
+  /// (--people-max-age 0.5, every Lead row since stop 29); off (`lead_no_people` and the other methods): the
   /// planner knows only the map and the followed person.
   bool people = false;
-  /// With `people`: their velocities too (from the tracker's displacement over 0.5 s, with its noise), so
-  /// that Lead predicts the walkers instead of planning round where they are now (`lead_people_walking`).
+  /// With `people`: their velocities too (from the tracker's displacement over 0.5 s, with its noise), as
+  /// fa-bridge sends them, so that Lead predicts the walkers (off: `lead_people_still`, everyone standing).
   bool people_velocity = false;
 
   /// True when the goal comes from a plan backend (the planner library or a server), not from the simulator.
