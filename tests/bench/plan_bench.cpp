@@ -249,10 +249,10 @@ BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse_blind, std::string("warehouse
 BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world_blind, std::string("tb3"), LeadVariant::Blind)
     ->Unit(benchmark::kMicrosecond);
 
-// Lead among other people (fa-sim's crowd family, `lead_people`): on each of the 12 tracks every 2.5 s, the
-// person observed as above, the robot 1.5 m ahead, and everyone else of the scene within 8 m of the robot
-// (the tracker's range) as the request's people; planned in free space. `_no_people` plans the same states
-// without them, in the same run.
+// Lead among other people (fa-sim's crowd family, `lead`): on each of the 12 tracks every 2.5 s, the person
+// observed as above, the robot 1.5 m ahead, and everyone else of the scene within 8 m of the robot (the
+// tracker's range) as the request's people, with their displacement over the last 0.5 s as their velocity;
+// planned in free space. `_no_people` plans the same states without them, in the same run.
 struct CrowdStates {
   std::vector<PlanRequest> requests;
   double people = 0.0;  // per state, mean
@@ -281,10 +281,13 @@ const CrowdStates& crowdStates() {
           req.history.push_back({t - 0.1 * i, q.x + noise(rng), q.y + noise(rng), std::nullopt});
         }
         req.now = t;
-        double x = 0.0, y = 0.0;
-        for (const sim::CrowdWalker& w : sc.crowd)
-          if (w.at(t, x, y) && std::hypot(x - req.robot.x, y - req.robot.y) <= 8.0)
-            req.people.push_back({x + noise(rng), y + noise(rng), 0.25});
+        double x = 0.0, y = 0.0, x0 = 0.0, y0 = 0.0;
+        for (const sim::CrowdWalker& w : sc.crowd) {
+          if (!w.at(t, x, y) || std::hypot(x - req.robot.x, y - req.robot.y) > 8.0) continue;
+          const bool moved = w.at(t - 0.5, x0, y0);
+          req.people.push_back({x + noise(rng), y + noise(rng), 0.25, moved ? (x - x0) / 0.5 : 0.0,
+                                moved ? (y - y0) / 0.5 : 0.0});
+        }
         people += req.people.size();
         st.requests.push_back(std::move(req));
       }
