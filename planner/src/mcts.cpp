@@ -506,8 +506,8 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     if (to_robot > kPeopleRange || std::hypot(p.x - now.x, p.y - now.y) < config.sight.person_radius)
       continue;
     // Lead moves everyone along their velocity (standing: none), step by step, and prices a step on them
-    // rather than walling them in: a wall where someone stood half a second ago cut the robot off from the
-    // person it follows (a third of lead's keepable lost events in the crowd family, REPORT.md).
+    // rather than walling them in: with walls where people stood, the closed-loop crowd family lost the
+    // person more often and spent less time at 1-2 m (planner/README.md, "Other people").
     if (config.method == SearchMethod::Lead) {
       bodies_.push_back(p);
       continue;
