@@ -97,6 +97,17 @@ class Lead {
       ++valid_count;
       ++out_.stats.expansions;
       if (!pacing) drive(s_.goals[i].theta);
+      // Where the others will be does not hang on the way the person goes: checked once per candidate. The
+      // goal counts too: the robot may not reach it within the horizon, but its navigation stack will go on
+      // to it, so a goal on someone (where they will be by then) is a step on them.
+      s_.on_someone.assign(K + 1, 0);
+      if (!bodies_.empty()) {
+        for (std::size_t k = 1; k <= K; ++k) {
+          const double at = static_cast<double>(k) * c_.time_step;
+          s_.on_someone[k] =
+              touchesSomeone(s_.robot_at[k], at) || (k == K && touchesSomeone(s_.goals[i], at));
+        }
+      }
       // Every way the person may go, weighted; the tree shows the likeliest (hypothesis 0).
       double value = 0.0;
       bool ever_seen = false;
@@ -110,12 +121,9 @@ class Lead {
           const double at = static_cast<double>(k) * c_.time_step;
           const bool seen = world_.lineOfSight(r, person, c_.sight) &&
                             (bodies_.empty() || !bodiesBlock(bodies_, at, r, person, c_.sight));
-          // The goal too: the robot may not reach it within the horizon, but its navigation stack will go on
-          // to it, so a goal on someone (where they will be by then) is a step on them.
-          const bool on_someone = touchesSomeone(r, at) || (k == K && touchesSomeone(s_.goals[i], at));
-          const double reward = on_someone ? c_.reward_floor - kBodyPenalty
-                                : seen     ? expectedReward(r, person, k)
-                                           : c_.reward_floor - c_.occlusion_penalty;
+          const double reward = s_.on_someone[k] ? c_.reward_floor - kBodyPenalty
+                                : seen           ? expectedReward(r, person, k)
+                                                 : c_.reward_floor - c_.occlusion_penalty;
           sum += discount * reward;
           if (k == K) sum += discount * tail(r, person, h);
           const std::size_t j = i * K + (k - 1);

@@ -21,8 +21,9 @@ struct LeadScratch {
   LocalField field;         ///< shortest paths from the robot: the candidates' drives
   LocalField to_person[4];  ///< shortest paths from the person at the horizon, per hypothesis: the cost-to-go
   std::vector<Eigen::Vector2d> path;
-  std::vector<Pose2D> robot_at;  ///< the robot's predicted pose per depth for one candidate
-  std::vector<Pose2D> goals;     ///< the candidates' goals
+  std::vector<Pose2D> robot_at;          ///< the robot's predicted pose per depth for one candidate
+  std::vector<std::uint8_t> on_someone;  ///< per depth 1..K of that candidate: a step on someone else
+  std::vector<Pose2D> goals;             ///< the candidates' goals
   /// per candidate: the formation offset (ahead, left) it keeps pace with, or NaN for a goal driven to once
   std::vector<Eigen::Vector2d> pace;
   std::vector<std::uint8_t> valid;  ///< per candidate: a path reaches its goal
