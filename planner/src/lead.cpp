@@ -280,6 +280,19 @@ class Lead {
       const double a = q.theta + i * std::numbers::pi / 6.0;
       add({q.x + lead * std::cos(a), q.y + lead * std::sin(a), q.theta});
     }
+    // Behind the person, where walls may keep the robot from the front (a corridor the person fills): the
+    // likeliest way's poses lead_distance back, and keeping pace with that point. In free space the robot
+    // can always go round, and following there only trades the front for the back.
+    if (c_.follow_behind && bounded_) {
+      for (int k = 1; k <= depth_; ++k) {
+        const Pose2D p = humanAt(k);
+        add({p.x - lead * std::cos(p.theta), p.y - lead * std::sin(p.theta), p.theta});
+      }
+      if (s_.goals.size() < kMaxCandidates) {
+        s_.goals.push_back(formation(kCarrotDepth, -lead, 0.0));
+        s_.pace.emplace_back(-lead, 0.0);
+      }
+    }
     // Keeping pace with the formation of the likeliest way (the goal handed over is its point a carrot's
     // time ahead, re-planned every step as the bridge does), where a goal driven to once would overshoot
     // and wait.

@@ -372,6 +372,45 @@ TEST(Lead, APersonRadiusFindsNoWayPastThePersonInANarrowCorridor) {
   EXPECT_LT(goal(0.25).x, 8.0 - 0.5);
 }
 
+// Behind the person where walls keep the robot from the front, it follows rather than detours. The AWS
+// bookstore as a closed-loop run found it (bookstore_aisle_turns, seed 1, t = 10 s; the tracker's reports as
+// the bridge sent them): the robot, ahead of the person along the corridor above the shelves, has driven past
+// the aisle the person turned into; the aisle is too narrow to pass them. Without follow_behind the best goal
+// was a detour west along the corridor to come at the front from another aisle, and it lost the person.
+TEST(Lead, BehindThePersonWhereWallsKeepItFromTheFrontTheRobotFollows) {
+  const OccupancyGrid map = io::loadMapServerMap(FA_SOURCE_DIR "/examples/maps/aws_bookstore.yaml");
+  Planner planner(steeringNet());
+  PlanRequest req;
+  req.robot = {2.2865, 1.7389, -2.7766};
+  const double reports[][3] = {
+      {7.10, -0.403, 2.114}, {7.20, -0.371, 2.217}, {7.30, -0.380, 2.017}, {7.40, -0.281, 2.136},
+      {7.50, -0.226, 2.098}, {7.60, -0.321, 2.050}, {7.70, -0.089, 2.155}, {7.80, -0.067, 2.071},
+      {7.90, -0.006, 2.098}, {8.00, -0.052, 2.074}, {8.10, -0.064, 2.038}, {8.30, 0.005, 2.028},
+      {8.40, 0.023, 2.068},  {8.50, 0.059, 2.061},  {8.60, -0.034, 1.898}, {8.70, 0.124, 1.948},
+      {8.80, 0.151, 1.833},  {9.00, 0.071, 1.886},  {9.10, 0.112, 1.724},  {9.20, 0.060, 1.742},
+      {9.30, 0.174, 1.731},  {9.40, -0.020, 1.627}, {9.50, -0.002, 1.550}, {9.70, -0.054, 1.596},
+      {9.80, -0.012, 1.438}, {9.90, -0.085, 1.387}, {10.00, -0.033, 1.278}};
+  for (const auto& [t, x, y] : reports) req.history.push_back({t, x, y, std::nullopt});
+  auto plan = [&](bool follow_behind) {
+    SearchConfig c = leadConfig();
+    c.follow_behind = follow_behind;
+    const PlanResult r = planner.plan(req, map, c, budget(300));
+    EXPECT_EQ(r.status, PlanStatus::Ok) << r.reason;
+    return r;
+  };
+  EXPECT_LT(plan(false).goal.x, -1.0) << "without follow_behind the test's goal is no detour";
+  const PlanResult r = plan(true);
+  // The goal is at the aisle's mouth (x in [-0.6, 0.45] below the corridor), behind the person on their way,
+  // in sight of them now and at the end of the horizon.
+  const TimedPose& now = r.human_prediction.front();
+  const TimedPose& end = r.human_prediction.back();
+  EXPECT_GT(r.goal.x, -0.6);
+  EXPECT_LT(r.goal.x, 1.0);
+  EXPECT_GT(r.goal.y, now.y);
+  EXPECT_TRUE(map.lineOfSight(r.goal, {now.x, now.y, now.theta}, SightConfig{}));
+  EXPECT_TRUE(map.lineOfSight(r.goal, {end.x, end.y, end.theta}, SightConfig{}));
+}
+
 // Tree layout: siblings contiguous, each node its parent's child, the goal's chain the answer's path.
 void checkLeadTree(const PlanResult& r) {
   const SearchTree& t = r.tree;

@@ -64,6 +64,11 @@ struct SearchConfig {
   /// Also try keeping pace with the formation (handing over its point a second ahead, re-planned every step)
   /// besides goals driven to once, which a robot faster than the person overshoots and then waits at.
   bool keep_pace = true;
+  /// Where the map can block (not in free space), also try following lead_distance behind the person: the
+  /// goal behind each predicted pose, and keeping pace with that point. In a corridor the person fills, the
+  /// front has no path but a long detour or none, and without these the robot waits while the person walks
+  /// away (REPORT.md's `lead_no_follow`, the default until stop 30). In free space it can always go round.
+  bool follow_behind = true;
   /// Value beyond the horizon by the time to reach the formation point ahead of the walking person, not only
   /// by the distance to the person (lead.cpp's tail says how). Off: it did not meet the rule for a new
   /// default (examples/results/REPORT.md, `lead_formation`).
