@@ -113,6 +113,7 @@ std::optional<Problem> planQueryFrom(const api::PlanRequest& r, int max_expansio
   if (o.person_spread_rate) c.person_spread_rate = *o.person_spread_rate;
   if (o.reward_floor) c.reward_floor = *o.reward_floor;
   if (o.keep_pace) c.keep_pace = *o.keep_pace;
+  if (o.follow_behind) c.follow_behind = *o.follow_behind;
   if (o.formation_tail) c.formation_tail = *o.formation_tail;
   if (o.person_radius) c.person_radius = *o.person_radius;
   if (o.occlusion_penalty) c.occlusion_penalty = *o.occlusion_penalty;

@@ -72,6 +72,7 @@ api::PlanRequest leadRequest() {
   o.person_spread_rate = 0.1;
   o.reward_floor = -3.0;
   o.keep_pace = false;
+  o.follow_behind = false;
   o.formation_tail = true;
   o.person_radius = 0.4;        // not the default (0.25), so that a value ignored shows
   o.occlusion_penalty = 2.0;    // nor this (0)
@@ -137,6 +138,7 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   EXPECT_DOUBLE_EQ(q.config.person_spread_rate, 0.1);
   EXPECT_DOUBLE_EQ(q.config.reward_floor, -3.0);
   EXPECT_FALSE(q.config.keep_pace);
+  EXPECT_FALSE(q.config.follow_behind);
   EXPECT_TRUE(q.config.formation_tail);
   EXPECT_DOUBLE_EQ(q.config.person_radius, 0.4);
   EXPECT_DOUBLE_EQ(q.config.occlusion_penalty, 2.0);

@@ -53,6 +53,7 @@ std::string infoJson(const ServiceState& s) {
                   d.person_spread_rate,
                   d.reward_floor,
                   d.keep_pace,
+                  d.follow_behind,
                   d.formation_tail,
                   d.person_radius,
                   d.occlusion_penalty,

@@ -271,6 +271,7 @@ ojson toJson(const PlanRequest& r) {
   if (p.person_spread_rate) o["person_spread_rate"] = *p.person_spread_rate;
   if (p.reward_floor) o["reward_floor"] = *p.reward_floor;
   if (p.keep_pace) o["keep_pace"] = *p.keep_pace;
+  if (p.follow_behind) o["follow_behind"] = *p.follow_behind;
   if (p.formation_tail) o["formation_tail"] = *p.formation_tail;
   if (p.person_radius) o["person_radius"] = *p.person_radius;
   if (p.occlusion_penalty) o["occlusion_penalty"] = *p.occlusion_penalty;
@@ -343,6 +344,7 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
     opt.person_spread_rate = in.optNumber(*o, "person_spread_rate", p);
     opt.reward_floor = in.optNumber(*o, "reward_floor", p);
     opt.keep_pace = in.optBool(*o, "keep_pace", p);
+    opt.follow_behind = in.optBool(*o, "follow_behind", p);
     opt.formation_tail = in.optBool(*o, "formation_tail", p);
     opt.person_radius = in.optNumber(*o, "person_radius", p);
     opt.occlusion_penalty = in.optNumber(*o, "occlusion_penalty", p);
@@ -1011,6 +1013,7 @@ ojson toJson(const Info& info) {
                {"person_spread_rate", d.person_spread_rate},
                {"reward_floor", d.reward_floor},
                {"keep_pace", d.keep_pace},
+               {"follow_behind", d.follow_behind},
                {"formation_tail", d.formation_tail},
                {"person_radius", d.person_radius},
                {"occlusion_penalty", d.occlusion_penalty},

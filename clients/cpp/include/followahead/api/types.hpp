@@ -67,6 +67,7 @@ struct PlanOptions {
   std::optional<double> person_spread_rate;  ///< m/s, its growth with the lead time
   std::optional<double> reward_floor;        ///< the search's floor of eq. 1
   std::optional<bool> keep_pace;             ///< also try keeping pace with the formation
+  std::optional<bool> follow_behind;         ///< where the map can block, also try following behind
   std::optional<bool> formation_tail;        ///< value beyond the horizon by the time to the formation point
   std::optional<double> person_radius;       ///< m of the person's body that the robot's moves keep off
   std::optional<double> occlusion_penalty;   ///< how much less than the floor a step out of sight is worth
@@ -221,6 +222,7 @@ struct Info {
     double person_spread_rate = 0.0;
     double reward_floor = 0.0;
     bool keep_pace = false;
+    bool follow_behind = false;
     bool formation_tail = false;
     double person_radius = 0.25;
     double occlusion_penalty = 0.0;
