@@ -21,7 +21,8 @@
 # next to a wall (person_margin_cost 4; the default's is 20, as a costmap's inflation round a person);
 # `lead_no_pace` without the candidates that keep pace with the formation, `lead_formation` with the tail valued by
 # the time to reach the formation point (a candidate, not the default), `lead_point` without the person's spread,
-# `lead_clipped` at eq. 1's floor of -1;
+# `lead_clipped` at eq. 1's floor of -1, `lead_no_follow` without the candidates that follow behind the person where the
+# map can block (the default until stop 30);
 # the leaf value: net / zero / rollouts; the predictor: the paper's line fit; the map-aware ways; the bridge's
 # seeking of a lost person, which every lead row has as fa-bridge does by default, and `lead_hold` not;
 # `lead_reacquire` adds fa-bridge's re-acquisition, --reacquire-near 0.3: a goal beside the robot while the person
@@ -43,7 +44,7 @@ nav_sees_person: true
 baseline: ahead
 default: lead
 methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_eq1, lead_blind, lead_occlusion_penalty,
-          lead_wall_margin, lead_no_pace, lead_formation, lead_point, lead_clipped, lead_zero, lead_rollout, lead_linear,
+          lead_wall_margin, lead_no_pace, lead_formation, lead_point, lead_clipped, lead_no_follow, lead_zero, lead_rollout, lead_linear,
           lead_no_map_prediction, lead_hold, lead_reacquire, lead_no_people, lead_people_still, lead_oracle, dp_oracle, dp_predicted]
 checks:
   min_share_in_band: 0.85      # the default's time at 1-2 m, pooled over the suite

@@ -111,6 +111,7 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
     o.person_spread_rate = config.person_spread_rate;
     o.reward_floor = config.reward_floor;
     o.keep_pace = config.keep_pace;
+    o.follow_behind = config.follow_behind;
     o.formation_tail = config.formation_tail;
     o.person_radius = config.person_radius;
     o.occlusion_penalty = config.occlusion_penalty;

@@ -72,11 +72,13 @@ std::vector<MethodSpec> methodTable() {
   // below the floor (a candidate that did not become the default); `lead_wall_margin` the default before stop
   // 26 (a path inside the person's margin at a wall's price, 4); `lead_no_pace` has no pacing candidates,
   // `lead_formation` values the tail by the time to reach the formation point (another candidate),
-  // `lead_point` no spread of the person, `lead_clipped` eq. 1's own floor of -1.
+  // `lead_point` no spread of the person, `lead_clipped` eq. 1's own floor of -1; `lead_no_follow` does not
+  // try following behind the person (the default until stop 30).
   MethodSpec eq1 = lead("lead_eq1", PredictorKind::Cv);
   eq1.spread = false;
   eq1.reward_floor = -1.0;
   eq1.keep_pace = false;
+  eq1.follow_behind = false;
   eq1.person_radius = 0.0;
   t.push_back(eq1);
   MethodSpec no_pace = lead("lead_no_pace", PredictorKind::Cv);
@@ -100,6 +102,9 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec clipped = lead("lead_clipped", PredictorKind::Cv);
   clipped.reward_floor = -1.0;
   t.push_back(clipped);
+  MethodSpec no_follow = lead("lead_no_follow", PredictorKind::Cv);
+  no_follow.follow_behind = false;
+  t.push_back(no_follow);
   MethodSpec reacquire = lead("lead_reacquire", PredictorKind::Cv);
   reacquire.reacquire = true;
   t.push_back(reacquire);
@@ -356,6 +361,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   if (!method.spread) config.person_spread = config.person_spread_rate = 0.0;
   config.reward_floor = method.reward_floor;
   config.keep_pace = method.keep_pace;
+  config.follow_behind = method.follow_behind;
   config.formation_tail = method.formation_tail;
   config.person_radius = method.person_radius;
   config.occlusion_penalty = method.occlusion_penalty;

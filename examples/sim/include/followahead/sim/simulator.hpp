@@ -48,6 +48,7 @@ struct MethodSpec {
   bool spread = true;               ///< Lead averages each step's reward over the person's spread
   double reward_floor = -2.0;       ///< Lead's floor of eq. 1 (-1: eq. 1's own)
   bool keep_pace = true;            ///< Lead also tries keeping pace with the formation
+  bool follow_behind = true;        ///< Lead also tries following behind where the map can block
   bool formation_tail = false;      ///< Lead values the tail by the time to reach the formation point
   double person_radius = SearchConfig{}.person_radius;  ///< m: Lead's paths go round the person's body
   double occlusion_penalty = SearchConfig{}.occlusion_penalty;  ///< Lead: a step out of sight below the floor
