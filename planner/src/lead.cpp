@@ -284,10 +284,7 @@ class Lead {
     // likeliest way's poses lead_distance back, and keeping pace with that point. In free space the robot
     // can always go round, and following there only trades the front for the back.
     if (c_.follow_behind && bounded_) {
-      for (int k = 1; k <= depth_; ++k) {
-        const Pose2D p = humanAt(k);
-        add({p.x - lead * std::cos(p.theta), p.y - lead * std::sin(p.theta), p.theta});
-      }
+      for (int k = 1; k <= depth_; ++k) add(formation(k, -lead, 0.0));
       if (s_.goals.size() < kMaxCandidates) {
         s_.goals.push_back(formation(kCarrotDepth, -lead, 0.0));
         s_.pace.emplace_back(-lead, 0.0);
