@@ -128,6 +128,31 @@ TEST(SimNavStack, ACostmapThatSeesThePersonPlansRoundThemAndStopsShortOfThem) {
   EXPECT_GT(robot.x, person.at.x()) << "the replan took it round them to the goal";
 }
 
+// A person who has walked into the robot does not switch off the check against the walls: a robot driving at
+// a wall 2 cm off, with its goal behind it, stops rather than braking into the wall (until stop 31 it did
+// not, and drove into a pillar of turtlebot3_world on seeds 160 and 163 of tb3_ring).
+TEST(SimNavStack, ARobotThePersonTouchesStillStopsShortOfAWall) {
+  const OccupancyGrid map = grid(8, 8, 0, 0, {{{4.0, 0.0, 4.2, 8.0}}});
+  NavStackConfig cfg;
+  cfg.sees_person = true;
+  const double radius = 0.25;
+  const Pose2D robot{4.0 - radius - 0.02, 4.0, 0.0};
+  ASSERT_GE(map.exactClearance(robot.x, robot.y, 1.0), radius);
+  auto costmap = std::make_shared<NavCostmap>(map, radius, cfg);
+  NavStack nav(costmap);
+  ASSERT_TRUE(nav.setGoal(robot, {2.0, 4.0, 0.0}));
+  for (const bool touched : {false, true}) {
+    const PersonObstacle person{{robot.x - (touched ? 0.45 : 1.5), robot.y}, 0.25};
+    ASSERT_EQ(std::hypot(robot.x - person.at.x(), robot.y - person.at.y()) < radius + person.radius + 0.02,
+              touched);
+    nav.seePerson(person);
+    const UnicycleCommand cmd = nav.command(robot, {cfg.max_speed, 0.0}, 0.05);
+    const Pose2D next = integrateUnicycle(robot, cmd, 0.05);
+    EXPECT_GE(map.exactClearance(next.x, next.y, 1.0), radius) << "touched by the person: " << touched;
+    EXPECT_EQ(cmd.v, 0.0) << "touched by the person: " << touched;
+  }
+}
+
 TEST(SimNavStack, AGoalInAnObstacleMovesToTheNearestFreeCellAndAnEnclosedOneHasNoPath) {
   const OccupancyGrid map = grid(8, 8, 0, 0,
                                  {{{5.0, 3.0, 6.0, 4.0}},

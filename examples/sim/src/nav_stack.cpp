@@ -337,17 +337,21 @@ UnicycleCommand NavStack::command(const Pose2D& robot, const UnicycleCommand& cu
   out.v = std::clamp(out.v, 0.0, cfg.max_speed);
   out.omega = std::clamp(out.omega, -cfg.max_turn_rate, cfg.max_turn_rate);
   // Collision check: project the command ahead; where the footprint would touch, do not drive on (turning is
-  // still allowed, so that the robot can face its path again). A robot already touching is not stopped by it.
+  // still allowed, so that the robot can face its path again). What the robot already touches does not stop
+  // it (it may drive off it), each obstacle on its own: a person who walks into the robot must not switch
+  // off the check against the walls (it did until stop 31, and the robot then drove into a pillar).
   const auto off = [&](double x, double y, const PersonObstacle& p) {
     return (Eigen::Vector2d(x, y) - p.at).norm() >= costmap_->robotRadius() + p.radius + 0.02;
   };
+  const bool map_now = costmap_->footprintClear(robot.x, robot.y);
+  const bool person_now = person_ && off(robot.x, robot.y, *person_);
   const auto clear = [&](double x, double y) {
-    if (!costmap_->footprintClear(x, y) || (person_ && !off(x, y, *person_))) return false;
+    if ((map_now && !costmap_->footprintClear(x, y)) || (person_now && !off(x, y, *person_))) return false;
     for (const PersonObstacle& o : others_)
-      if (!off(x, y, o)) return false;
+      if (off(robot.x, robot.y, o) && !off(x, y, o)) return false;
     return true;
   };
-  if (out.v > 0.0 && clear(robot.x, robot.y)) {
+  if (out.v > 0.0) {
     Pose2D p = robot;
     for (double t = 0.0; t < cfg.collision_time - 1e-9; t += 0.1) {
       p = integrateUnicycle(p, out, 0.1);
