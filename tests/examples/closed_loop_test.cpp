@@ -475,6 +475,9 @@ TEST(SimSuite, TheSuitesStackSeesThePersonAndABlindOneIsAWhatIf) {
   EXPECT_LT(seeing, blind - 1.0) << "the stack that sees the person drove through them as often";
   EXPECT_EQ(seeing_md.find("what-if"), std::string::npos);
   EXPECT_NE(blind_md.find("`--nav-blind`): a what-if"), std::string::npos);
+  // mcts and drl did not run: the maps' reward is checked against the baseline alone, not against a 0.000 of
+  // methods with no runs (stop 31).
+  EXPECT_NE(seeing_md.find("mcts and drl (ahead "), std::string::npos) << seeing_md;
 }
 
 TEST(SimBound, ARobotAlreadyInFormationWithAStandingPersonKeepsItEveryStep) {

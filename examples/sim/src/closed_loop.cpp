@@ -448,15 +448,22 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
     double best = -1e9;
     std::string best_name;
     for (const std::string& m : c.compare_on_maps) {
-      const double r = totals(result, c.maps_family, m).rewardPerStep();
-      if (r > best) best = r, best_name = m;
+      const ClosedLoopTotals t = totals(result, c.maps_family, m);
+      if (t.runs == 0) continue;  // not in this run (--methods): it has no reward to beat
+      if (t.rewardPerStep() > best) best = t.rewardPerStep(), best_name = m;
     }
     const double maps = totals(result, c.maps_family, def).rewardPerStep();
-    const double need = best >= 0 ? c.maps_reward_factor * best : best / c.maps_reward_factor;
-    check("maps_reward", maps >= need,
-          "`" + def + "`: reward/step on the maps " + fmt("%.3f", maps) +
-              " >= " + fmt("%.2f", c.maps_reward_factor) + " x the best of the baseline, mcts and drl (" +
-              best_name + " " + fmt("%.3f", best) + ")");
+    if (best_name.empty()) {
+      checks << "- not checked: `" << def
+             << "`'s reward/step on the maps against the best of the baseline, mcts "
+             << "and drl (none of them ran on the maps)\n";
+    } else {
+      const double need = best >= 0 ? c.maps_reward_factor * best : best / c.maps_reward_factor;
+      check("maps_reward", maps >= need,
+            "`" + def + "`: reward/step on the maps " + fmt("%.3f", maps) +
+                " >= " + fmt("%.2f", c.maps_reward_factor) + " x the best of the baseline, mcts and drl (" +
+                best_name + " " + fmt("%.3f", best) + ")");
+    }
   }
   if (!result.bound.empty()) {
     // A real robot is a unicycle under the bound's limits, so a run above its walk's bound is a wrong bound.
