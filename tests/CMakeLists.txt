@@ -16,7 +16,7 @@ endfunction()
 
 fa_test_folder(planner_tests planner followahead_planner followahead_io)
 
-foreach(dir train server viewer clients examples docker bench fuzz faults load)
+foreach(dir train server viewer clients examples docker bench fuzz faults load soak)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
