@@ -480,6 +480,50 @@ TEST(SimSuite, TheSuitesStackSeesThePersonAndABlindOneIsAWhatIf) {
   EXPECT_NE(seeing_md.find("mcts and drl (ahead "), std::string::npos) << seeing_md;
 }
 
+TEST(SimTotals, TheTimeSplitsByDistanceAndAlphaAndAddsUp) {
+  // Scored steps (step 0 is the start, not scored) at: in front, on the front's edge (45 deg), beside, on
+  // the side's edge (135 deg), behind, at the band's edges (1 m and 2 m), too close, 2-4 m, on 4 m, beyond.
+  const std::vector<std::pair<double, double>> at = {{1.5, 10.0},  {1.5, 45.0},  {1.5, 90.0},  {1.5, 135.0},
+                                                     {1.5, 170.0}, {1.0, 0.0},   {2.0, 150.0}, {0.5, 0.0},
+                                                     {3.0, 0.0},   {4.0, 100.0}, {5.0, 0.0}};
+  RunResult run;
+  run.steps.resize(at.size() + 1);
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    run.steps[k + 1].distance = at[k].first;
+    run.steps[k + 1].alpha_deg = at[k].second;
+  }
+  run.metrics.steps = static_cast<int>(at.size());
+  ClosedLoopResult r;
+  r.family_of["w.yaml"] = "maps";
+  r.runs["w.yaml"]["ahead"].push_back(run);
+  r.formation_blocked["w.yaml"] = 0.0;
+  const ClosedLoopTotals t = totals(r, "", "ahead");
+  EXPECT_EQ(t.band_front, 3);   // 10 and 45 deg at 1.5 m, 0 deg at 1 m
+  EXPECT_EQ(t.band_beside, 2);  // 90 and 135 deg
+  EXPECT_EQ(t.band_behind, 2);  // 170 deg, and 150 deg at 2 m
+  EXPECT_EQ(t.too_close, 1);
+  EXPECT_EQ(t.too_far, 2);  // 3 m and 4 m
+  EXPECT_EQ(t.far_off, 1);
+  EXPECT_EQ(t.band_front + t.band_beside + t.band_behind, t.in_band);
+  EXPECT_EQ(t.band_front + t.band_beside + t.band_behind + t.too_close + t.too_far + t.far_off, t.steps);
+
+  ClosedLoopSpec spec;
+  spec.methods = {"ahead"};
+  spec.default_method = "ahead";
+  spec.families.push_back({});
+  spec.families.back().id = "maps";
+  spec.families.back().title = "Maps";
+  spec.families.back().scenarios = {"w.yaml"};
+  int failed = 0;
+  const std::string md = closedLoopMarkdown(spec, r, failed);
+  EXPECT_NE(
+      md.find("| the whole suite | baseline: `ahead` (default) | 27.3 % | 18.2 % | 18.2 % | 9.1 % | 18.2 % | "
+              "9.1 % |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| maps | baseline: `ahead` (default) | 27.3 %"), std::string::npos) << md;
+}
+
 TEST(SimBound, ARobotAlreadyInFormationWithAStandingPersonKeepsItEveryStep) {
   const Scenario sc = walk({{0.0, 0.0, 0.0, 0.0}, {10.0, 0.0, 0.0, 0.0}}, {1.5, 0.0, 0.0});
   const FollowBound b = followBound(sc, FreeSpace{});

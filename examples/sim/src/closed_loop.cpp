@@ -119,8 +119,14 @@ void ClosedLoopTotals::add(const RunResult& run) {
   if (!run.steps.empty()) seconds += run.steps.back().t;
   for (std::size_t k = 1; k < run.steps.size(); ++k) {
     const StepRecord& s = run.steps[k];
-    in_band += s.distance >= 1.0 && s.distance <= 2.0;
+    const bool band = s.distance >= 1.0 && s.distance <= 2.0;
+    in_band += band;
     alpha_sum += s.alpha_deg;
+    if (band) {
+      (s.alpha_deg <= 45.0 ? band_front : s.alpha_deg <= 135.0 ? band_beside : band_behind) += 1;
+    } else {
+      (s.distance < 1.0 ? too_close : s.distance <= 4.0 ? too_far : far_off) += 1;
+    }
     occluded += s.occluded;
     reward_sum += s.reward;
   }
@@ -528,6 +534,30 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
   table("", "The whole suite");
   for (const ClosedLoopFamily& fam : spec.families)
     if (!fam.in_suite) table(fam.id, fam.title + " (outside the whole suite and its checks)");
+  // Where each method spends its time: the band's share split by |alpha|, and the rest by how far off. Every
+  // method over the whole suite; per family the baseline and the default.
+  md << "**Where the time goes** (share of the scored steps by the true distance and \\|alpha\\|: at 1-2 m "
+        "in front (\\|alpha\\| <= 45 deg), beside (45-135 deg) or behind (above 135 deg); out of the band "
+        "closer than 1 m, at 2-4 m or farther than 4 m; a row adds up to 100 %)\n\n"
+     << "| walks | method | at 1-2 m in front | at 1-2 m beside | at 1-2 m behind | closer than 1 m | 2-4 m "
+        "| "
+        "farther than 4 m |\n|---|---|---|---|---|---|---|---|\n";
+  const auto where = [&](const std::string& walks, const std::string& family, const std::string& m) {
+    const ClosedLoopTotals t = totals(result, family, m);
+    if (t.steps == 0) return;
+    std::string label = m == spec.baseline ? "baseline: `" + m + "`" : "`" + m + "`";
+    if (m == def) label += " (default)";
+    md << "| " << walks << " | " << label;
+    for (long n : {t.band_front, t.band_beside, t.band_behind, t.too_close, t.too_far, t.far_off})
+      md << " | " << fmt("%.1f %%", 100.0 * t.share(n));
+    md << " |\n";
+  };
+  for (const std::string& m : spec.methods) where("the whole suite", "", m);
+  for (const ClosedLoopFamily& fam : spec.families) {
+    where(fam.id, fam.id, spec.baseline);
+    if (def != spec.baseline) where(fam.id, fam.id, def);
+  }
+  md << "\n";
   if (!def.empty()) {
     // How far each row is from the default beyond the noise of which walks and seeds were drawn: a 0.4
     // point difference in time at 1-2 m over three seeds says nothing unless its interval excludes 0.

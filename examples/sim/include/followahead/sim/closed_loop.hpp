@@ -93,6 +93,10 @@ struct ClosedLoopTotals {
   long in_band = 0;
   double alpha_sum = 0.0;
   long occluded = 0;
+  /// Where the scored steps were, by the true distance and |alpha|: at 1-2 m in front (|alpha| <= 45 deg),
+  /// beside (45-135 deg) and behind (above 135 deg); closer than 1 m; 2-4 m; farther than 4 m. The six add
+  /// up to `steps`: where a method loses its time at 1-2 m, and where it is in the band but not ahead.
+  long band_front = 0, band_beside = 0, band_behind = 0, too_close = 0, too_far = 0, far_off = 0;
   int lost = 0;
   int lost_keepable = 0;
   double reward_sum = 0.0;
@@ -110,6 +114,7 @@ struct ClosedLoopTotals {
   double sharePersonTouched() const { return seconds > 0 ? person_touch_time / seconds : 0.0; }
   double shareOthersTouched() const { return seconds > 0 ? others_touch_time / seconds : 0.0; }
   double shareOccluded() const { return steps ? static_cast<double>(occluded) / steps : 0.0; }
+  double share(long n) const { return steps ? static_cast<double>(n) / steps : 0.0; }
   double rewardPerStep() const { return steps ? reward_sum / steps : 0.0; }
   double jerk() const { return steps ? jerk_weighted / steps : 0.0; }
   double planMsQuantile(double q) const;
