@@ -1,6 +1,10 @@
 # fa-sim's library: the simulator itself (eq. 1 scoring, unicycle limits, scenario errors, closed loop), and
 # its --server mode against the real fa-server.
 fa_test_folder(sim_tests . followahead_sim)
+# The bridge model of the simulator against the real fa-bridge's defaults (SimBridge).
+if(TARGET sim_tests AND TARGET followahead_bridge)
+  target_link_libraries(sim_tests PRIVATE followahead_bridge)
+endif()
 if(TARGET sim_tests AND TARGET fa-server)
   target_compile_definitions(sim_tests PRIVATE FA_SERVER_BIN="$<TARGET_FILE:fa-server>")
   add_dependencies(sim_tests fa-server)

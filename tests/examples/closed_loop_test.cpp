@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "followahead/bridge/bridge_core.hpp"
 #include "followahead/io/map_io.hpp"
 #include "followahead/occupancy_grid.hpp"
 #include "followahead/sim/bound.hpp"
@@ -478,6 +479,18 @@ TEST(SimSuite, TheSuitesStackSeesThePersonAndABlindOneIsAWhatIf) {
   // mcts and drl did not run: the maps' reward is checked against the baseline alone, not against a 0.000 of
   // methods with no runs (stop 31).
   EXPECT_NE(seeing_md.find("mcts and drl (ahead "), std::string::npos) << seeing_md;
+}
+
+TEST(SimBridge, TheModelWaitsAndSendsAsFaBridgeDoesByDefault) {
+  // The suite's figures are for a robot behind fa-bridge: its bridge model must hold, seek, re-acquire and
+  // re-send goals on fa-bridge's own defaults (until stop 32 it held 0.5 s later than the bridge).
+  const BridgeSpec model;
+  const bridge::BridgeConfig real;
+  EXPECT_DOUBLE_EQ(model.hold_after, real.occlusion_tolerance);
+  EXPECT_DOUBLE_EQ(model.seek_for, real.seek_time);
+  EXPECT_DOUBLE_EQ(model.reacquire_after, real.occlusion_after);
+  EXPECT_DOUBLE_EQ(model.goal_min_move, real.goal_min_move);
+  EXPECT_DOUBLE_EQ(model.goal_min_turn, real.goal_min_turn);
 }
 
 TEST(SimTotals, TheTimeSplitsByDistanceAndAlphaAndAddsUp) {

@@ -2,7 +2,7 @@
 # fa-sim closed-loop runs it (and fa-sim report puts it in examples/results/REPORT.md). Every walk is simulated with
 # the defaults of fa-sim: the tracker reports the person at 10 Hz with 0.05 m of Gaussian noise, drops 10 % of the
 # reports, sees nothing through walls or beyond 8 m and gives no heading; the bridge plans every 0.5 s with the last
-# 3 s of reports, holds after 2 s without one and hands a goal over only when it moved 0.15 m or turned 11.5 deg; the
+# 3 s of reports, holds after 1.5 s without one and hands a goal over only when it moved 0.15 m or turned 11.5 deg; the
 # navigation stack plans over the map inflated by the footprint + 0.15 m and over the person (nav_sees_person,
 # below) and follows with regulated pure pursuit (v <= 0.65 m/s, |omega| <= 2 rad/s, 1 m/s^2). Scores use the true
 # poses.

@@ -468,7 +468,7 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory,
           "m of "
           "noise, drops 10 % of its reports, sees nothing through walls or beyond 8 m and gives no heading; "
           "the "
-          "bridge plans every 0.5 s with the last 3 s of reports, holds after 2 s without one and hands a "
+          "bridge plans every 0.5 s with the last 3 s of reports, holds after 1.5 s without one and hands a "
           "goal over "
           "only when it moved 0.15 m or turned 11.5 deg; the navigation stack plans over the map inflated by "
           "the "

@@ -198,10 +198,9 @@ struct RunResult {
 
 /// What fa-bridge does between the tracker and the planner, and between the planner and the base.
 struct BridgeSpec {
-  /// s without a detection: hold (or seek). fa-bridge does so after its occlusion_tolerance, 1.5 s from the
-  /// newest pose; this model 0.5 s later, as REPORT.md's figures were made (a small difference on the tuning
-  /// seeds; to be aligned when the report's reading is next rewritten).
-  double hold_after = 2.0;
+  /// s without a detection: hold (or seek), as fa-bridge does after its occlusion_tolerance, 1.5 s from the
+  /// newest pose (until stop 32 this model waited 2 s, 0.5 s longer than the bridge it stands for).
+  double hold_after = 1.5;
   double seek_for = 8.0;  ///< s after hold_after that a seeking method (MethodSpec::seek) still plans
   /// Re-acquisition (MethodSpec::reacquire; fa-bridge's reacquire_near): unseen longer than reacquire_after
   /// (fa-bridge's occlusion_after), a planned goal within reacquire_near of the robot becomes the newest
