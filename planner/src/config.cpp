@@ -57,6 +57,8 @@ void SearchConfig::validate() const {
           "must be in [0, 1] m");
   require(std::isfinite(person_margin_cost) && person_margin_cost >= 1.0 && person_margin_cost <= 1000.0,
           "person_margin_cost", "must be in [1, 1000]");
+  require(std::isfinite(heading_hold) && heading_hold >= 0.0 && heading_hold <= 3.15, "heading_hold",
+          "must be in [0, 3.15] rad");
   require(std::isfinite(occlusion_penalty) && occlusion_penalty >= 0.0 && occlusion_penalty <= 4.0,
           "occlusion_penalty", "must be in [0, 4]");
   require(std::isfinite(sight.sensor_height) && sight.sensor_height >= 0.0, "sight.sensor_height",

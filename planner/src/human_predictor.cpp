@@ -164,6 +164,12 @@ bool walking(std::span<const HumanSample> samples, const CvState& cv, const Pred
   return fit.velocity.norm() >= std::max(config.still_speed, 2.0 * se);
 }
 
+// Whether the filter's walking heading is more uncertain than config.max_heading_std allows (never at 0).
+bool headingTooUncertain(const CvState& cv, const PredictorConfig& config) {
+  return config.max_heading_std > 0.0 &&
+         std::atan2(cv.velocity_std, cv.velocity.norm()) > config.max_heading_std;
+}
+
 // Heading of a standing person seen through noisy positions: the newest given theta, else the direction of
 // the newest displacement (from the newest sample back through the whole history) clearly longer than the
 // noise (4 sigma sqrt 2, at least 0.15 m). `known` is false when there is neither: the heading is then a
@@ -188,7 +194,7 @@ std::vector<TimedPose> predictCv(std::span<const HumanSample> history, int steps
   const std::span<const HumanSample> samples = history.subspan(windowStart(history, config.window));
   const CvState cv = filterCv(samples, config);
   const double t_now = history.back().t;
-  const bool moving = walking(samples, cv, config);
+  const bool moving = walking(samples, cv, config) && !headingTooUncertain(cv, config);
   const Eigen::Vector2d velocity = moving ? cv.velocity : Eigen::Vector2d::Zero();
   bool known = true;
   const double theta = moving ? std::atan2(cv.velocity.y(), cv.velocity.x())
@@ -228,7 +234,7 @@ std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int ste
     return predictCv(history, steps, t_from, config, info);
   }
   const CvState cv = filterCv(samples, config);
-  if (!walking(samples, cv, config)) {
+  if (!walking(samples, cv, config) || headingTooUncertain(cv, config)) {
     return predictCv(history, steps, t_from, config, info);
   }
   if (info) *info = {false, true, std::atan2(cv.velocity_std, cv.velocity.norm())};
@@ -311,6 +317,9 @@ std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int ste
 void PredictorConfig::validate() const {
   if (kind != PredictorKind::Linear && kind != PredictorKind::Ctrv && kind != PredictorKind::Cv) {
     throw std::invalid_argument("PredictorConfig.kind: unknown kind");
+  }
+  if (!std::isfinite(max_heading_std) || max_heading_std < 0.0 || max_heading_std > 3.15) {
+    throw std::invalid_argument("PredictorConfig.max_heading_std: must be in [0, 3.15] rad");
   }
   if (!std::isfinite(acceleration_density) || acceleration_density <= 0.0) {
     throw std::invalid_argument("PredictorConfig.acceleration_density: must be finite and > 0");

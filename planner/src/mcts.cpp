@@ -479,6 +479,7 @@ PlanStatus Planner::plan(const PlanRequest& request, const World& world, const S
     PredictorConfig pc;
     pc.kind = config.predictor;
     pc.time_step = config.time_step;
+    if (config.method == SearchMethod::Lead) pc.max_heading_std = config.heading_hold;
     PredictionInfo info;
     person_ = HumanPredictor(pc).predict(request.history, predictionSteps(config), t_from, &info);
     if (config.method == SearchMethod::Lead) faceRobotIfHeadingUnknown(info, request.robot, person_);

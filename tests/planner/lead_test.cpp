@@ -224,6 +224,31 @@ TEST(Lead, InFreeSpaceTheGoalIsInFrontOfTheWalker) {
   EXPECT_EQ(r.tree[static_cast<std::size_t>(r.goal_node)].depth, config.max_depth);
 }
 
+// heading_hold reaches Lead's prediction: a walker whose heading is more uncertain than it is predicted
+// standing (here any uncertainty at all), and the other methods never hold.
+TEST(Lead, AHeadingHoldPredictsAnUncertainWalkerStanding) {
+  Planner planner(steeringNet());
+  const PlanRequest req = walkRequest({1.5, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.5);
+  SearchConfig config = leadConfig();
+  const PlanResult walking = planner.plan(req, FreeSpace{}, config, budget(300));
+  ASSERT_EQ(walking.status, PlanStatus::Ok) << walking.reason;
+  EXPECT_GT(walking.human_prediction.back().x - walking.human_prediction.front().x, 1.0);
+  config.heading_hold = 1e-9;
+  const PlanResult held = planner.plan(req, FreeSpace{}, config, budget(300));
+  ASSERT_EQ(held.status, PlanStatus::Ok) << held.reason;
+  EXPECT_DOUBLE_EQ(held.human_prediction.back().x, held.human_prediction.front().x);
+  SearchConfig paper = SearchConfig::paper();
+  paper.predictor = PredictorKind::Cv;
+  paper.heading_hold = 1e-9;
+  const PlanResult mcts_drl = planner.plan(req, FreeSpace{}, paper, budget(300));
+  EXPECT_GT(mcts_drl.human_prediction.back().x - mcts_drl.human_prediction.front().x, 1.0);
+  SearchConfig bad = leadConfig();
+  bad.heading_hold = -0.1;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad.heading_hold = 3.2;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
 // Eq. 1 is clipped at -1: from alpha of about 90 deg on, every pose is worth the same, so the search could
 // not tell a robot level with the person from one further behind. Its own floor (-2 by default) keeps that.
 TEST(Lead, BesideThePersonTheSearchStillSeesWhichWayIsNearerTheFront) {

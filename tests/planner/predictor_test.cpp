@@ -224,6 +224,38 @@ TEST(CvPredictor, StandingPersonWithNoiseStaysPut) {
   }
 }
 
+// A slow walker seen through the tracker's noise: the filter walks them on, with a heading it is unsure of.
+// Above max_heading_std of uncertainty the person is predicted standing; a clear walk is never held.
+TEST(CvPredictor, AHeadingTooUncertainIsHeldAsStanding) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<HumanSample> h;
+  for (double t : regularTimes(0.0, 3.0, 0.1))
+    h.push_back({t, 1.0 + 0.25 * t + noise(rng), 2.0 + noise(rng), {}});
+  for (PredictorKind kind : {PredictorKind::Cv, PredictorKind::Ctrv}) {
+    PredictionInfo free_info;
+    const std::vector<TimedPose> walked = HumanPredictor({.kind = kind}).predict(h, 6, 3.0, &free_info);
+    ASSERT_FALSE(free_info.standing);
+    ASSERT_GT(free_info.heading_std, 0.0);
+    EXPECT_GT(walked[6].x - walked[0].x, 0.5);  // walked on at about 0.25 m/s
+    const auto predictHeldAbove = [&](double max_std, PredictionInfo& info) {
+      return HumanPredictor({.kind = kind, .max_heading_std = max_std}).predict(h, 6, 3.0, &info);
+    };
+    PredictionInfo held_info, kept_info;
+    const std::vector<TimedPose> held = predictHeldAbove(0.9 * free_info.heading_std, held_info);
+    EXPECT_TRUE(held_info.standing);
+    EXPECT_DOUBLE_EQ(held[6].x, held[0].x);
+    EXPECT_DOUBLE_EQ(held[6].y, held[0].y);
+    const std::vector<TimedPose> kept = predictHeldAbove(1.1 * free_info.heading_std, kept_info);
+    EXPECT_FALSE(kept_info.standing);
+    EXPECT_DOUBLE_EQ(kept[6].x, walked[6].x);
+  }
+  const auto clear = line(regularTimes(0.0, 3.0, 0.1), 0.0, 0.0, 0.8, 0.0);
+  PredictionInfo info;
+  HumanPredictor({.kind = PredictorKind::Cv, .max_heading_std = 0.8}).predict(clear, 6, 3.0, &info);
+  EXPECT_FALSE(info.standing);
+}
+
 TEST(Predictor, PredictsFromALaterTime) {
   const auto h = line(regularTimes(0.0, 3.0, 0.1), 0.0, 0.0, 0.5, 0.0);
   for (PredictorKind kind : {PredictorKind::Linear, PredictorKind::Cv, PredictorKind::Ctrv}) {
@@ -248,6 +280,8 @@ TEST(PredictorConfig, ValidateNamesTheField) {
   }
   EXPECT_THROW(HumanPredictor({.acceleration_density = 0.0}), std::invalid_argument);
   EXPECT_THROW(HumanPredictor({.min_position_noise = -1.0}), std::invalid_argument);
+  EXPECT_THROW(HumanPredictor({.max_heading_std = -0.1}), std::invalid_argument);
+  EXPECT_THROW(HumanPredictor({.max_heading_std = 4.0}), std::invalid_argument);
 }
 
 }  // namespace

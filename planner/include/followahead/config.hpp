@@ -89,6 +89,12 @@ struct SearchConfig {
   /// stop 26, row `lead_wall_margin`), a path squeezing past the person looks cheap to the search while the
   /// robot's own stack takes the long way round, or turns on the spot as its way flips side (REPORT.md).
   double person_margin_cost = 20.0;
+  /// rad: predict a walking person whose heading is this uncertain (the Cv filter's atan2(velocity std,
+  /// speed)) as standing (PredictorConfig::max_heading_std), so that the robot waits rather than chasing a
+  /// noisy heading when someone slows down. 0: off, the default: at 0.8 it kept the person at 1-2 m longer on
+  /// the tracks and among other people, not by the rule's margin over the suite (REPORT.md,
+  /// `lead_heading_hold`).
+  double heading_hold = 0.0;
 
   void validate() const;
 

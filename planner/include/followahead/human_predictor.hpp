@@ -35,6 +35,10 @@ struct PredictorConfig {
   /// Cv / Ctrv: the smallest position noise the filter assumes (metres, standard deviation); the noise is
   /// otherwise estimated from the samples' second differences.
   double min_position_noise = 0.01;
+  /// Cv / Ctrv: a walking person whose heading is this uncertain (rad: the filter's atan2(velocity std,
+  /// speed)) is predicted standing, with the heading a standing person gets: a planner then waits rather
+  /// than chasing a heading the noise may have made. 0: never.
+  double max_heading_std = 0.0;
   void validate() const;  ///< throws std::invalid_argument
 };
 
