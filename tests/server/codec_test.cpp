@@ -77,6 +77,7 @@ api::PlanRequest leadRequest() {
   o.person_radius = 0.4;        // not the default (0.25), so that a value ignored shows
   o.occlusion_penalty = 2.0;    // nor this (0)
   o.person_margin_cost = 30.0;  // nor this (20)
+  o.heading_hold = 0.8;         // nor this (0)
   return r;
 }
 
@@ -143,6 +144,7 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   EXPECT_DOUBLE_EQ(q.config.person_radius, 0.4);
   EXPECT_DOUBLE_EQ(q.config.occlusion_penalty, 2.0);
   EXPECT_DOUBLE_EQ(q.config.person_margin_cost, 30.0);
+  EXPECT_DOUBLE_EQ(q.config.heading_hold, 0.8);
   EXPECT_EQ(q.request.now, std::optional<double>(11.25));
   auto back = api::planRequestFromJson(json::parse(text));
   ASSERT_TRUE(back);
@@ -195,6 +197,12 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   ASSERT_TRUE(problem);
   EXPECT_EQ(problem->kind, server::ProblemKind::SchemaViolation);
   EXPECT_EQ(problem->errors.at(0).pointer, "/options/person_margin_cost");
+  json hold_all = api::toJson(leadRequest());
+  hold_all["options"]["heading_hold"] = 4.0;  // beyond pi: every walker would stand
+  problem = server::decodePlanRequest(hold_all.dump(), schemas(), 20000, q);
+  ASSERT_TRUE(problem);
+  EXPECT_EQ(problem->kind, server::ProblemKind::SchemaViolation);
+  EXPECT_EQ(problem->errors.at(0).pointer, "/options/heading_hold");
 }
 
 TEST(Codec, TheApisRulesAreOnePlaceForBothSides) {

@@ -57,7 +57,8 @@ std::string infoJson(const ServiceState& s) {
                   d.formation_tail,
                   d.person_radius,
                   d.occlusion_penalty,
-                  d.person_margin_cost};
+                  d.person_margin_cost,
+                  d.heading_hold};
   info.limits.max_expansions = s.config.max_expansions;
   info.limits.max_body_kb = static_cast<long long>(s.config.max_body_kb);
   info.limits.max_map_pixels = s.config.max_map_pixels;

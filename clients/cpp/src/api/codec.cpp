@@ -276,6 +276,7 @@ ojson toJson(const PlanRequest& r) {
   if (p.person_radius) o["person_radius"] = *p.person_radius;
   if (p.occlusion_penalty) o["occlusion_penalty"] = *p.occlusion_penalty;
   if (p.person_margin_cost) o["person_margin_cost"] = *p.person_margin_cost;
+  if (p.heading_hold) o["heading_hold"] = *p.heading_hold;
   if (!o.empty()) j["options"] = std::move(o);
   return j;
 }
@@ -349,6 +350,7 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
     opt.person_radius = in.optNumber(*o, "person_radius", p);
     opt.occlusion_penalty = in.optNumber(*o, "occlusion_penalty", p);
     opt.person_margin_cost = in.optNumber(*o, "person_margin_cost", p);
+    opt.heading_hold = in.optNumber(*o, "heading_hold", p);
   }
   return in.result(std::move(r));
 }
@@ -443,7 +445,8 @@ std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
                                     {o.reward_floor, "reward_floor"},
                                     {o.person_radius, "person_radius"},
                                     {o.occlusion_penalty, "occlusion_penalty"},
-                                    {o.person_margin_cost, "person_margin_cost"}}) {
+                                    {o.person_margin_cost, "person_margin_cost"},
+                                    {o.heading_hold, "heading_hold"}}) {
     if (value && !std::isfinite(*value))
       errors.push_back({std::string("/options/") + name, "number is not finite"});
   }
@@ -1017,7 +1020,8 @@ ojson toJson(const Info& info) {
                {"formation_tail", d.formation_tail},
                {"person_radius", d.person_radius},
                {"occlusion_penalty", d.occlusion_penalty},
-               {"person_margin_cost", d.person_margin_cost}}},
+               {"person_margin_cost", d.person_margin_cost},
+               {"heading_hold", d.heading_hold}}},
              {"limits",
               {{"max_expansions", l.max_expansions},
                {"max_body_kb", l.max_body_kb},

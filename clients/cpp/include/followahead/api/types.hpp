@@ -72,6 +72,7 @@ struct PlanOptions {
   std::optional<double> person_radius;       ///< m of the person's body that the robot's moves keep off
   std::optional<double> occlusion_penalty;   ///< how much less than the floor a step out of sight is worth
   std::optional<double> person_margin_cost;  ///< per metre of path inside the margin round the person
+  std::optional<double> heading_hold;        ///< rad: a walker's heading this uncertain is predicted standing
   std::optional<std::uint64_t> seed;
 };
 
@@ -227,6 +228,7 @@ struct Info {
     double person_radius = 0.25;
     double occlusion_penalty = 0.0;
     double person_margin_cost = 20.0;
+    double heading_hold = 0.0;
   } planner;
   struct Limits {
     int max_expansions = 0;
