@@ -116,6 +116,7 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
     o.person_radius = config.person_radius;
     o.occlusion_penalty = config.occlusion_penalty;
     o.person_margin_cost = config.person_margin_cost;
+    o.heading_hold = config.heading_hold;
   }
 
   auto result = impl_->client->plan(r);

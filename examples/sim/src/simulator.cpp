@@ -105,6 +105,10 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec no_follow = lead("lead_no_follow", PredictorKind::Cv);
   no_follow.follow_behind = false;
   t.push_back(no_follow);
+  // A candidate of stops 31-32: a walker whose heading is this uncertain is predicted standing.
+  MethodSpec heading_hold = lead("lead_heading_hold", PredictorKind::Cv);
+  heading_hold.heading_hold = 0.8;
+  t.push_back(heading_hold);
   MethodSpec reacquire = lead("lead_reacquire", PredictorKind::Cv);
   reacquire.reacquire = true;
   t.push_back(reacquire);
@@ -366,6 +370,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   config.person_radius = method.person_radius;
   config.occlusion_penalty = method.occlusion_penalty;
   config.person_margin_cost = method.person_margin_cost;
+  config.heading_hold = method.heading_hold;
   config.max_speed = drive == DriveMode::NavStack ? opt.nav.max_speed : opt.limits.v_max;
   config.robot_radius = sc.robot.radius;  // the contact check below uses the radius alone
   config.safety_margin = sc.robot.plan_margin;

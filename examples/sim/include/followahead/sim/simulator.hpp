@@ -53,6 +53,7 @@ struct MethodSpec {
   double person_radius = SearchConfig{}.person_radius;  ///< m: Lead's paths go round the person's body
   double occlusion_penalty = SearchConfig{}.occlusion_penalty;  ///< Lead: a step out of sight below the floor
   double person_margin_cost = SearchConfig{}.person_margin_cost;  ///< Lead: per metre in the person's margin
+  double heading_hold = SearchConfig{}.heading_hold;  ///< Lead: rad of heading std predicted as standing
   /// The bridge keeps planning for BridgeSpec::seek_for seconds after it would hold for a person out of
   /// sight: from the last history, the request's `now` the robot's time, so the service predicts the person
   /// forward and the robot goes where they are likely to be instead of stopping where it lost them.
