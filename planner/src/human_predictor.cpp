@@ -164,10 +164,12 @@ bool walking(std::span<const HumanSample> samples, const CvState& cv, const Pred
   return fit.velocity.norm() >= std::max(config.still_speed, 2.0 * se);
 }
 
+// Standard deviation (rad) of the filter's walking heading.
+double headingStd(const CvState& cv) { return std::atan2(cv.velocity_std, cv.velocity.norm()); }
+
 // Whether the filter's walking heading is more uncertain than config.max_heading_std allows (never at 0).
 bool headingTooUncertain(const CvState& cv, const PredictorConfig& config) {
-  return config.max_heading_std > 0.0 &&
-         std::atan2(cv.velocity_std, cv.velocity.norm()) > config.max_heading_std;
+  return config.max_heading_std > 0.0 && headingStd(cv) > config.max_heading_std;
 }
 
 // Heading of a standing person seen through noisy positions: the newest given theta, else the direction of
@@ -199,7 +201,7 @@ std::vector<TimedPose> predictCv(std::span<const HumanSample> history, int steps
   bool known = true;
   const double theta = moving ? std::atan2(cv.velocity.y(), cv.velocity.x())
                               : standingHeadingOverNoise(history, cv.position_noise, known);
-  if (info) *info = {!moving, known, moving ? std::atan2(cv.velocity_std, cv.velocity.norm()) : 0.0};
+  if (info) *info = {!moving, known, moving ? headingStd(cv) : 0.0};
   std::vector<TimedPose> out;
   out.reserve(static_cast<std::size_t>(steps) + 1);
   for (int k = 0; k <= steps; ++k) {
@@ -237,7 +239,7 @@ std::vector<TimedPose> predictCtrv(std::span<const HumanSample> history, int ste
   if (!walking(samples, cv, config) || headingTooUncertain(cv, config)) {
     return predictCv(history, steps, t_from, config, info);
   }
-  if (info) *info = {false, true, std::atan2(cv.velocity_std, cv.velocity.norm())};
+  if (info) *info = {false, true, headingStd(cv)};
   const double t_now = history.back().t;
   const double min_chord = std::max(kMinDisplacement, 4.0 * cv.position_noise);
   std::vector<std::size_t> knots;  // sample indices, newest last, consecutive ones >= min_chord apart

@@ -539,9 +539,8 @@ std::string closedLoopMarkdown(const ClosedLoopSpec& spec, const ClosedLoopResul
   md << "**Where the time goes** (share of the scored steps by the true distance and \\|alpha\\|: at 1-2 m "
         "in front (\\|alpha\\| <= 45 deg), beside (45-135 deg) or behind (above 135 deg); out of the band "
         "closer than 1 m, at 2-4 m or farther than 4 m; a row adds up to 100 %)\n\n"
-     << "| walks | method | at 1-2 m in front | at 1-2 m beside | at 1-2 m behind | closer than 1 m | 2-4 m "
-        "| "
-        "farther than 4 m |\n|---|---|---|---|---|---|---|---|\n";
+     << "| walks | method | at 1-2 m in front | at 1-2 m beside | at 1-2 m behind | closer than 1 m | "
+        "2-4 m | farther than 4 m |\n|---|---|---|---|---|---|---|---|\n";
   const auto where = [&](const std::string& walks, const std::string& family, const std::string& m) {
     const ClosedLoopTotals t = totals(result, family, m);
     if (t.steps == 0) return;
