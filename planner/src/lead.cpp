@@ -25,9 +25,8 @@ constexpr double kMinDisc = 0.05;       // m
 // at the default occlusion_penalty 0, so the search waits or goes round rather than through them.
 constexpr double kBodyPenalty = 1.0;
 
-// The formation tail: weight of the time to reach the formation point where obstacles are near the person
-// (against 1 in open space), and the clearance round the person that counts as open space beyond the lead.
-constexpr double kFormationNearWeight = 0.1;
+// The formation tail counts where the space round the person is open: nothing (no obstacle, no one else)
+// within the lead and this much more.
 constexpr double kOpenBeyondLead = 1.0;  // m
 
 constexpr std::size_t kMaxCandidates = 127;  // a node's action index is an int8_t
@@ -498,12 +497,12 @@ class Lead {
   // Beyond the horizon: the robot still has to close the distance to the person round the obstacles (the
   // cost-to-go: the shortest path to the person at the horizon, less the lead and half a metre, at max_speed,
   // every step of it worth reward_floor), then the leaf value. In the units of the horizon's discounted
-  // rewards. With formation_tail, the steps are instead (towards) those to reach the formation point lead
-  // ahead of the walking person, less half a metre: a robot behind or beside the person, or too close in
-  // front of them, has further to go than its distance says, at the speed the walker leaves it. In open space
-  // that counts in full; near obstacles, where the horizon's sight terms must decide (in full it lost the
-  // person at junctions on the tuning seeds), a tenth of the difference. Only where the formation point is
-  // free and in the person's sight: it is the same for every candidate of a hypothesis.
+  // rewards. With formation_tail, where the space round the person is open, the steps are instead those to
+  // reach the formation point lead ahead of the walking person, less half a metre: a robot behind or beside
+  // the person, or too close in front of them, has further to go than its distance says, at the speed the
+  // walker leaves it. Near obstacles the horizon's sight terms must decide (with the tail counted there the
+  // robot lost the person at junctions, REPORT.md's `lead_formation` until stop 33), and near other people
+  // the way to the front may run through them (the crowd lost the person more often with it).
   double tail(const Pose2D& robot, const Pose2D& person, std::size_t h) {
     double distance = std::hypot(person.x - robot.x, person.y - robot.y);
     if (bounded_ && !world_.segmentClear({robot.x, robot.y}, {person.x, person.y}, c_.robot_radius)) {
@@ -514,36 +513,38 @@ class Lead {
       distance = std::min(s_.to_person[h].length(robot.x, robot.y), kFar);
     }
     double steps = std::max(0.0, distance - c_.lead_distance - 0.5) / (c_.max_speed * c_.time_step);
-    if (c_.formation_tail) {
+    if (c_.formation_tail && openAround(person, h)) {
       const Eigen::Vector2d heading(std::cos(person.theta), std::sin(person.theta));
       const Eigen::Vector2d at(person.x, person.y), front = at + c_.lead_distance * heading;
-      if (formation_weight_[h] < 0.0) {  // once per hypothesis: it depends on the person alone
-        const double open = c_.lead_distance + kOpenBeyondLead;
-        double w = 1.0;
-        if (bounded_) {
-          if (world_.exactClearance(front.x(), front.y(), radius_) < radius_ ||
-              !world_.segmentClear(at, front, c_.robot_radius))
-            w = 0.0;
-          else if (world_.exactClearance(person.x, person.y, open) < open)
-            w = kFormationNearWeight;
-        }
-        formation_weight_[h] = w;
-      }
-      const double weight = formation_weight_[h];
-      if (weight > 0.0) {
-        const Pose2D before = humanAt(depth_ - 1, h);
-        const Eigen::Vector2d velocity = (at - Eigen::Vector2d(before.x, before.y)) / c_.time_step;
-        const double straight = std::hypot(person.x - robot.x, person.y - robot.y);
-        const double v = c_.max_speed;
-        const double t = interceptTime(front - Eigen::Vector2d(robot.x, robot.y), velocity, v) +
-                         std::max(0.0, distance - straight) / v;  // the detour round obstacles
-        steps += weight * std::max(0.0, std::max(0.0, t - 0.5 / v) / c_.time_step - steps);
-      }
+      const Pose2D before = humanAt(depth_ - 1, h);
+      const Eigen::Vector2d velocity = (at - Eigen::Vector2d(before.x, before.y)) / c_.time_step;
+      const double straight = std::hypot(person.x - robot.x, person.y - robot.y);
+      const double v = c_.max_speed;
+      const double t = interceptTime(front - Eigen::Vector2d(robot.x, robot.y), velocity, v) +
+                       std::max(0.0, distance - straight) / v;  // the detour round obstacles
+      steps = std::max(steps, std::max(0.0, t - 0.5 / v) / c_.time_step);
     }
     const double g = c_.discount, gn = std::pow(g, steps);
     const double floor = c_.reward_floor;
     const double closing = g < 1.0 ? floor * g * (1.0 - gn) / (1.0 - g) : floor * steps;
     return closing + gn * leaf(robot, person);
+  }
+
+  // Whether nothing is within lead_distance + kOpenBeyondLead of the person at the horizon (hypothesis h):
+  // no obstacle, and no one else where their velocity takes them by then. Once per hypothesis: it is the
+  // same for every candidate.
+  bool openAround(const Pose2D& person, std::size_t h) {
+    if (open_[h] < 0) {
+      const double open = c_.lead_distance + kOpenBeyondLead;
+      bool clear = !bounded_ || world_.exactClearance(person.x, person.y, open) >= open;
+      const double at = depth_ * c_.time_step;
+      for (const PersonDisc& b : bodies_) {
+        if (std::hypot(b.x + at * b.vx - person.x, b.y + at * b.vy - person.y) - b.radius < open)
+          clear = false;
+      }
+      open_[h] = clear ? 1 : 0;
+    }
+    return open_[h] == 1;
   }
 
   // What the search adds beyond its horizon, in the units of its own discounted rewards.
@@ -619,7 +620,7 @@ class Lead {
   Eigen::Vector2d person_at_{0.0, 0.0};  ///< the person's body now (person_radius > 0)
   double disc_radius_ = 0.0;             ///< its radius in the paths; 0: not planned round
   bool to_person_ready_[4] = {false, false, false, false};
-  double formation_weight_[4] = {-1.0, -1.0, -1.0, -1.0};  ///< per hypothesis; < 0: not yet known
+  int open_[4] = {-1, -1, -1, -1};  ///< per hypothesis: openAround's answer, 1 or 0; < 0: not yet known
   double root_value_sum_ = 0.0;
   std::vector<std::size_t> level_start_;
   std::vector<std::size_t> rank_;

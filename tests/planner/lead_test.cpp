@@ -348,6 +348,30 @@ TEST(Lead, TheFormationTailTakesARobotBehindTheWalkerNearerTheFront) {
   EXPECT_LT(miss(true), miss(false) - 0.3);
 }
 
+// The formation tail counts only where the space round the person is open: someone standing 1.5 m beside
+// where the walker will be, or a wall as near, leaves the plan as the distance-only tail has it; someone 6 m
+// off does not.
+TEST(Lead, TheFormationTailCountsOnlyWhereNothingIsNearThePerson) {
+  Planner planner(steeringNet());
+  const OccupancyGrid open = GridBuilder(20, 20, -10, -10).build();
+  const OccupancyGrid wall = GridBuilder(20, 20, -10, -10).box(-10.0, 1.5, 10.0, 1.7).build();
+  auto miss = [&](bool formation_tail, std::vector<PersonDisc> people, const OccupancyGrid& world) {
+    SearchConfig c = leadConfig();
+    c.formation_tail = formation_tail;
+    PlanRequest req = walkRequest({-1.5, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.5);
+    req.people = std::move(people);
+    const PlanResult r = planner.plan(req, world, c, budget(300));
+    EXPECT_EQ(r.status, PlanStatus::Ok) << r.reason;
+    const TimedPose& p = r.human_prediction.back();
+    const Pose2D& end = r.path.back();
+    return std::hypot(end.x - (p.x + 1.5 * std::cos(p.theta)), end.y - (p.y + 1.5 * std::sin(p.theta)));
+  };
+  const std::vector<PersonDisc> near = {{1.5, 1.5, 0.25, 0.0, 0.0}}, far = {{1.5, 6.0, 0.25, 0.0, 0.0}};
+  EXPECT_LT(miss(true, far, open), miss(false, far, open) - 0.3) << "in the open the tail counts";
+  EXPECT_DOUBLE_EQ(miss(true, near, open), miss(false, near, open));
+  EXPECT_DOUBLE_EQ(miss(true, {}, wall), miss(false, {}, wall));
+}
+
 // A robot 0.9 m behind a slow walker reaches the front fastest straight through them, and a navigation stack
 // that plans over the map alone would drive it so. With person_radius the plan goes round the person's body.
 TEST(Lead, APersonRadiusTakesAnOvertakingRobotRoundThePerson) {
