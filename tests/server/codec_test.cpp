@@ -73,11 +73,11 @@ api::PlanRequest leadRequest() {
   o.reward_floor = -3.0;
   o.keep_pace = false;
   o.follow_behind = false;
-  o.formation_tail = true;
-  o.person_radius = 0.4;        // not the default (0.25), so that a value ignored shows
+  o.formation_tail = false;     // not the default (true), so that a value ignored shows
+  o.person_radius = 0.4;        // nor this (0.25)
   o.occlusion_penalty = 2.0;    // nor this (0)
   o.person_margin_cost = 30.0;  // nor this (20)
-  o.heading_hold = 0.8;         // nor this (0)
+  o.heading_hold = 0.3;         // nor this (0.8)
   return r;
 }
 
@@ -140,11 +140,11 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   EXPECT_DOUBLE_EQ(q.config.reward_floor, -3.0);
   EXPECT_FALSE(q.config.keep_pace);
   EXPECT_FALSE(q.config.follow_behind);
-  EXPECT_TRUE(q.config.formation_tail);
+  EXPECT_FALSE(q.config.formation_tail);
   EXPECT_DOUBLE_EQ(q.config.person_radius, 0.4);
   EXPECT_DOUBLE_EQ(q.config.occlusion_penalty, 2.0);
   EXPECT_DOUBLE_EQ(q.config.person_margin_cost, 30.0);
-  EXPECT_DOUBLE_EQ(q.config.heading_hold, 0.8);
+  EXPECT_DOUBLE_EQ(q.config.heading_hold, 0.3);
   EXPECT_EQ(q.request.now, std::optional<double>(11.25));
   auto back = api::planRequestFromJson(json::parse(text));
   ASSERT_TRUE(back);

@@ -19,10 +19,11 @@
 # at the floor, as much as a step behind the person in sight: a candidate, not the default);
 # `lead_wall_margin` is the default until stop 26, its paths inside the safety margin round the person priced as
 # next to a wall (person_margin_cost 4; the default's is 20, as a costmap's inflation round a person);
-# `lead_heading_hold` predicts a walker whose heading the noise leaves more than 0.8 rad uncertain as standing (a
-# candidate of stops 31-32, not the default: heading_hold 0.8);
-# `lead_no_pace` without the candidates that keep pace with the formation, `lead_formation` with the tail valued by
-# the time to reach the formation point (a candidate, not the default), `lead_point` without the person's spread,
+# since stop 33 the default predicts a walker whose heading the noise leaves more than 0.8 rad uncertain as standing
+# (heading_hold 0.8) and, where the space round the person is open, values the tail by the time to reach the
+# formation point (formation_tail): `lead_no_heading_hold` and `lead_no_formation` are without one of them,
+# `lead_stop32` (the default until stop 32) without both;
+# `lead_no_pace` without the candidates that keep pace with the formation, `lead_point` without the person's spread,
 # `lead_clipped` at eq. 1's floor of -1, `lead_no_follow` without the candidates that follow behind the person where the
 # map can block (the default until stop 30);
 # the leaf value: net / zero / rollouts; the predictor: the paper's line fit; the map-aware ways; the bridge's
@@ -46,7 +47,8 @@ nav_sees_person: true
 baseline: ahead
 default: lead
 methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_eq1, lead_blind, lead_occlusion_penalty,
-          lead_wall_margin, lead_no_pace, lead_formation, lead_point, lead_clipped, lead_no_follow, lead_heading_hold, lead_zero, lead_rollout, lead_linear,
+          lead_wall_margin, lead_no_pace, lead_point, lead_clipped, lead_no_follow, lead_no_formation, lead_no_heading_hold,
+          lead_stop32, lead_zero, lead_rollout, lead_linear,
           lead_no_map_prediction, lead_hold, lead_reacquire, lead_no_people, lead_people_still, lead_oracle, dp_oracle, dp_predicted]
 checks:
   min_share_in_band: 0.85      # the default's time at 1-2 m, pooled over the suite

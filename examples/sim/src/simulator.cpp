@@ -71,9 +71,11 @@ std::vector<MethodSpec> methodTable() {
   // over the map alone, through the person's body); `lead_occlusion_penalty` values a step out of sight one
   // below the floor (a candidate that did not become the default); `lead_wall_margin` the default before stop
   // 26 (a path inside the person's margin at a wall's price, 4); `lead_no_pace` has no pacing candidates,
-  // `lead_formation` values the tail by the time to reach the formation point (another candidate),
   // `lead_point` no spread of the person, `lead_clipped` eq. 1's own floor of -1; `lead_no_follow` does not
-  // try following behind the person (the default until stop 30).
+  // try following behind the person (the default until stop 30). Since stop 33 the default holds a walker
+  // whose heading is too uncertain as standing and, in the open, values the tail by the time to reach the
+  // formation point: `lead_no_heading_hold` and `lead_no_formation` are without one of them, `lead_stop32`
+  // (the default until stop 32) without both.
   MethodSpec eq1 = lead("lead_eq1", PredictorKind::Cv);
   eq1.spread = false;
   eq1.reward_floor = -1.0;
@@ -84,9 +86,16 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec no_pace = lead("lead_no_pace", PredictorKind::Cv);
   no_pace.keep_pace = false;
   t.push_back(no_pace);
-  MethodSpec formation = lead("lead_formation", PredictorKind::Cv);
-  formation.formation_tail = true;
-  t.push_back(formation);
+  MethodSpec no_formation = lead("lead_no_formation", PredictorKind::Cv);
+  no_formation.formation_tail = false;
+  t.push_back(no_formation);
+  MethodSpec no_heading_hold = lead("lead_no_heading_hold", PredictorKind::Cv);
+  no_heading_hold.heading_hold = 0.0;
+  t.push_back(no_heading_hold);
+  MethodSpec stop32 = lead("lead_stop32", PredictorKind::Cv);
+  stop32.formation_tail = false;
+  stop32.heading_hold = 0.0;
+  t.push_back(stop32);
   MethodSpec blind_paths = lead("lead_blind", PredictorKind::Cv);
   blind_paths.person_radius = 0.0;
   t.push_back(blind_paths);
@@ -105,10 +114,6 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec no_follow = lead("lead_no_follow", PredictorKind::Cv);
   no_follow.follow_behind = false;
   t.push_back(no_follow);
-  // A candidate of stops 31-32: a walker whose heading is this uncertain is predicted standing.
-  MethodSpec heading_hold = lead("lead_heading_hold", PredictorKind::Cv);
-  heading_hold.heading_hold = 0.8;
-  t.push_back(heading_hold);
   MethodSpec reacquire = lead("lead_reacquire", PredictorKind::Cv);
   reacquire.reacquire = true;
   t.push_back(reacquire);

@@ -69,10 +69,11 @@ struct SearchConfig {
   /// front has no path but a long detour or none, and without these the robot waits while the person walks
   /// away (REPORT.md's `lead_no_follow`, the default until stop 30). In free space it can always go round.
   bool follow_behind = true;
-  /// Value beyond the horizon by the time to reach the formation point ahead of the walking person, not only
-  /// by the distance to the person (lead.cpp's tail says how). Off: it did not meet the rule for a new
-  /// default (examples/results/REPORT.md, `lead_formation`).
-  bool formation_tail = false;
+  /// Where the space round the person is open (no obstacle and no one else within lead_distance + 1 m), value
+  /// beyond the horizon by the time to reach the formation point ahead of the walking person, not only by the
+  /// distance to the person (lead.cpp's tail says how): a robot behind or beside a walker in the open then
+  /// heads for the front. On since stop 33 (REPORT.md's `lead_no_formation` is without it).
+  bool formation_tail = true;
   /// m: the person's body. Above 0, the candidates' paths go round it (where the person is now) as the
   /// robot's navigation stack plans them when its costmap sees the person: behind a person in a corridor
   /// too narrow to pass, the front has no path (planner/README.md). 0: paths over the map alone, through
@@ -91,10 +92,9 @@ struct SearchConfig {
   double person_margin_cost = 20.0;
   /// rad: predict a walking person whose heading is this uncertain (the Cv filter's atan2(velocity std,
   /// speed)) as standing (PredictorConfig::max_heading_std), so that the robot waits rather than chasing a
-  /// noisy heading when someone slows down. 0: off, the default: at 0.8 it kept the person at 1-2 m longer on
-  /// the tracks and among other people, not by the rule's margin over the suite (REPORT.md,
-  /// `lead_heading_hold`).
-  double heading_hold = 0.0;
+  /// noisy heading when someone slows down. 0: off. 0.8 since stop 33 (REPORT.md's `lead_no_heading_hold` is
+  /// without it).
+  double heading_hold = 0.8;
 
   void validate() const;
 

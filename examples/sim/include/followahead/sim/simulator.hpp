@@ -49,7 +49,8 @@ struct MethodSpec {
   double reward_floor = -2.0;       ///< Lead's floor of eq. 1 (-1: eq. 1's own)
   bool keep_pace = true;            ///< Lead also tries keeping pace with the formation
   bool follow_behind = true;        ///< Lead also tries following behind where the map can block
-  bool formation_tail = false;      ///< Lead values the tail by the time to reach the formation point
+  bool formation_tail =
+      SearchConfig{}.formation_tail;  ///< Lead: the tail in the open by the time to the front
   double person_radius = SearchConfig{}.person_radius;  ///< m: Lead's paths go round the person's body
   double occlusion_penalty = SearchConfig{}.occlusion_penalty;  ///< Lead: a step out of sight below the floor
   double person_margin_cost = SearchConfig{}.person_margin_cost;  ///< Lead: per metre in the person's margin
