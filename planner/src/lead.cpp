@@ -202,9 +202,14 @@ class Lead {
  private:
   // Whether the robot at `r`, with its safety margin, overlaps someone else, `at` seconds from now.
   bool touchesSomeone(const Pose2D& r, double at) const {
-    for (const PersonDisc& p : bodies_) {
-      const double reach = radius_ + p.radius;  // with the safety margin: their way may bend
-      const double dx = r.x - (p.x + at * p.vx), dy = r.y - (p.y + at * p.vy);
+    return someoneWithin(r, at, radius_);  // with the safety margin: their way may bend
+  }
+
+  // Whether someone else's body, moved along their velocity for `at` seconds, comes within `gap` of `p`.
+  bool someoneWithin(const Pose2D& p, double at, double gap) const {
+    for (const PersonDisc& b : bodies_) {
+      const double reach = gap + b.radius;
+      const double dx = p.x - (b.x + at * b.vx), dy = p.y - (b.y + at * b.vy);
       if (dx * dx + dy * dy < reach * reach) return true;
     }
     return false;
@@ -536,12 +541,8 @@ class Lead {
   bool openAround(const Pose2D& person, std::size_t h) {
     if (open_[h] < 0) {
       const double open = c_.lead_distance + kOpenBeyondLead;
-      bool clear = !bounded_ || world_.exactClearance(person.x, person.y, open) >= open;
-      const double at = depth_ * c_.time_step;
-      for (const PersonDisc& b : bodies_) {
-        if (std::hypot(b.x + at * b.vx - person.x, b.y + at * b.vy - person.y) - b.radius < open)
-          clear = false;
-      }
+      const bool clear = (!bounded_ || world_.exactClearance(person.x, person.y, open) >= open) &&
+                         !someoneWithin(person, depth_ * c_.time_step, open);
       open_[h] = clear ? 1 : 0;
     }
     return open_[h] == 1;
