@@ -59,6 +59,8 @@ void SearchConfig::validate() const {
           "person_margin_cost", "must be in [1, 1000]");
   require(std::isfinite(heading_hold) && heading_hold >= 0.0 && heading_hold <= 3.15, "heading_hold",
           "must be in [0, 3.15] rad");
+  require(std::isfinite(leaf_near_obstacles) && leaf_near_obstacles >= 0.0 && leaf_near_obstacles <= 1.0,
+          "leaf_near_obstacles", "must be in [0, 1]");
   require(std::isfinite(occlusion_penalty) && occlusion_penalty >= 0.0 && occlusion_penalty <= 4.0,
           "occlusion_penalty", "must be in [0, 4]");
   require(std::isfinite(sight.sensor_height) && sight.sensor_height >= 0.0, "sight.sensor_height",

@@ -501,7 +501,8 @@ class Lead {
 
   // Beyond the horizon: the robot still has to close the distance to the person round the obstacles (the
   // cost-to-go: the shortest path to the person at the horizon, less the lead and half a metre, at max_speed,
-  // every step of it worth reward_floor), then the leaf value. In the units of the horizon's discounted
+  // every step of it worth reward_floor), then the leaf value (near obstacles, leaf_near_obstacles of it:
+  // the net was trained in free space). In the units of the horizon's discounted
   // rewards. With formation_tail, where the space round the person is open, the steps are instead those to
   // reach the formation point lead ahead of the walking person, less half a metre: a robot behind or beside
   // the person, or too close in front of them, has further to go than its distance says, at the speed the
@@ -532,7 +533,19 @@ class Lead {
     const double g = c_.discount, gn = std::pow(g, steps);
     const double floor = c_.reward_floor;
     const double closing = g < 1.0 ? floor * g * (1.0 - gn) / (1.0 - g) : floor * steps;
-    return closing + gn * leaf(robot, person);
+    const double weight = nearObstacle(person, h) ? c_.leaf_near_obstacles : 1.0;
+    return closing + gn * weight * leaf(robot, person);
+  }
+
+  // Whether an obstacle of the map is within lead_distance + kOpenBeyondLead of the person at the horizon
+  // (hypothesis h): there the leaf value counts leaf_near_obstacles of itself. Once per hypothesis.
+  bool nearObstacle(const Pose2D& person, std::size_t h) {
+    if (!bounded_) return false;
+    if (near_obstacle_[h] < 0) {
+      const double open = c_.lead_distance + kOpenBeyondLead;
+      near_obstacle_[h] = world_.exactClearance(person.x, person.y, open) < open ? 1 : 0;
+    }
+    return near_obstacle_[h] == 1;
   }
 
   // Whether nothing is within lead_distance + kOpenBeyondLead of the person at the horizon (hypothesis h):
@@ -622,6 +635,7 @@ class Lead {
   double disc_radius_ = 0.0;             ///< its radius in the paths; 0: not planned round
   bool to_person_ready_[4] = {false, false, false, false};
   int open_[4] = {-1, -1, -1, -1};  ///< per hypothesis: openAround's answer, 1 or 0; < 0: not yet known
+  int near_obstacle_[4] = {-1, -1, -1, -1};  ///< per hypothesis: nearObstacle's answer, the same way
   double root_value_sum_ = 0.0;
   std::vector<std::size_t> level_start_;
   std::vector<std::size_t> rank_;

@@ -119,6 +119,7 @@ std::optional<Problem> planQueryFrom(const api::PlanRequest& r, int max_expansio
   if (o.occlusion_penalty) c.occlusion_penalty = *o.occlusion_penalty;
   if (o.person_margin_cost) c.person_margin_cost = *o.person_margin_cost;
   if (o.heading_hold) c.heading_hold = *o.heading_hold;
+  if (o.leaf_near_obstacles) c.leaf_near_obstacles = *o.leaf_near_obstacles;
   if (o.leaf && !parseLeafValue(*o.leaf, c.leaf))
     return unprocessable("/options/leaf", "leaf is one of net, zero, rollout");
   if (o.tree) {

@@ -173,9 +173,9 @@ const LeadStates& leadStates(const std::string& map) {
 
 // Three earlier defaults beside today's, in the same run: `Eq1` the default of stop 18 (`lead_eq1` in the
 // report: goals driven to once, eq. 1 at the predicted point), `Blind` the default of stop 22 (`lead_blind`:
-// paths over the map alone, through the person's body), and `Stop32` the default until stop 32
-// (`lead_stop32`: no heading hold, no formation tail).
-enum class LeadVariant { Today, Eq1, Stop32, Blind };
+// paths over the map alone, through the person's body), and `Stop34` the default until stop 34
+// (`lead_stop34`: the leaf value counted in full near obstacles too).
+enum class LeadVariant { Today, Eq1, Stop34, Blind };
 
 void BM_PlanLead(benchmark::State& state, const std::string& map, LeadVariant variant = LeadVariant::Today) {
   static const auto net =
@@ -188,7 +188,8 @@ void BM_PlanLead(benchmark::State& state, const std::string& map, LeadVariant va
   SearchConfig config = SearchConfig::lead();
   config.robot_radius = 0.25;
   config.safety_margin = 0.15;
-  if (variant != LeadVariant::Today) {
+  if (variant != LeadVariant::Today) config.leaf_near_obstacles = 1.0;
+  if (variant == LeadVariant::Blind || variant == LeadVariant::Eq1) {
     config.formation_tail = false;
     config.heading_hold = 0.0;
   }
@@ -230,15 +231,15 @@ BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse_eq1, std::string("warehouse")
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world_eq1, std::string("tb3"), LeadVariant::Eq1)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, willow_garage_stop32, std::string("willow"), LeadVariant::Stop32)
+BENCHMARK_CAPTURE(BM_PlanLead, willow_garage_stop34, std::string("willow"), LeadVariant::Stop34)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, aws_small_house_stop32, std::string("house"), LeadVariant::Stop32)
+BENCHMARK_CAPTURE(BM_PlanLead, aws_small_house_stop34, std::string("house"), LeadVariant::Stop34)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, aws_bookstore_stop32, std::string("bookstore"), LeadVariant::Stop32)
+BENCHMARK_CAPTURE(BM_PlanLead, aws_bookstore_stop34, std::string("bookstore"), LeadVariant::Stop34)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse_stop32, std::string("warehouse"), LeadVariant::Stop32)
+BENCHMARK_CAPTURE(BM_PlanLead, aws_small_warehouse_stop34, std::string("warehouse"), LeadVariant::Stop34)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world_stop32, std::string("tb3"), LeadVariant::Stop32)
+BENCHMARK_CAPTURE(BM_PlanLead, turtlebot3_world_stop34, std::string("tb3"), LeadVariant::Stop34)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PlanLead, willow_garage_blind, std::string("willow"), LeadVariant::Blind)
     ->Unit(benchmark::kMicrosecond);

@@ -594,6 +594,39 @@ TEST(Lead, AStepOutOfSightIsWorthLessThanAnyStepInSight) {
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
+// The net was trained in free space: where an obstacle of the map is within lead_distance + 1 m of the person
+// at the horizon its value counts leaf_near_obstacles of itself (0.35 by default), in full elsewhere.
+TEST(Lead, NearObstaclesTheLeafValueCountsItsShare) {
+  // A wall along y in [0, 0.3]; the person stands 1 m south of it.
+  const OccupancyGrid map = GridBuilder(10, 10, -5, -5).box(-5.0, 0.0, 5.0, 0.3).build();
+  Planner planner(steeringNet());
+  PlanRequest req;
+  req.robot = {1.5, -1.5, kPi};
+  req.prediction = straightPrediction(0.0, -1.0, 0.0, 0.0, 12);
+  const auto value = [&](LeafValue leaf, double share, const World& world) {
+    SearchConfig c = leadConfig();
+    c.leaf = leaf;
+    c.leaf_near_obstacles = share;
+    const PlanResult r = planner.plan(req, world, c, budget(300));
+    EXPECT_EQ(r.status, PlanStatus::Ok) << r.reason;
+    return r.value;
+  };
+  EXPECT_DOUBLE_EQ(leadConfig().leaf_near_obstacles, 0.35) << "the default";
+  const double zero = value(LeafValue::Zero, 1.0, map);
+  EXPECT_DOUBLE_EQ(value(LeafValue::Net, 0.0, map), zero) << "none of the net's value near the wall";
+  const double full = value(LeafValue::Net, 1.0, map), share = value(LeafValue::Net, 0.35, map);
+  EXPECT_NE(full, zero);
+  EXPECT_NE(share, full);
+  EXPECT_NE(share, zero);
+  // In free space the share does not apply.
+  EXPECT_DOUBLE_EQ(value(LeafValue::Net, 0.0, FreeSpace{}), value(LeafValue::Net, 1.0, FreeSpace{}));
+  SearchConfig bad = leadConfig();
+  bad.leaf_near_obstacles = 1.2;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad.leaf_near_obstacles = -0.1;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
 TEST(Lead, EqualInputsGiveEqualAnswersAndAReusedPlannerKeepsItsStorage) {
   const OccupancyGrid map = io::loadMapServerMap(FA_SOURCE_DIR "/examples/maps/aws_small_house.yaml");
   for (LeafValue leaf : {LeafValue::Net, LeafValue::Zero, LeafValue::Rollout}) {

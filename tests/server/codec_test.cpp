@@ -78,6 +78,7 @@ api::PlanRequest leadRequest() {
   o.occlusion_penalty = 2.0;    // nor this (0)
   o.person_margin_cost = 30.0;  // nor this (20)
   o.heading_hold = 0.3;         // nor this (0.8)
+  o.leaf_near_obstacles = 0.6;  // nor this (0.35)
   return r;
 }
 
@@ -145,6 +146,7 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   EXPECT_DOUBLE_EQ(q.config.occlusion_penalty, 2.0);
   EXPECT_DOUBLE_EQ(q.config.person_margin_cost, 30.0);
   EXPECT_DOUBLE_EQ(q.config.heading_hold, 0.3);
+  EXPECT_DOUBLE_EQ(q.config.leaf_near_obstacles, 0.6);
   EXPECT_EQ(q.request.now, std::optional<double>(11.25));
   auto back = api::planRequestFromJson(json::parse(text));
   ASSERT_TRUE(back);
@@ -203,6 +205,12 @@ TEST(Codec, LeadIsTheDefaultAndItsOptionsReachThePlanner) {
   ASSERT_TRUE(problem);
   EXPECT_EQ(problem->kind, server::ProblemKind::SchemaViolation);
   EXPECT_EQ(problem->errors.at(0).pointer, "/options/heading_hold");
+  json leaf_above = api::toJson(leadRequest());
+  leaf_above["options"]["leaf_near_obstacles"] = 1.5;  // a share of the leaf: at most all of it
+  problem = server::decodePlanRequest(leaf_above.dump(), schemas(), 20000, q);
+  ASSERT_TRUE(problem);
+  EXPECT_EQ(problem->kind, server::ProblemKind::SchemaViolation);
+  EXPECT_EQ(problem->errors.at(0).pointer, "/options/leaf_near_obstacles");
 }
 
 TEST(Codec, TheApisRulesAreOnePlaceForBothSides) {

@@ -22,7 +22,9 @@
 # since stop 33 the default predicts a walker whose heading the noise leaves more than 0.8 rad uncertain as standing
 # (heading_hold 0.8) and, where the space round the person is open, values the tail by the time to reach the
 # formation point (formation_tail): `lead_no_heading_hold` and `lead_no_formation` are without one of them,
-# `lead_stop32` (the default until stop 32) without both;
+# `lead_stop32` (the default until stop 32) without both; since stop 35 the leaf value counts 0.35 of itself where
+# an obstacle is within 2.5 m of the person at the horizon (leaf_near_obstacles): `lead_stop34` (the default until
+# stop 34) counts it in full everywhere, as `lead_stop32` does;
 # `lead_no_pace` without the candidates that keep pace with the formation, `lead_point` without the person's spread,
 # `lead_clipped` at eq. 1's floor of -1, `lead_no_follow` without the candidates that follow behind the person where the
 # map can block (the default until stop 30);
@@ -48,7 +50,7 @@ baseline: ahead
 default: lead
 methods: [ahead, mcts_drl, mcts, drl, drl_masked, mcts_drl_ctrv, lead, lead_eq1, lead_blind, lead_occlusion_penalty,
           lead_wall_margin, lead_no_pace, lead_point, lead_clipped, lead_no_follow, lead_no_formation, lead_no_heading_hold,
-          lead_stop32, lead_zero, lead_rollout, lead_linear,
+          lead_stop32, lead_stop34, lead_zero, lead_rollout, lead_linear,
           lead_no_map_prediction, lead_hold, lead_reacquire, lead_no_people, lead_people_still, lead_oracle, dp_oracle, dp_predicted]
 checks:
   min_share_in_band: 0.85      # the default's time at 1-2 m, pooled over the suite

@@ -117,6 +117,7 @@ void HttpBackend::plan(const PlanRequest& request, const SearchConfig& config, i
     o.occlusion_penalty = config.occlusion_penalty;
     o.person_margin_cost = config.person_margin_cost;
     o.heading_hold = config.heading_hold;
+    o.leaf_near_obstacles = config.leaf_near_obstacles;
   }
 
   auto result = impl_->client->plan(r);

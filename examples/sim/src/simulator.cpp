@@ -75,7 +75,8 @@ std::vector<MethodSpec> methodTable() {
   // try following behind the person (the default until stop 30). Since stop 33 the default holds a walker
   // whose heading is too uncertain as standing and, in the open, values the tail by the time to reach the
   // formation point: `lead_no_heading_hold` and `lead_no_formation` are without one of them, `lead_stop32`
-  // (the default until stop 32) without both.
+  // (the default until stop 32) without both. Since stop 35 the leaf value counts 0.35 of itself near the
+  // map's obstacles: `lead_stop34` (the default until stop 34) counts it in full, as `lead_stop32` does.
   MethodSpec eq1 = lead("lead_eq1", PredictorKind::Cv);
   eq1.spread = false;
   eq1.reward_floor = -1.0;
@@ -95,7 +96,11 @@ std::vector<MethodSpec> methodTable() {
   MethodSpec stop32 = lead("lead_stop32", PredictorKind::Cv);
   stop32.formation_tail = false;
   stop32.heading_hold = 0.0;
+  stop32.leaf_near_obstacles = 1.0;
   t.push_back(stop32);
+  MethodSpec stop34 = lead("lead_stop34", PredictorKind::Cv);
+  stop34.leaf_near_obstacles = 1.0;
+  t.push_back(stop34);
   MethodSpec blind_paths = lead("lead_blind", PredictorKind::Cv);
   blind_paths.person_radius = 0.0;
   t.push_back(blind_paths);
@@ -376,6 +381,7 @@ RunResult simulate(const Scenario& sc, const World& world, PlanBackend* backend,
   config.occlusion_penalty = method.occlusion_penalty;
   config.person_margin_cost = method.person_margin_cost;
   config.heading_hold = method.heading_hold;
+  config.leaf_near_obstacles = method.leaf_near_obstacles;
   config.max_speed = drive == DriveMode::NavStack ? opt.nav.max_speed : opt.limits.v_max;
   config.robot_radius = sc.robot.radius;  // the contact check below uses the radius alone
   config.safety_margin = sc.robot.plan_margin;

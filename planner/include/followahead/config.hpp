@@ -52,6 +52,12 @@ struct SearchConfig {
   double lead_distance = 1.5;  ///< m in front of the person: the middle of eq. 1's [1, 2] m band
   double discount = 0.95;      ///< per time_step, of the horizon's rewards and the leaf value
   LeafValue leaf = LeafValue::Net;
+  /// Lead: the share of the leaf value that counts where an obstacle of the map is within lead_distance + 1 m
+  /// of the person at the horizon (in full elsewhere; other people do not count). The net was trained in free
+  /// space, and near shelves and walls its value, larger than the whole horizon's, outweighed the horizon's
+  /// sight terms: the robot ran on past junctions and lost the person there more often (REPORT.md's
+  /// `lead_stop34`, the default until stop 34, counts it in full everywhere). 0.35 since stop 35.
+  double leaf_near_obstacles = 0.35;
   bool map_aware_prediction =
       true;  ///< the person walks along free space (turns with corridors, round obstacles)
   double person_clearance = 0.3;  ///< m the map-aware prediction keeps the person from obstacles

@@ -58,7 +58,8 @@ std::string infoJson(const ServiceState& s) {
                   d.person_radius,
                   d.occlusion_penalty,
                   d.person_margin_cost,
-                  d.heading_hold};
+                  d.heading_hold,
+                  d.leaf_near_obstacles};
   info.limits.max_expansions = s.config.max_expansions;
   info.limits.max_body_kb = static_cast<long long>(s.config.max_body_kb);
   info.limits.max_map_pixels = s.config.max_map_pixels;

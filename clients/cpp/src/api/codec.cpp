@@ -277,6 +277,7 @@ ojson toJson(const PlanRequest& r) {
   if (p.occlusion_penalty) o["occlusion_penalty"] = *p.occlusion_penalty;
   if (p.person_margin_cost) o["person_margin_cost"] = *p.person_margin_cost;
   if (p.heading_hold) o["heading_hold"] = *p.heading_hold;
+  if (p.leaf_near_obstacles) o["leaf_near_obstacles"] = *p.leaf_near_obstacles;
   if (!o.empty()) j["options"] = std::move(o);
   return j;
 }
@@ -351,6 +352,7 @@ Decoded<PlanRequest> planRequestFromJson(const json& doc) {
     opt.occlusion_penalty = in.optNumber(*o, "occlusion_penalty", p);
     opt.person_margin_cost = in.optNumber(*o, "person_margin_cost", p);
     opt.heading_hold = in.optNumber(*o, "heading_hold", p);
+    opt.leaf_near_obstacles = in.optNumber(*o, "leaf_near_obstacles", p);
   }
   return in.result(std::move(r));
 }
@@ -446,7 +448,8 @@ std::vector<FieldError> checkPlanRequest(const PlanRequest& r) {
                                     {o.person_radius, "person_radius"},
                                     {o.occlusion_penalty, "occlusion_penalty"},
                                     {o.person_margin_cost, "person_margin_cost"},
-                                    {o.heading_hold, "heading_hold"}}) {
+                                    {o.heading_hold, "heading_hold"},
+                                    {o.leaf_near_obstacles, "leaf_near_obstacles"}}) {
     if (value && !std::isfinite(*value))
       errors.push_back({std::string("/options/") + name, "number is not finite"});
   }
@@ -1021,7 +1024,8 @@ ojson toJson(const Info& info) {
                {"person_radius", d.person_radius},
                {"occlusion_penalty", d.occlusion_penalty},
                {"person_margin_cost", d.person_margin_cost},
-               {"heading_hold", d.heading_hold}}},
+               {"heading_hold", d.heading_hold},
+               {"leaf_near_obstacles", d.leaf_near_obstacles}}},
              {"limits",
               {{"max_expansions", l.max_expansions},
                {"max_body_kb", l.max_body_kb},

@@ -73,6 +73,7 @@ struct PlanOptions {
   std::optional<double> occlusion_penalty;   ///< how much less than the floor a step out of sight is worth
   std::optional<double> person_margin_cost;  ///< per metre of path inside the margin round the person
   std::optional<double> heading_hold;        ///< rad: a walker's heading this uncertain is predicted standing
+  std::optional<double> leaf_near_obstacles;  ///< share of the leaf value counted near the map's obstacles
   std::optional<std::uint64_t> seed;
 };
 
@@ -229,6 +230,7 @@ struct Info {
     double occlusion_penalty = 0.0;
     double person_margin_cost = 20.0;
     double heading_hold = 0.0;
+    double leaf_near_obstacles = 1.0;
   } planner;
   struct Limits {
     int max_expansions = 0;

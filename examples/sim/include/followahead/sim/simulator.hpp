@@ -55,6 +55,7 @@ struct MethodSpec {
   double occlusion_penalty = SearchConfig{}.occlusion_penalty;  ///< Lead: a step out of sight below the floor
   double person_margin_cost = SearchConfig{}.person_margin_cost;  ///< Lead: per metre in the person's margin
   double heading_hold = SearchConfig{}.heading_hold;  ///< Lead: rad of heading std predicted as standing
+  double leaf_near_obstacles = SearchConfig{}.leaf_near_obstacles;  ///< Lead: the leaf's share near obstacles
   /// The bridge keeps planning for BridgeSpec::seek_for seconds after it would hold for a person out of
   /// sight: from the last history, the request's `now` the robot's time, so the service predicts the person
   /// forward and the robot goes where they are likely to be instead of stopping where it lost them.
