@@ -220,15 +220,24 @@ TEST(SimBaseline, TheGoalIs15mAheadAlongTheLastSecondsDisplacement) {
   EXPECT_NEAR(s.y, 1.5, 1e-9);
 }
 
-TEST(SimMetrics, LostEventsLoopsAndReversalsAreCounted) {
-  // The person walks away at 1 m/s (faster than the robot: not keepable) while the robot turns on the spot a
-  // full turn in 4 s, then wiggles.
-  const Scenario sc = parseScenario(R"(
+namespace {
+
+// The person walks from the origin along x at 1 m/s for 20 m; the robot starts 1.5 m ahead of them.
+Scenario walkAway() {
+  return parseScenario(R"(
 map: free
 person: {start: {x: 0, y: 0}, speed: 1.0, path: [{straight: 20}]}
 robot: {start: {x: 1.5, y: 0}}
 )",
-                                    kReal / "inline.yaml");
+                       kReal / "inline.yaml");
+}
+
+}  // namespace
+
+TEST(SimMetrics, LostEventsLoopsAndReversalsAreCounted) {
+  // The person walks away at 1 m/s (faster than the robot: not keepable) while the robot turns on the spot a
+  // full turn in 4 s, then wiggles.
+  const Scenario sc = walkAway();
   RunResult run;
   const double h = 0.05;
   for (int i = 0; i <= 20 * 12; ++i) {
@@ -252,6 +261,39 @@ robot: {start: {x: 1.5, y: 0}}
   EXPECT_EQ(run.metrics.lost_keepable, 0);  // at 1 m/s a 0.65 m/s robot could not keep up
   EXPECT_EQ(run.metrics.loops, 1);
   EXPECT_GE(run.metrics.reversals, 10);  // 0.6 rad one way, then back, every 0.5 s from t = 4 s
+}
+
+TEST(SimMetrics, ARobotThatStandsWhileThePersonIsLostIsStrandedOnce) {
+  // The person walks away at 1 m/s for 16 s; the robot stands at the start: more than 4 m off from t = 5.5 s.
+  const Scenario sc = walkAway();
+  const auto runWith = [&](double drive_per_step, int steps) {
+    RunResult run;
+    for (int k = 0; k <= steps; ++k) {
+      const double t = 0.5 * k;
+      StepRecord s;
+      s.t = t;
+      s.robot = {1.5 + drive_per_step * k, 0.0, 0.0};
+      const TimedPose p = sc.person.poseAt(t);
+      s.person = {p.x, p.y, p.theta};
+      s.distance = std::abs(p.x - s.robot.x);
+      run.steps.push_back(s);
+      run.robot_trace.push_back({t, s.robot.x, 0.0, 0.0});
+      run.speed_trace.push_back(0.0);
+    }
+    finishMetrics(run, sc, 0.65, 0.5);
+    return run.metrics;
+  };
+  const RunMetrics standing = runWith(0.0, 32);
+  EXPECT_EQ(standing.lost, 1);
+  EXPECT_EQ(standing.strandings, 1);  // 8 s after t = 5.5 s, and once however long it stands after that
+  // Driving 0.1 m a step after them (still falling behind, more than 4 m off): lost, never stranded.
+  const RunMetrics driving = runWith(0.1, 32);
+  EXPECT_EQ(driving.lost, 1);
+  EXPECT_EQ(driving.strandings, 0);
+  // Standing lost for 7.5 s (the run ends at 13 s): not yet stranded.
+  const RunMetrics brief = runWith(0.0, 26);
+  EXPECT_EQ(brief.lost, 1);
+  EXPECT_EQ(brief.strandings, 0);
 }
 
 namespace {

@@ -252,6 +252,10 @@ namespace {
 
 Pose2D toPose(const TimedPose& p) { return Pose2D{p.x, p.y, p.theta}; }
 
+// A stranding: this many plan steps in a row (8 s of 0.5 s steps) with the person lost and the robot moving
+// less than this far a step.
+constexpr int kStrandedSteps = 16;
+constexpr double kStrandedMove = 0.05;  // m
 // m/s: a touch of someone else counts as driven into when the robot closed on them faster than this.
 constexpr double kDrivenIntoSpeed = 0.1;
 // s: the tracker estimates someone's velocity from their displacement over this long.
@@ -291,6 +295,15 @@ void finishMetrics(RunResult& run, const Scenario& sc, double top_speed, double 
       if (s.t - from < 1e-9 || length / (s.t - from) <= top_speed) ++m.lost_keepable;
     }
     lost = now_lost;
+  }
+  // Strandings: the person lost (as above, but from the first step out of sight) while the robot stands.
+  int standing = 0;
+  for (std::size_t k = 1; k < run.steps.size(); ++k) {
+    const StepRecord& s = run.steps[k];
+    const Pose2D& before = run.steps[k - 1].robot;
+    const bool stands = std::hypot(s.robot.x - before.x, s.robot.y - before.y) < kStrandedMove;
+    standing = (s.occluded || s.distance > 4.0) && stands ? standing + 1 : 0;
+    if (standing == kStrandedSteps) ++m.strandings;
   }
   // Heading reversals: the robot turned one way by more than 10 deg in one 0.5 s step and the other way by
   // more than 10 deg in the next (a wiggle).

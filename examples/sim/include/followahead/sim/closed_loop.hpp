@@ -99,6 +99,7 @@ struct ClosedLoopTotals {
   long band_front = 0, band_beside = 0, band_behind = 0, too_close = 0, too_far = 0, far_off = 0;
   int lost = 0;
   int lost_keepable = 0;
+  int strandings = 0;
   double reward_sum = 0.0;
   int no_goal = 0;
   int holds = 0;

@@ -176,6 +176,10 @@ struct RunMetrics {
   /// Of those, the ones a walking robot could have prevented: the person's mean speed over the 5 s before was
   /// within the robot's top speed.
   int lost_keepable = 0;
+  /// Times the robot stood while the person was lost: 16 plan steps in a row (8 s) with the person
+  /// out of sight or farther than 4 m and the robot moving less than 5 cm a step. Lost events count such a
+  /// run once however long it stands, and a robot that seeks, finds and loses the person again twice.
+  int strandings = 0;
   int no_goal = 0;  ///< planner answers without a goal
   int holds = 0;    ///< plan steps at which the robot was given no goal (those answers included)
   /// Holds by reason: "no goal: <the planner's reason>", "person lost" (no report for
