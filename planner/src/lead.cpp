@@ -553,9 +553,8 @@ class Lead {
   // same for every candidate.
   bool openAround(const Pose2D& person, std::size_t h) {
     if (open_[h] < 0) {
-      const double open = c_.lead_distance + kOpenBeyondLead;
-      const bool clear = (!bounded_ || world_.exactClearance(person.x, person.y, open) >= open) &&
-                         !someoneWithin(person, depth_ * c_.time_step, open);
+      const bool clear = !nearObstacle(person, h) &&
+                         !someoneWithin(person, depth_ * c_.time_step, c_.lead_distance + kOpenBeyondLead);
       open_[h] = clear ? 1 : 0;
     }
     return open_[h] == 1;
