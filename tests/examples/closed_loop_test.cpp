@@ -683,7 +683,8 @@ TEST(SimBound, ForesightOverThePredictionFollowsAStraightWalker) {
 // The predictions' error along the suite's walks: every plan time of every walk is scored, the trivial
 // `stand` is the worst a couple of seconds on, the map-aware ways equal the constant velocity in free space
 // (the tracks) and are nearer the truth than it on the maps 8 s on (they walk along the corridors, not
-// through the walls), and the best pick among the ways is never farther than the likeliest.
+// through the walls), and the best pick among the ways is never farther than the likeliest. Headings, where
+// the person walks: `stand` has none, and on the maps 4 s on the ways' heading is nearer the walker's.
 TEST(SimPredictions, AlongTheSuitesWalksTheMapAwareWaysBeatConstantVelocityOnTheMaps) {
   const ClosedLoopSpec spec = readClosedLoopSpec(kReal / "suite.yaml");
   WalkPredictionOptions options;
@@ -699,16 +700,29 @@ TEST(SimPredictions, AlongTheSuitesWalksTheMapAwareWaysBeatConstantVelocityOnThe
     EXPECT_GT(cv.predictions, 500) << fam;
     ASSERT_EQ(cv.error.size(), options.at_s.size());
     EXPECT_GT(stand.error[0], cv.error[0]) << fam;
+    ASSERT_EQ(cv.heading_error.size(), options.at_s.size());
     for (std::size_t j = 0; j < options.at_s.size(); ++j) {
       EXPECT_LE(best.error[j], likeliest.error[j] + 1e-12) << fam;
+      EXPECT_TRUE(std::isnan(stand.heading_error[j])) << "the newest report has no heading";
+      EXPECT_GT(cv.heading_error[j], 0.0) << fam;
+      EXPECT_LT(cv.heading_error[j], 180.0) << fam;
       if (fam == "tracks") {
         EXPECT_DOUBLE_EQ(likeliest.error[j], cv.error[j]);
+        EXPECT_DOUBLE_EQ(likeliest.heading_error[j], cv.heading_error[j]);
       }
     }
+    // A held heading drifts from the walker's as the lead time grows.
+    EXPECT_LT(cv.heading_error.front(), cv.heading_error.back()) << fam;
   }
   EXPECT_LT(at.at("maps/map_likeliest")->error.back(), at.at("maps/cv")->error.back());
+  // Along the corridors the ways turn with the walk: 4 s on their heading is nearer the walker's.
+  ASSERT_DOUBLE_EQ(options.at_s[2], 4.0);
+  EXPECT_LT(at.at("maps/map_likeliest")->heading_error[2], at.at("maps/cv")->heading_error[2]);
   options.at_s = {1.25};
   EXPECT_THROW(scoreWalkPredictions(spec, options), std::invalid_argument);
   const std::string table = walkPredictionTable(scores, WalkPredictionOptions{});
   EXPECT_NE(table.find("| maps | `map_likeliest` |"), std::string::npos);
+  EXPECT_NE(table.find("heading error at 4.0 s (deg)"), std::string::npos);
+  EXPECT_NE(table.find("| maps | `stand` | " + std::to_string(at.at("maps/stand")->predictions)),
+            std::string::npos);
 }

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -154,6 +156,7 @@ std::vector<TimedPose> predictWays(std::span<const HumanSample> history, int ste
 std::vector<WalkPredictionScore> scoreWalkPredictions(const ClosedLoopSpec& spec,
                                                       const WalkPredictionOptions& options) {
   constexpr double kStep = 0.5;
+  constexpr double kWalkingSpeed = 0.25;  // m/s over the 0.5 s round a scored time
   std::vector<int> at_steps;
   for (double a : options.at_s) {
     const double k = a / kStep;
@@ -173,8 +176,11 @@ std::vector<WalkPredictionScore> scoreWalkPredictions(const ClosedLoopSpec& spec
   for (const ClosedLoopFamily& fam : spec.families) {
     if (!fam.in_suite) continue;  // the crowd family's walkers are the tracks family's
     std::vector<WalkPredictionScore> rows(names.size());
+    std::vector<long> headings(at_steps.size(), 0);  // scored headings per lead time
     for (std::size_t i = 0; i < names.size(); ++i)
-      rows[i] = {fam.id, names[i], 0, std::vector<double>(at_steps.size())};
+      rows[i] = {
+          fam.id, names[i], 0, std::vector<double>(at_steps.size()),
+          std::vector<double>(at_steps.size(), i == 0 ? std::numeric_limits<double>::quiet_NaN() : 0.0)};
     for (const std::string& file : fam.scenarios) {
       const Scenario sc = loadScenario(dir / file);
       const std::shared_ptr<const World> world = loadWorld(sc);
@@ -197,12 +203,24 @@ std::vector<WalkPredictionScore> scoreWalkPredictions(const ClosedLoopSpec& spec
             const auto k = static_cast<std::size_t>(at_steps[j]);
             const TimedPose truth = sc.person.poseAt(t + k * kStep);
             const auto miss = [&](double x, double y) { return std::hypot(x - truth.x, y - truth.y); };
+            // Headings only where the person walks: a standing person's heading is not where they go.
+            const double tk = t + k * kStep;
+            const TimedPose before = sc.person.poseAt(tk - 0.25), after = sc.person.poseAt(tk + 0.25);
+            const bool walking = std::hypot(after.x - before.x, after.y - before.y) / 0.5 >= kWalkingSpeed;
+            if (walking) ++headings[j];
+            const auto turn = [&](double theta) {
+              return walking ? std::abs(wrapAngle(theta - truth.theta)) * 180.0 / std::numbers::pi : 0.0;
+            };
             rows[0].error[j] += miss(history.back().x, history.back().y);
             rows[1].error[j] += miss(base[k].x, base[k].y);
+            rows[1].heading_error[j] += turn(base[k].theta);
             rows[2].error[j] += miss(ways.front().poses[k].x, ways.front().poses[k].y);
-            double best = std::numeric_limits<double>::infinity();
-            for (const Hypothesis& h : ways) best = std::min(best, miss(h.poses[k].x, h.poses[k].y));
-            rows[3].error[j] += best;
+            rows[2].heading_error[j] += turn(ways.front().poses[k].theta);
+            const Hypothesis* best = &ways.front();
+            for (const Hypothesis& h : ways)
+              if (miss(h.poses[k].x, h.poses[k].y) < miss(best->poses[k].x, best->poses[k].y)) best = &h;
+            rows[3].error[j] += miss(best->poses[k].x, best->poses[k].y);
+            rows[3].heading_error[j] += turn(best->poses[k].theta);
           }
           for (WalkPredictionScore& r : rows) ++r.predictions;
         }
@@ -210,6 +228,8 @@ std::vector<WalkPredictionScore> scoreWalkPredictions(const ClosedLoopSpec& spec
     }
     for (WalkPredictionScore& r : rows) {
       for (double& e : r.error) e = r.predictions > 0 ? e / static_cast<double>(r.predictions) : 0.0;
+      for (std::size_t j = 0; j < r.heading_error.size(); ++j)
+        r.heading_error[j] = headings[j] > 0 ? r.heading_error[j] / static_cast<double>(headings[j]) : 0.0;
       out.push_back(std::move(r));
     }
   }
@@ -225,13 +245,25 @@ std::string walkPredictionTable(const std::vector<WalkPredictionScore>& scores,
     std::snprintf(buf, sizeof buf, " error at %.1f s (m) |", a);
     out << buf;
   }
+  for (double a : options.at_s) {
+    std::snprintf(buf, sizeof buf, " heading error at %.1f s (deg) |", a);
+    out << buf;
+  }
   out << "\n|---|---|---|";
-  for (std::size_t i = 0; i < options.at_s.size(); ++i) out << "---|";
+  for (std::size_t i = 0; i < 2 * options.at_s.size(); ++i) out << "---|";
   out << "\n";
   for (const WalkPredictionScore& s : scores) {
     out << "| " << s.family << " | `" << s.predictor << "` | " << s.predictions << " |";
     for (double e : s.error) {
       std::snprintf(buf, sizeof buf, " %.2f |", e);
+      out << buf;
+    }
+    for (double e : s.heading_error) {
+      if (std::isnan(e)) {
+        out << " - |";
+        continue;
+      }
+      std::snprintf(buf, sizeof buf, " %.1f |", e);
       out << buf;
     }
     out << "\n";

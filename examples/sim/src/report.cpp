@@ -511,7 +511,9 @@ int generateReport(const ReportOptions& opt, const BackendFactory& factory,
           "report, "
           "the trivial baseline; `cv`: the constant-velocity prediction; `map_likeliest`: the heaviest of "
           "the map-aware ways over it, what `lead` paces on; `map_best`: the way nearest the truth, a "
-          "diagnostic)\n\n"
+          "diagnostic; heading error: from the true walking direction, scored only where the person walks "
+          "(0.25 m/s or more), `cv` holding the heading it has now, the trivial heading, and `stand` having "
+          "none)\n\n"
        << walkPredictionTable(scoreWalkPredictions(spec, wp), wp) << "\n";
     // Figures: the default beside the baseline on a few walks (the first seed).
     const std::vector<std::string> shown{"willow_corridor_t.yaml", "house_kitchen_loop.yaml",

@@ -70,17 +70,19 @@ std::vector<TimedPose> predictWays(std::span<const HumanSample> history, int ste
 /// last window, the constant-velocity prediction and the map-aware ways over it (predictAlongFreeSpace),
 /// against the true pose. Rows: `stand` (the person stays at the newest report: the trivial baseline), `cv`,
 /// `map_likeliest` (the heaviest way, what `lead` plans its pacing on), `map_best` (the way nearest the
-/// truth, a diagnostic: what a perfect pick among the ways would give).
+/// truth, a diagnostic: what a perfect pick among the ways would give). Headings are scored too, against the
+/// true pose's: `cv` holds the heading it has now (the trivial heading), `stand` has none (NaN).
 struct WalkPredictionScore {
   std::string family;
   std::string predictor;
   long predictions = 0;
-  std::vector<double> error;  ///< mean metres at each of WalkPredictionOptions::at_s
+  std::vector<double> error;          ///< mean metres at each of WalkPredictionOptions::at_s
+  std::vector<double> heading_error;  ///< mean |heading difference| in degrees, the same lead times
 };
 
 struct WalkPredictionOptions {
-  std::vector<double> at_s{2.0, 4.0, 6.0, 8.0};  ///< lead times scored, s (multiples of 0.5)
-  int seeds = 1;                                 ///< tracker seeds per walk, from first_seed
+  std::vector<double> at_s{1.0, 2.0, 4.0, 6.0, 8.0};  ///< lead times scored, s (multiples of 0.5)
+  int seeds = 1;                                      ///< tracker seeds per walk, from first_seed
   int first_seed = 0;
 };
 
@@ -90,7 +92,8 @@ struct WalkPredictionOptions {
 std::vector<WalkPredictionScore> scoreWalkPredictions(const ClosedLoopSpec& spec,
                                                       const WalkPredictionOptions& options);
 
-/// A Markdown table: one row per family and predictor, the mean error at each lead time.
+/// A Markdown table: one row per family and predictor, the mean error at each lead time, then the mean
+/// heading error at each ("-" where a predictor has no heading).
 std::string walkPredictionTable(const std::vector<WalkPredictionScore>& scores,
                                 const WalkPredictionOptions& options);
 
