@@ -201,10 +201,10 @@ std::vector<WalkPredictionScore> scoreWalkPredictions(const ClosedLoopSpec& spec
               predictWays(history, horizon, t, kStep, *world, config.person_clearance, field, ways);
           for (std::size_t j = 0; j < at_steps.size(); ++j) {
             const auto k = static_cast<std::size_t>(at_steps[j]);
-            const TimedPose truth = sc.person.poseAt(t + k * kStep);
+            const double tk = t + k * kStep;
+            const TimedPose truth = sc.person.poseAt(tk);
             const auto miss = [&](double x, double y) { return std::hypot(x - truth.x, y - truth.y); };
             // Headings only where the person walks: a standing person's heading is not where they go.
-            const double tk = t + k * kStep;
             const TimedPose before = sc.person.poseAt(tk - 0.25), after = sc.person.poseAt(tk + 0.25);
             const bool walking = std::hypot(after.x - before.x, after.y - before.y) / 0.5 >= kWalkingSpeed;
             if (walking) ++headings[j];
@@ -216,10 +216,13 @@ std::vector<WalkPredictionScore> scoreWalkPredictions(const ClosedLoopSpec& spec
             rows[1].heading_error[j] += turn(base[k].theta);
             rows[2].error[j] += miss(ways.front().poses[k].x, ways.front().poses[k].y);
             rows[2].heading_error[j] += turn(ways.front().poses[k].theta);
-            const Hypothesis* best = &ways.front();
-            for (const Hypothesis& h : ways)
-              if (miss(h.poses[k].x, h.poses[k].y) < miss(best->poses[k].x, best->poses[k].y)) best = &h;
-            rows[3].error[j] += miss(best->poses[k].x, best->poses[k].y);
+            const Hypothesis* best = nullptr;
+            double best_miss = std::numeric_limits<double>::infinity();
+            for (const Hypothesis& h : ways) {
+              const double m = miss(h.poses[k].x, h.poses[k].y);
+              if (m < best_miss) best_miss = m, best = &h;
+            }
+            rows[3].error[j] += best_miss;
             rows[3].heading_error[j] += turn(best->poses[k].theta);
           }
           for (WalkPredictionScore& r : rows) ++r.predictions;
