@@ -263,25 +263,37 @@ TEST(SimMetrics, LostEventsLoopsAndReversalsAreCounted) {
   EXPECT_GE(run.metrics.reversals, 10);  // 0.6 rad one way, then back, every 0.5 s from t = 4 s
 }
 
+namespace {
+
+// The metrics of `steps` plan steps of 0.5 s of walkAway()'s person, the robot driving drive_per_step along x
+// a step from its start; `step` sets the rest of each step's record (its index given).
+RunMetrics walkAwayMetrics(double drive_per_step, int steps,
+                           const std::function<void(StepRecord&, int)>& step = nullptr) {
+  const Scenario sc = walkAway();
+  RunResult run;
+  for (int k = 0; k <= steps; ++k) {
+    const double t = 0.5 * k;
+    StepRecord s;
+    s.t = t;
+    s.robot = {1.5 + drive_per_step * k, 0.0, 0.0};
+    const TimedPose p = sc.person.poseAt(t);
+    s.person = {p.x, p.y, p.theta};
+    s.distance = std::hypot(p.x - s.robot.x, p.y - s.robot.y);
+    if (step) step(s, k);
+    run.steps.push_back(s);
+    run.robot_trace.push_back({t, s.robot.x, 0.0, 0.0});
+    run.speed_trace.push_back(0.0);
+  }
+  finishMetrics(run, sc, 0.65, 0.5);
+  return run.metrics;
+}
+
+}  // namespace
+
 TEST(SimMetrics, ARobotThatStandsWhileThePersonIsLostIsStrandedOnce) {
   // The person walks away at 1 m/s for 16 s; the robot stands at the start: more than 4 m off from t = 5.5 s.
-  const Scenario sc = walkAway();
-  const auto runWith = [&](double drive_per_step, int steps) {
-    RunResult run;
-    for (int k = 0; k <= steps; ++k) {
-      const double t = 0.5 * k;
-      StepRecord s;
-      s.t = t;
-      s.robot = {1.5 + drive_per_step * k, 0.0, 0.0};
-      const TimedPose p = sc.person.poseAt(t);
-      s.person = {p.x, p.y, p.theta};
-      s.distance = std::abs(p.x - s.robot.x);
-      run.steps.push_back(s);
-      run.robot_trace.push_back({t, s.robot.x, 0.0, 0.0});
-      run.speed_trace.push_back(0.0);
-    }
-    finishMetrics(run, sc, 0.65, 0.5);
-    return run.metrics;
+  const auto runWith = [](double drive_per_step, int steps) {
+    return walkAwayMetrics(drive_per_step, steps);
   };
   const RunMetrics standing = runWith(0.0, 32);
   EXPECT_EQ(standing.lost, 1);
@@ -294,6 +306,23 @@ TEST(SimMetrics, ARobotThatStandsWhileThePersonIsLostIsStrandedOnce) {
   const RunMetrics brief = runWith(0.0, 26);
   EXPECT_EQ(brief.lost, 1);
   EXPECT_EQ(brief.strandings, 0);
+}
+
+TEST(SimMetrics, ARobotTurningBetweenFlippingGoalsWhileThePersonWalksDithers) {
+  // The person walks past the robot at 1 m/s (within 4 m of it until t = 5.5 s); the robot stands, or drives,
+  // with goals 2 m apart every step, or the same goal throughout.
+  const auto runWith = [](double drive_per_step, bool flip, bool occluded) {
+    return walkAwayMetrics(drive_per_step, 16, [&](StepRecord& s, int k) {
+      s.occluded = occluded;
+      s.has_goal = true;
+      s.goal = {3.0, flip && k % 2 ? -1.0 : 1.0, 0.0};
+    });
+  };
+  // Steps 3 to 11 (t = 1.5 to 5.5 s): a second of standing behind each, flipped goals, the person within 4 m.
+  EXPECT_EQ(runWith(0.0, true, false).dithering_steps, 9);
+  EXPECT_EQ(runWith(0.0, false, false).dithering_steps, 0) << "standing for one goal is waiting";
+  EXPECT_EQ(runWith(0.1, true, false).dithering_steps, 0) << "0.2 m a second is driving";
+  EXPECT_EQ(runWith(0.0, true, true).dithering_steps, 0) << "out of sight it is a search";
 }
 
 namespace {

@@ -133,6 +133,7 @@ void ClosedLoopTotals::add(const RunResult& run) {
   lost += m.lost;
   lost_keepable += m.lost_keepable;
   strandings += m.strandings;
+  dithering += m.dithering_steps;
   no_goal += m.no_goal;
   holds += m.holds;
   for (const auto& [why, n] : m.hold_reasons) hold_reasons[why] += n;
@@ -399,8 +400,9 @@ std::string row(const std::string& label, const ClosedLoopTotals& t, bool others
       << t.others_driven_into << ") | ";
   s << fmt("%.1f %%", 100.0 * t.shareInBand()) << " | " << fmt("%.1f", t.alphaMean()) << " | "
     << fmt("%.1f %%", 100.0 * t.shareOccluded()) << " | " << t.lost << " (" << t.lost_keepable << ") | "
-    << t.strandings << " | " << fmt("%.3f", t.rewardPerStep()) << " | " << t.no_goal << " / " << t.holds
-    << " | " << t.reversals << " | " << t.loops << " | " << fmt("%.2f", t.jerk()) << " | "
+    << t.strandings << " | " << fmt("%.1f %%", 100.0 * t.shareDithering()) << " | "
+    << fmt("%.3f", t.rewardPerStep()) << " | " << t.no_goal << " / " << t.holds << " | " << t.reversals
+    << " | " << t.loops << " | " << fmt("%.2f", t.jerk()) << " | "
     << (t.plan_ms.empty() ? std::string("-")
                           : fmt("%.2f", t.planMsQuantile(0.5)) + " / " + fmt("%.2f", t.planMsQuantile(0.95)))
     << " |\n";
@@ -410,11 +412,12 @@ std::string row(const std::string& label, const ClosedLoopTotals& t, bool others
 std::string header(bool others) {
   return std::string("| method | contacts | touching the person (entries) | ") +
          (others ? "touching others (entries / driven into) | " : "") +
-         "time at 1-2 m | mean \\|alpha\\| (deg) | occluded | lost (keepable) | stranded | reward/step | "
+         "time at 1-2 m | mean \\|alpha\\| (deg) | occluded | lost (keepable) | stranded | dithering | "
+         "reward/step | "
          "no-goal "
          "answers / "
          "holds | reversals | loops | jerk (m/s³, RMS) | plan ms p50 / p95 |\n" +
-         (others ? "|---" : "") + "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         (others ? "|---" : "") + "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 }
 
 }  // namespace
@@ -666,7 +669,7 @@ std::string closedLoopCsv(const ClosedLoopResult& result) {
   std::ostringstream out;
   out << "family," << metricsCsvHeader()
       << ",reward_mean,contact_ticks,person_touches,person_touch_s,lost,lost_keepable,holds,reversals,loops,"
-         "jerk_rms,others_touches,others_driven_into,others_touch_s,strandings\n";
+         "jerk_rms,others_touches,others_driven_into,others_touch_s,strandings,dithering_steps\n";
   for (const auto& [file, by_method] : result.runs) {
     for (const auto& [method, runs] : by_method) {
       for (const RunResult& r : runs) {
@@ -675,7 +678,8 @@ std::string closedLoopCsv(const ClosedLoopResult& result) {
             << "," << m.contact_ticks << "," << m.person_touches << "," << fmt("%.2f", m.person_touch_time)
             << "," << m.lost << "," << m.lost_keepable << "," << m.holds << "," << m.reversals << ","
             << m.loops << "," << fmt("%.3f", m.jerk_rms) << "," << m.others_touches << ","
-            << m.others_driven_into << "," << fmt("%.2f", m.others_touch_time) << "," << m.strandings << "\n";
+            << m.others_driven_into << "," << fmt("%.2f", m.others_touch_time) << "," << m.strandings << ","
+            << m.dithering_steps << "\n";
       }
     }
   }

@@ -256,6 +256,12 @@ Pose2D toPose(const TimedPose& p) { return Pose2D{p.x, p.y, p.theta}; }
 // less than this far a step.
 constexpr int kStrandedSteps = 16;
 constexpr double kStrandedMove = 0.05;  // m
+// Dithering: over the last second (two plan steps) the robot moved less than kDitherStand while the person
+// walked more than kDitherWalk, and one of the two goals it drove to over that second was handed over at
+// least kDitherJump from the goal before it.
+constexpr double kDitherStand = 0.1;  // m
+constexpr double kDitherWalk = 0.25;  // m
+constexpr double kDitherJump = 0.8;   // m
 // m/s: a touch of someone else counts as driven into when the robot closed on them faster than this.
 constexpr double kDrivenIntoSpeed = 0.1;
 // s: the tracker estimates someone's velocity from their displacement over this long.
@@ -304,6 +310,18 @@ void finishMetrics(RunResult& run, const Scenario& sc, double top_speed, double 
     const bool stands = std::hypot(s.robot.x - before.x, s.robot.y - before.y) < kStrandedMove;
     standing = (s.occluded || s.distance > 4.0) && stands ? standing + 1 : 0;
     if (standing == kStrandedSteps) ++m.strandings;
+  }
+  // Dithering (RunMetrics::dithering_steps).
+  const auto jumped = [&](std::size_t k) {
+    const StepRecord &a = run.steps[k - 1], &b = run.steps[k];
+    return a.has_goal && b.has_goal && std::hypot(b.goal.x - a.goal.x, b.goal.y - a.goal.y) >= kDitherJump;
+  };
+  for (std::size_t k = 3; k < run.steps.size(); ++k) {
+    const StepRecord &s = run.steps[k], &back = run.steps[k - 2];
+    const bool stands = std::hypot(s.robot.x - back.robot.x, s.robot.y - back.robot.y) < kDitherStand;
+    const bool walks = std::hypot(s.person.x - back.person.x, s.person.y - back.person.y) > kDitherWalk;
+    if (stands && walks && !s.occluded && s.distance <= 4.0 && (jumped(k - 1) || jumped(k - 2)))
+      ++m.dithering_steps;
   }
   // Heading reversals: the robot turned one way by more than 10 deg in one 0.5 s step and the other way by
   // more than 10 deg in the next (a wiggle).

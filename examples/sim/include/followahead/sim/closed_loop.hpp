@@ -100,6 +100,7 @@ struct ClosedLoopTotals {
   int lost = 0;
   int lost_keepable = 0;
   int strandings = 0;
+  long dithering = 0;  ///< plan steps (RunMetrics::dithering_steps)
   double reward_sum = 0.0;
   int no_goal = 0;
   int holds = 0;
@@ -115,6 +116,7 @@ struct ClosedLoopTotals {
   double sharePersonTouched() const { return seconds > 0 ? person_touch_time / seconds : 0.0; }
   double shareOthersTouched() const { return seconds > 0 ? others_touch_time / seconds : 0.0; }
   double shareOccluded() const { return steps ? static_cast<double>(occluded) / steps : 0.0; }
+  double shareDithering() const { return steps ? static_cast<double>(dithering) / steps : 0.0; }
   double share(long n) const { return steps ? static_cast<double>(n) / steps : 0.0; }
   double rewardPerStep() const { return steps ? reward_sum / steps : 0.0; }
   double jerk() const { return steps ? jerk_weighted / steps : 0.0; }

@@ -180,6 +180,11 @@ struct RunMetrics {
   /// out of sight or farther than 4 m and the robot moving less than 5 cm a step. Lost events count such a
   /// run once however long it stands, and a robot that seeks, finds and loses the person again twice.
   int strandings = 0;
+  /// Plan steps at which the robot dithered: it moved less than 10 cm over the last second while the person,
+  /// in sight and within 4 m, walked more than 25 cm, and one of the two goals it drove to over that second
+  /// was handed over 0.8 m or more from the goal before it (the answers flip between places and the robot
+  /// turns on the spot between them: a goal oscillation its own stack cannot smooth).
+  int dithering_steps = 0;
   int no_goal = 0;  ///< planner answers without a goal
   int holds = 0;    ///< plan steps at which the robot was given no goal (those answers included)
   /// Holds by reason: "no goal: <the planner's reason>", "person lost" (no report for
