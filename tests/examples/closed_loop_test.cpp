@@ -292,18 +292,15 @@ RunMetrics walkAwayMetrics(double drive_per_step, int steps,
 
 TEST(SimMetrics, ARobotThatStandsWhileThePersonIsLostIsStrandedOnce) {
   // The person walks away at 1 m/s for 16 s; the robot stands at the start: more than 4 m off from t = 5.5 s.
-  const auto runWith = [](double drive_per_step, int steps) {
-    return walkAwayMetrics(drive_per_step, steps);
-  };
-  const RunMetrics standing = runWith(0.0, 32);
+  const RunMetrics standing = walkAwayMetrics(0.0, 32);
   EXPECT_EQ(standing.lost, 1);
   EXPECT_EQ(standing.strandings, 1);  // 8 s after t = 5.5 s, and once however long it stands after that
   // Driving 0.1 m a step after them (still falling behind, more than 4 m off): lost, never stranded.
-  const RunMetrics driving = runWith(0.1, 32);
+  const RunMetrics driving = walkAwayMetrics(0.1, 32);
   EXPECT_EQ(driving.lost, 1);
   EXPECT_EQ(driving.strandings, 0);
   // Standing lost for 7.5 s (the run ends at 13 s): not yet stranded.
-  const RunMetrics brief = runWith(0.0, 26);
+  const RunMetrics brief = walkAwayMetrics(0.0, 26);
   EXPECT_EQ(brief.lost, 1);
   EXPECT_EQ(brief.strandings, 0);
 }

@@ -400,7 +400,7 @@ std::string row(const std::string& label, const ClosedLoopTotals& t, bool others
       << t.others_driven_into << ") | ";
   s << fmt("%.1f %%", 100.0 * t.shareInBand()) << " | " << fmt("%.1f", t.alphaMean()) << " | "
     << fmt("%.1f %%", 100.0 * t.shareOccluded()) << " | " << t.lost << " (" << t.lost_keepable << ") | "
-    << t.strandings << " | " << fmt("%.1f %%", 100.0 * t.shareDithering()) << " | "
+    << t.strandings << " | " << fmt("%.1f %%", 100.0 * t.share(t.dithering)) << " | "
     << fmt("%.3f", t.rewardPerStep()) << " | " << t.no_goal << " / " << t.holds << " | " << t.reversals
     << " | " << t.loops << " | " << fmt("%.2f", t.jerk()) << " | "
     << (t.plan_ms.empty() ? std::string("-")

@@ -116,7 +116,6 @@ struct ClosedLoopTotals {
   double sharePersonTouched() const { return seconds > 0 ? person_touch_time / seconds : 0.0; }
   double shareOthersTouched() const { return seconds > 0 ? others_touch_time / seconds : 0.0; }
   double shareOccluded() const { return steps ? static_cast<double>(occluded) / steps : 0.0; }
-  double shareDithering() const { return steps ? static_cast<double>(dithering) / steps : 0.0; }
   double share(long n) const { return steps ? static_cast<double>(n) / steps : 0.0; }
   double rewardPerStep() const { return steps ? reward_sum / steps : 0.0; }
   double jerk() const { return steps ? jerk_weighted / steps : 0.0; }
